@@ -1,0 +1,55 @@
+# grainpress: DEM compaction of grains in a Hele-Shaw cell, and the runner for
+# whole parameter studies.  engine/ is the physics library, runner/ the CLI.
+cmake_minimum_required(VERSION 3.25)
+project(grainpress VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(GP_WERROR "Treat compiler warnings as errors" OFF)
+option(GP_DEBUG_CHECKS "Expensive global consistency checks (neighbour lists, cells)" OFF)
+option(GP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+add_compile_options(-Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes
+                    -Wno-unused-parameter)
+if(GP_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(GP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(GP_DEBUG_CHECKS)
+  add_compile_definitions(GP_DEBUG_CHECKS=1)
+endif()
+
+find_package(OpenMP REQUIRED COMPONENTS C)
+find_package(GSL REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(SQLite3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+
+# Provenance: the git revision goes into every checkpoint and job row.
+execute_process(COMMAND git describe --always --dirty
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE GP_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT GP_GIT_REVISION)
+  set(GP_GIT_REVISION "unknown")
+endif()
+
+add_subdirectory(engine)
+add_subdirectory(runner)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

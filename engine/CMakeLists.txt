@@ -1,0 +1,11 @@
+# libgrainpress_engine: the physics.  No SQLite, no CLI, no plotting here.
+file(GLOB GP_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
+add_library(grainpress_engine STATIC ${GP_ENGINE_SOURCES})
+target_include_directories(grainpress_engine
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_definitions(grainpress_engine PRIVATE
+  GP_VERSION="${PROJECT_VERSION}" GP_GIT_REVISION="${GP_GIT_REVISION}"
+  GP_BUILD_TYPE="${CMAKE_BUILD_TYPE}" ${HDF5_DEFINITIONS})
+target_include_directories(grainpress_engine PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(grainpress_engine PUBLIC GSL::gsl OpenMP::OpenMP_C ${HDF5_C_LIBRARIES} m)

@@ -1,0 +1,43 @@
+/* grainpress/checkpoint.h: restartable HDF5 checkpoints of a whole gp_run
+ * (H5MD layout, docs/formats.md), particle snapshots and their XDMF
+ * companion for ParaView.
+ *
+ * Safety: a checkpoint is written to PATH.tmp, flushed, fsynced and renamed
+ * over PATH, and the directory fsynced; the checkpoint it replaces is kept
+ * as PATH.prev until the new one is complete.  Every dataset carries a
+ * checksum verified on load. */
+#ifndef GRAINPRESS_CHECKPOINT_H
+#define GRAINPRESS_CHECKPOINT_H
+
+#include "grainpress/error.h"
+#include "grainpress/run.h"
+
+/* Format version written to /grainpress@format_version; the loader refuses others. */
+#define GP_CHECKPOINT_FORMAT 1
+
+/* Provenance written with every file. */
+typedef struct gp_provenance {
+  const char *job;     /* free text (e.g. "job 12"), may be NULL */
+} gp_provenance;
+
+/* Save the whole primary state of r to path (atomically, keeping path.prev).
+ * Does not perturb r. */
+gp_rc gp_checkpoint_save(const gp_run *r, const char *path, const gp_provenance *prov,
+                         gp_error *err);
+
+/* Load path into a new run (threads for its force loop).  When path is
+ * missing or refused and path.prev loads, that one is used and *used_prev
+ * is set to 1 (used_prev may be NULL); err then still says why path was
+ * refused.  On failure *out is NULL and err says what is wrong with each. */
+gp_rc gp_checkpoint_load(const char *path, int threads, gp_run **out, int *used_prev,
+                         gp_error *err);
+
+/* Check a file without building a run: format, version, checksums, completeness. */
+gp_rc gp_checkpoint_verify(const char *path, gp_error *err);
+
+/* Append a snapshot (positions, radii, velocities, ids, time, piston x) of
+ * r's sim to the H5MD snapshot file path (created when missing), and
+ * rewrite path's XDMF companion (path with .xmf) to list every snapshot. */
+gp_rc gp_snapshot_append(const gp_run *r, const char *path, gp_error *err);
+
+#endif

@@ -1,0 +1,136 @@
+/* grainpress/observe.h: from a running simulation to the paper's numbers.
+ * 1-D coarse graining along x (piston frame), the front fit of each
+ * sample, and the run summary (SPEC.md "Coarse graining", "Observables").
+ * Pure computation: no files, no database. */
+#ifndef GRAINPRESS_OBSERVE_H
+#define GRAINPRESS_OBSERVE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "grainpress/error.h"
+#include "grainpress/params.h"
+#include "grainpress/sim.h"
+
+/* Fields of a profile, in storage order. */
+typedef enum gp_field {
+  GP_F_NU = 0,  /* solid fraction */
+  GP_F_RHO,     /* mass density */
+  GP_F_VX, GP_F_VY, GP_F_VZ, /* mean velocity (lab frame) */
+  GP_F_SXX, GP_F_SYY, GP_F_SZZ, GP_F_SXY, GP_F_SXZ, GP_F_SYZ, /* stress, compression > 0 */
+  GP_F_Z,       /* coordination number */
+  GP_F_KY, GP_F_KZ, GP_F_MU, GP_F_ALPHA, /* derived per bin (NaN where undefined) */
+  GP_NFIELDS
+} gp_field;
+
+/* Column name of a field ("nu", "rho", "vx", ..., "sxx", ..., "Z", "Ky", "Kz", "mu", "alpha"). */
+const char *gp_field_name(gp_field f);
+
+/* Fields on bins centred at x_k = (k + 1/2) dx, k < nbins, x from the piston face. */
+typedef struct gp_profile {
+  size_t nbins;
+  double dx;
+  double *v; /* nbins * GP_NFIELDS values, v[k * GP_NFIELDS + f] */
+} gp_profile;
+
+void gp_profile_init(gp_profile *pr, size_t nbins, double dx);
+void gp_profile_free(gp_profile *pr);
+static inline double gp_profile_at(const gp_profile *pr, size_t k, gp_field f) {
+  return pr->v[k * GP_NFIELDS + (size_t)f];
+}
+
+/* Coarse grain the current state of s: particles and the contacts recorded by
+ * the last force evaluation (gp_sim_record_contacts must have been on).
+ * Gaussian kernel of std cg_width cut at 3 widths and renormalised, fields
+ * divided by W D.  The profile spans the piston face to the far wall. */
+gp_rc gp_cg_compute(const gp_sim *s, gp_profile *out, gp_error *err);
+
+/* The front fit of one sample (SPEC "Front"). */
+typedef struct gp_front {
+  int ok;          /* 1 when the fit had >= 3 points and a positive slope */
+  int npoints;     /* points with phi0 + 0.1 <= phi <= 0.9 */
+  double b, tan_theta, theta_deg;
+  double L;        /* (b - D) / tan(theta) */
+  double L_undisturbed; /* (b - phi0 D) / tan(theta) */
+  double resid;    /* rms residual of phi D about the line */
+  double L_direct; /* where phi last falls below 0.9, from the piston */
+  double L_top;    /* where contact with the top plate ends (NaN if none) */
+} gp_front;
+
+/* Fit the front of profile pr with the given nu_m and phi0 (D from p).
+ * top_contact_x: x (piston frame) of the farthest grain touching the top
+ * plate, or NaN. */
+void gp_front_fit(const gp_profile *pr, const gp_params *p, double nu_m, double phi0,
+                  double top_contact_x, gp_front *out);
+
+/* One sample: scalars measured at the sample step, front filled later. */
+typedef struct gp_sample {
+  int64_t step;
+  double t, s;
+  double sigma_p;      /* piston normal stress, mean over the steps since the previous sample */
+  double sigma_p_now;  /* the same at the sample step alone */
+  double max_overlap;  /* largest overlap / smaller diameter */
+  double ekin;
+  double n_contacts;
+  double top_contact_x;/* farthest grain touching the top plate, piston frame (NaN if none) */
+  gp_front front;      /* from gp_observer_analyse / gp_observer_provisional */
+} gp_sample;
+
+/* The run summary (SPEC "Observables", issue 3).  n_* say how many samples
+ * each value rests on; NaN where a value could not be computed. */
+typedef struct gp_summary {
+  double nu_m; int nu_m_fallback; /* 1 when the plug never spanned 5D..10D */
+  double phi0;       /* measured */
+  double theta_deg, theta_std; int n_theta;
+  double Ls_slope, Ls_slope_err, Ls_predicted; int n_Ls;
+  double Ky, Ky_std, Kz, Kz_std; int n_K;
+  double Kz_fit, Kz_fit_err; int n_fit;
+  double sigmaT, sigmaT_std, sigmaT_pred; int n_sigmaT;
+  double alpha, Z; int n_plug;
+  double max_overlap;
+  int n_samples;
+} gp_summary;
+
+/* Collects the samples and profiles of one run. */
+typedef struct gp_observer gp_observer;
+
+gp_observer *gp_observer_create(const gp_params *p);
+void gp_observer_destroy(gp_observer *o);
+
+/* Take a sample of s now (contacts must have been recorded in its last
+ * force evaluation).  Resets the sim's piston-force running sum. */
+gp_rc gp_observer_sample(gp_observer *o, gp_sim *s, gp_error *err);
+
+size_t gp_observer_count(const gp_observer *o);
+const gp_sample *gp_observer_get(const gp_observer *o, size_t i);
+const gp_profile *gp_observer_profile(const gp_observer *o, size_t i);
+
+/* A provisional front of the latest sample, from a nu_m estimated on the
+ * data so far (progress lines and the stop criterion). */
+void gp_observer_provisional(const gp_observer *o, gp_front *out);
+
+/* Final analysis: nu_m and phi0 from all samples, the front of every sample
+ * refitted with them, then the summary. */
+gp_rc gp_observer_analyse(gp_observer *o, gp_summary *out, gp_error *err);
+
+/* For the checkpoint: append a sample with its profile (copied) as read back. */
+gp_rc gp_observer_restore(gp_observer *o, const gp_sample *smp, const gp_profile *pr,
+                          gp_error *err);
+
+/* Building blocks, exposed for tests. */
+/* Mean of field f over x in [a, b] (trapezoid over the bins inside). */
+double gp_profile_mean(const gp_profile *pr, gp_field f, double a, double b);
+/* Fit K_z of the piston-stress model to (L, sigma) pairs with L/D >= 2. */
+gp_rc gp_fit_kz(const double *L, const double *sigma, size_t n, const gp_params *p,
+                double nu_m, double phi0, double tan_theta, double *kz, double *kz_err,
+                gp_error *err);
+/* sigma_T predicted (SPEC). */
+double gp_sigma_t_pred(const gp_params *p, double nu_m, double phi0, double tan_theta);
+/* The model sigma_xx(x = 0) at plug length L (SPEC). */
+double gp_model_sigma_p(const gp_params *p, double nu_m, double phi0, double tan_theta,
+                        double kz, double L);
+/* |x-component| of the major principal stress eigenvector of a symmetric
+ * tensor (xx, yy, zz, xy, xz, yz). */
+double gp_alpha_of(const double s6[6]);
+
+#endif

@@ -1,0 +1,95 @@
+/* grainpress/params.h: the parameters of one job, their defaults, their
+ * allowed ranges and their canonical form.  Everything that names a
+ * parameter (job files, --set, checkpoint attributes, database columns)
+ * iterates the one table below, so a parameter is added in one place.
+ *
+ * Units (SPEC.md): largest diameter 1, its mass 1, g = 1. */
+#ifndef GRAINPRESS_PARAMS_H
+#define GRAINPRESS_PARAMS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "grainpress/error.h"
+
+#define GP_SWEEP_MAX 64
+
+typedef struct gp_params {
+  /* geometry and driving */
+  double D;      /* plate gap */
+  double W;      /* periodic width in y; 0 = 100 / D (piston area 100) */
+  double X;      /* cell length in x (piston start to far wall); 0 = derived */
+  double phi0;   /* requested initial packing fraction (nu / nu_ref) */
+  double I;      /* inertial number; piston speed u = I D^(3/2) */
+  double d_min;  /* smallest diameter; diameters uniform in [d_min, 1] */
+  double nu_ref; /* plug solid fraction assumed by the fill to reach phi0 */
+  uint64_t seed; /* GSL mt19937 seed of the fill */
+  /* time stepping and stop */
+  double dt;        /* time step; 0 = default (0.8 of the dashpot bound) */
+  double t_settle;  /* gravity ramps from 0 at t = -t_settle to 1 at t = 0 */
+  double L_stop;    /* stop when the plug reaches this length; 0 = 10 D (unless s_max set) */
+  double s_max;     /* stop at this piston travel; 0 = derived from L_stop */
+  double sample_ds; /* piston travel between samples */
+  double cg_width;  /* coarse-graining Gaussian standard deviation */
+  double cg_dx;     /* coarse-graining bin spacing */
+  /* contact law (SPEC.md table) */
+  double k_n, gamma_n;
+  double k_t, gamma_t, mu_t;
+  double k_r, gamma_r, mu_r, mu_r_wall;
+  /* numerics and health */
+  double skin;        /* Verlet skin */
+  double overlap_max; /* largest allowed overlap, as a fraction of the smaller diameter */
+  char sweep[GP_SWEEP_MAX]; /* label grouping jobs; not part of the job hash */
+} gp_params;
+
+typedef enum gp_param_type { GP_PT_DOUBLE, GP_PT_U64, GP_PT_STRING } gp_param_type;
+
+/* One row of the parameter table. */
+typedef struct gp_param_info {
+  const char *name;   /* as in job files, --set and the jobs table */
+  gp_param_type type;
+  size_t offset;      /* offsetof(gp_params, field) */
+  double min, max;    /* allowed closed range, after "zero means derived" */
+  int zero_is_auto;   /* 0 means "derive it" (W, X, dt, L_stop, s_max) */
+  int min_exclusive;  /* the range is (min, max] instead of [min, max] */
+  int in_hash;        /* part of the canonical form and the job hash */
+  const char *help;
+} gp_param_info;
+
+/* The table, in canonical order; *n receives its length. */
+const gp_param_info *gp_params_table(size_t *n);
+/* The row named name, or NULL. */
+const gp_param_info *gp_params_find(const char *name);
+
+/* SPEC.md defaults: D = 5, phi0 = 0.5, I = 0.01, seed 1, the contact table. */
+void gp_params_defaults(gp_params *p);
+
+/* Parse value for the parameter name, check it against its range and store it.
+ * Errors name the parameter, the value and the allowed range. */
+gp_rc gp_params_set(gp_params *p, const char *name, const char *value, gp_error *err);
+
+/* Fill every "0 = derived" field (W, X, dt, L_stop, s_max) and check the
+ * parameters together: each range, dt below the stability bound, a cell long
+ * enough for the stop criterion, a phi0 the fill can reach.  On error p is
+ * left unchanged. */
+gp_rc gp_params_resolve(gp_params *p, gp_error *err);
+
+/* Canonical text of the hashed parameters ("D=5;W=20;..." with %.17g),
+ * written to buf (size n); returns the length it needs.  Call on resolved
+ * params so that defaults and explicit values hash alike. */
+size_t gp_params_canonical(const gp_params *p, char *buf, size_t n);
+/* 16 hex digits of the FNV-1a 64-bit hash of the canonical text, into hex[17]. */
+void gp_params_hash(const gp_params *p, char hex[17]);
+
+/* Value of a parameter as a double (U64 converted), for tables and attributes. */
+double gp_params_get(const gp_params *p, const gp_param_info *info);
+
+/* Derived quantities. */
+double gp_params_piston_speed(const gp_params *p); /* u = I D^1.5 */
+/* Explicit stability bound of the over-damped dashpot for the lightest pair:
+ * dt < 2 m_eff / gamma_n with m_eff = m_min / 2 (docs/physics.md). */
+double gp_params_dt_bound(const gp_params *p);
+/* Densest phi0 the hexagonal fill reaches for this D, d_min and nu_ref. */
+double gp_params_phi0_max(const gp_params *p);
+
+#endif

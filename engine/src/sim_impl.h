@@ -1,0 +1,109 @@
+/* sim_impl.h: the inside of gp_sim, shared by the engine's own modules
+ * (integrate, neighbours, forces, checkpoint).  Not installed, not for the
+ * runner.
+ *
+ * Primary state (what a checkpoint saves): params, step, the grain arrays,
+ * wall history, pair history (keyed by grain ids), the neighbour list's
+ * reference positions and build state (so a loaded run rebuilds exactly the
+ * list the uninterrupted run holds), the piston-force running sum.
+ * Everything else here is derived and rebuilt on load. */
+#ifndef GP_SIM_IMPL_H
+#define GP_SIM_IMPL_H
+
+#include <stdint.h>
+
+#include "grainpress/sim.h"
+
+/* History of one contact: sliding spring xi_t and rolling spring xi_r. */
+typedef struct gp_hist {
+  double t[3];
+  double r[3];
+} gp_hist;
+
+/* Verlet pair list with the pair history in the same order.  Pairs are
+ * (i, j) array indices with id[i] < id[j]; built from xref. */
+typedef struct gp_nlist {
+  size_t npairs, cap;
+  uint32_t (*pair)[2];
+  gp_hist *hist;      /* history per pair; zero when not in contact */
+  unsigned char *touching; /* 1 while the pair's contact is open (delta > 0) */
+  double (*xref)[3];  /* positions at the last build (n entries) */
+  double piston_ref;  /* piston x at the last build */
+  int64_t build_step; /* step of the last build */
+  int64_t nbuilds;
+  int valid;          /* 0: rebuild before the next force evaluation */
+  /* cell grid, derived */
+  int nc[3];
+  double cl[3];
+  int *cell_head, *cell_next;
+  int *order;         /* scratch permutation for sorting */
+} gp_nlist;
+
+/* Per-thread scratch of the force loop. */
+typedef struct gp_tbuf {
+  double (*f)[3];
+  double (*tq)[3];
+  gp_contact *rec;
+  size_t nrec, caprec;
+  double piston_fx, max_overlap;
+  size_t ncontacts;
+} gp_tbuf;
+
+struct gp_sim {
+  gp_params p;
+  double dt;
+  int64_t step;
+  int64_t settle_steps;
+  double u;            /* piston speed */
+  double box[3];       /* X, W, D */
+
+  size_t n;
+  uint32_t *id;
+  double (*x)[3], (*v)[3], (*w)[3];
+  double (*f)[3], (*tq)[3];
+  double *r, *m, *inv_m, *inv_I;
+  gp_hist (*wall)[GP_NWALLS]; /* wall contact history, per grain, indexed kind-1 */
+  unsigned char (*wall_touch)[GP_NWALLS];
+
+  gp_nlist nl;
+
+  /* last force evaluation */
+  double piston_fx;
+  double max_overlap;
+  size_t ncontacts;
+  double pf_sum;       /* running sum of piston_fx since reset */
+  int64_t pf_count;
+
+  int threads;
+  gp_tbuf *tb;
+  int ntb;
+  int record;
+  gp_contact *rec;
+  size_t nrec, caprec;
+};
+
+/* The steps of one Verlet step, in the files that own them. */
+void gp_nlist_init(gp_nlist *nl);
+void gp_nlist_free(gp_nlist *nl);
+/* Rebuild the list if any grain moved more than skin/2 since the last
+ * build (or the list is invalid); sorts grains by cell on rebuild. */
+void gp_nlist_update(gp_sim *s);
+/* Build the pair list from s->nl.xref (no sorting, no history change except
+ * transfer by ids).  Used by update and after a checkpoint load. */
+void gp_nlist_build(gp_sim *s);
+
+/* Forces and torques at the current state, updating histories (forces.c). */
+void gp_forces_compute(gp_sim *s);
+
+/* Allocate the per-grain arrays for n grains (zeroed). */
+void gp_sim_alloc_grains(gp_sim *s, size_t n);
+/* A bare sim with params resolved and derived fields set, no grains (sim.c);
+ * the checkpoint loader fills grains and history into it. */
+gp_rc gp_sim_create_empty(const gp_params *p, gp_sim **out, gp_error *err);
+/* Fill the cell (fill.c). */
+gp_rc gp_fill(gp_sim *s, gp_error *err);
+
+/* Look up the pair history of grains with ids a, b (a < b); NULL when none. */
+const gp_hist *gp_nlist_find_hist(const gp_sim *s, uint32_t ida, uint32_t idb);
+
+#endif
