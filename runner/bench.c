@@ -1,0 +1,482 @@
+/* bench.c: `grainpress bench`, the benchmark of the force loop on the
+ * standard problem (issue 2; docs/performance.md).
+ *
+ * The problem: D = 5, W = 10, cell length X = 60, the densest hexagonal fill
+ * (every lattice layer that fits, about 3,550 grains), I = 0.01 and
+ * dt = 5e-5.  The bed is settled under the gravity ramp (t_settle, default
+ * 10, i.e. 2e5 steps) once and cached as a checkpoint keyed by the hash of
+ * the resolved parameters; later runs load it.  Then N steps with the piston
+ * moving are timed with CLOCK_MONOTONIC; settling and loading are not
+ * counted.
+ *
+ * What this is not: a physics run (no samples, no observer output), or a
+ * test of the answers (the engine tests do that).  It only reads the engine
+ * through its public headers. */
+#define _POSIX_C_SOURCE 200809L
+
+#include "bench.h"
+
+#include <errno.h>
+#include <inttypes.h>
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <time.h>
+
+#include "grainpress/alloc.h"
+#include "grainpress/checkpoint.h"
+#include "grainpress/error.h"
+#include "grainpress/params.h"
+#include "grainpress/run.h"
+#include "grainpress/sim.h"
+
+/* The standard problem (issue 2). */
+#define BENCH_D 5.0
+#define BENCH_W 10.0
+#define BENCH_X 60.0
+#define BENCH_I 0.01
+#define BENCH_DT 5e-5
+#define BENCH_STEPS 2000
+/* Piston travel allowed by the parameters; the benchmark refuses more steps
+ * than reach it.  Fixed (not derived from --steps) so that the settled state
+ * is cached once for every step count. */
+#define BENCH_S_MAX 5.0
+
+#define BENCH_PATH_MAX 4096
+
+typedef struct bench_opts {
+  int threads;
+  int64_t steps;
+  double dt;           /* 0: the benchmark's 5e-5 */
+  double settle_time;  /* < 0: the engine's default t_settle */
+  int use_cache;
+  char cache_dir[BENCH_PATH_MAX]; /* empty: the default directory */
+  const char *write_lammps;       /* data file of the state at t = 0, or NULL */
+  uint64_t seed;
+} bench_opts;
+
+static void bench_usage(FILE *out) {
+  fprintf(out,
+          "usage: grainpress bench [--threads T] [--steps N] [--dt DT]\n"
+          "                        [--settle-time T] [--cache DIR | --no-cache]\n"
+          "                        [--seed S] [--write-lammps FILE]\n"
+          "\n"
+          "Times N steps (default %d) of the standard problem: D = 5, W = 10,\n"
+          "cell length 60, the densest hexagonal fill (about 3,550 grains),\n"
+          "piston at I = 0.01, dt = 5e-5.  The bed is settled first (gravity ramp\n"
+          "over --settle-time, default the engine's t_settle = 10) and the settled\n"
+          "state is cached in DIR (default $XDG_CACHE_HOME/grainpress or\n"
+          "~/.cache/grainpress) as bench-settled-<params hash>.h5; settling and\n"
+          "loading are not timed.\n"
+          "\n"
+          "  --threads T        OpenMP threads of the force loop (default 1)\n"
+          "  --steps N          timed steps, N >= 1 (default %d)\n"
+          "  --dt DT            time step (default 5e-5; must be below the engine's bound)\n"
+          "  --settle-time T    settling time before the piston starts (> 0)\n"
+          "  --cache DIR        where settled states are kept\n"
+          "  --no-cache         settle every time, write no cache\n"
+          "  --seed S           fill seed (default 1)\n"
+          "  --write-lammps F   write the state at t = 0 as a LIGGGHTS data file\n"
+          "                     (bench/liggghts/in.bench reads it)\n"
+          "\n"
+          "Output: one 'key: value' line each; the last is particle_steps_per_s.\n"
+          "Exit status: 0 done, 1 the simulation or a file failed, 2 bad usage.\n",
+          BENCH_STEPS, BENCH_STEPS);
+}
+
+/* Strict integer parse of an option value: the whole text, in [lo, hi]. */
+static int bench_parse_i64(const char *opt, const char *s, int64_t lo, int64_t hi,
+                           int64_t *out) {
+  char *end = NULL;
+  errno = 0;
+  long long v = strtoll(s, &end, 10);
+  if (s[0] == '\0' || *end != '\0' || errno == ERANGE) {
+    fprintf(stderr, "grainpress bench: %s '%s' is not an integer\n", opt, s);
+    return 0;
+  }
+  if (v < lo || v > hi) {
+    fprintf(stderr, "grainpress bench: %s %lld must be in [%" PRId64 ", %" PRId64 "]\n", opt,
+            v, lo, hi);
+    return 0;
+  }
+  *out = (int64_t)v;
+  return 1;
+}
+
+/* Strict parse of a positive finite number. */
+static int bench_parse_pos(const char *opt, const char *s, double *out) {
+  char *end = NULL;
+  errno = 0;
+  double v = strtod(s, &end);
+  if (s[0] == '\0' || *end != '\0' || errno == ERANGE || !isfinite(v)) {
+    fprintf(stderr, "grainpress bench: %s '%s' is not a finite number\n", opt, s);
+    return 0;
+  }
+  if (!(v > 0.0)) {
+    fprintf(stderr, "grainpress bench: %s %s must be > 0\n", opt, s);
+    return 0;
+  }
+  *out = v;
+  return 1;
+}
+
+/* Parse argv into o.  Returns 0 to go on, 1 when --help was printed, 2 on
+ * bad usage (message already on stderr). */
+static int bench_parse(int argc, char **argv, bench_opts *o) {
+  memset(o, 0, sizeof *o);
+  o->threads = 1;
+  o->steps = BENCH_STEPS;
+  o->dt = 0.0;
+  o->settle_time = -1.0;
+  o->use_cache = 1;
+  o->seed = 1;
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i];
+    if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+      bench_usage(stdout);
+      return 1;
+    }
+    if (strcmp(a, "--no-cache") == 0) {
+      o->use_cache = 0;
+      continue;
+    }
+    /* options with a value: "--opt value" or "--opt=value" */
+    static const char *const with_value[] = {"--threads", "--steps",  "--dt",
+                                             "--settle-time", "--cache", "--seed",
+                                             "--write-lammps"};
+    const char *name = NULL, *val = NULL;
+    char namebuf[32];
+    for (size_t k = 0; k < sizeof with_value / sizeof with_value[0]; k++) {
+      size_t len = strlen(with_value[k]);
+      if (strcmp(a, with_value[k]) == 0) {
+        name = with_value[k];
+        if (i + 1 >= argc) {
+          fprintf(stderr, "grainpress bench: %s needs a value\n", name);
+          return 2;
+        }
+        val = argv[++i];
+        break;
+      }
+      if (strncmp(a, with_value[k], len) == 0 && a[len] == '=') {
+        name = with_value[k];
+        val = a + len + 1;
+        break;
+      }
+    }
+    if (!name) {
+      fprintf(stderr, "grainpress bench: unknown option '%s' (see grainpress bench --help)\n",
+              a);
+      return 2;
+    }
+    snprintf(namebuf, sizeof namebuf, "%s", name);
+    int64_t iv = 0;
+    if (strcmp(name, "--threads") == 0) {
+      if (!bench_parse_i64(namebuf, val, 1, 1024, &iv)) return 2;
+      o->threads = (int)iv;
+    } else if (strcmp(name, "--steps") == 0) {
+      if (!bench_parse_i64(namebuf, val, 1, INT64_MAX / 2, &iv)) return 2;
+      o->steps = iv;
+    } else if (strcmp(name, "--dt") == 0) {
+      if (!bench_parse_pos(namebuf, val, &o->dt)) return 2;
+    } else if (strcmp(name, "--settle-time") == 0) {
+      if (!bench_parse_pos(namebuf, val, &o->settle_time)) return 2;
+    } else if (strcmp(name, "--seed") == 0) {
+      if (!bench_parse_i64(namebuf, val, 0, INT64_MAX, &iv)) return 2;
+      o->seed = (uint64_t)iv;
+    } else if (strcmp(name, "--cache") == 0) {
+      if (val[0] == '\0' || strlen(val) >= sizeof o->cache_dir - 64) {
+        fprintf(stderr, "grainpress bench: --cache '%s' must be a directory path of 1 to %zu "
+                        "characters\n", val, sizeof o->cache_dir - 65);
+        return 2;
+      }
+      snprintf(o->cache_dir, sizeof o->cache_dir, "%s", val);
+    } else { /* --write-lammps */
+      if (val[0] == '\0') {
+        fprintf(stderr, "grainpress bench: --write-lammps needs a file name\n");
+        return 2;
+      }
+      o->write_lammps = val;
+    }
+  }
+  return 0;
+}
+
+/* The standard problem's parameters, resolved.  phi0 is the densest fill
+ * the engine can reach (every layer); when the exact maximum is refused for
+ * rounding, a hair below it. */
+static gp_rc bench_params(const bench_opts *o, gp_params *out, gp_error *err) {
+  gp_params p;
+  gp_params_defaults(&p);
+  p.D = BENCH_D;
+  p.W = BENCH_W;
+  p.X = BENCH_X;
+  p.I = BENCH_I;
+  p.seed = o->seed;
+  p.dt = o->dt > 0.0 ? o->dt : BENCH_DT;
+  if (o->settle_time > 0.0) p.t_settle = o->settle_time;
+  p.s_max = BENCH_S_MAX;
+  snprintf(p.sweep, sizeof p.sweep, "bench");
+  double phi_max = gp_params_phi0_max(&p);
+  gp_rc rc = GP_ERR_INVALID;
+  /* exact maximum first, then slightly below (floating-point slack) */
+  const double shrink[3] = {1.0, 1.0 - 1e-9, 1.0 - 1e-6};
+  for (int k = 0; k < 3; k++) {
+    gp_params q = p;
+    q.phi0 = phi_max * shrink[k];
+    rc = gp_params_resolve(&q, err);
+    if (rc == GP_OK) {
+      *out = q;
+      return GP_OK;
+    }
+    /* dt and other errors do not go away by lowering phi0 */
+    if (k == 0 && !strstr(err->msg, "phi0")) break;
+  }
+  gp_error_prefix(err, "benchmark problem: ");
+  return rc;
+}
+
+/* mkdir -p; returns 0 on success. */
+static int bench_mkdirs(const char *dir) {
+  char buf[BENCH_PATH_MAX];
+  snprintf(buf, sizeof buf, "%s", dir);
+  size_t len = strlen(buf);
+  for (size_t i = 1; i <= len; i++) {
+    if (buf[i] == '/' || buf[i] == '\0') {
+      char c = buf[i];
+      buf[i] = '\0';
+      if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+      buf[i] = c;
+    }
+  }
+  struct stat st;
+  return (stat(dir, &st) == 0 && S_ISDIR(st.st_mode)) ? 0 : -1;
+}
+
+/* The default cache directory, or "" when there is none (no HOME). */
+static void bench_default_cache(char *dir, size_t n) {
+  const char *xdg = getenv("XDG_CACHE_HOME");
+  const char *home = getenv("HOME");
+  if (xdg && xdg[0] == '/')
+    snprintf(dir, n, "%s/grainpress", xdg);
+  else if (home && home[0])
+    snprintf(dir, n, "%s/.cache/grainpress", home);
+  else
+    dir[0] = '\0';
+}
+
+static double bench_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* FNV-1a 64 over the grain state in id order (x, v, w, r), so two runs can
+ * be compared bitwise whatever order the engine keeps its arrays in. */
+static uint64_t bench_state_hash(const gp_sim *s) {
+  gp_particles P;
+  gp_sim_particles(s, &P);
+  size_t *where = gp_malloc((P.n ? P.n : 1) * sizeof *where, "bench id index");
+  for (size_t i = 0; i < P.n; i++) where[i] = SIZE_MAX;
+  for (size_t i = 0; i < P.n; i++)
+    if (P.id[i] < P.n) where[P.id[i]] = i;
+  uint64_t h = 1469598103934665603ull;
+  for (size_t k = 0; k < P.n; k++) {
+    size_t i = where[k];
+    double vals[10] = {0};
+    if (i != SIZE_MAX) {
+      for (int a = 0; a < 3; a++) {
+        vals[a] = P.x[i][a];
+        vals[3 + a] = P.v[i][a];
+        vals[6 + a] = P.w[i][a];
+      }
+      vals[9] = P.r[i];
+    } else {
+      vals[0] = NAN; /* ids not 0..n-1: make it visible */
+    }
+    const unsigned char *b = (const unsigned char *)vals;
+    for (size_t j = 0; j < sizeof vals; j++) {
+      h ^= b[j];
+      h *= 1099511628211ull;
+    }
+  }
+  gp_free(where);
+  return h;
+}
+
+/* Write the current state of s as a LAMMPS/LIGGGHTS data file (atom_style
+ * granular: id type diameter density x y z; then velocities and angular
+ * velocities).  Type 1: grains; type 2 is left for the walls. */
+static gp_rc bench_write_lammps(const gp_sim *s, const char *path, gp_error *err) {
+  const gp_params *p = gp_sim_params(s);
+  gp_particles P;
+  gp_sim_particles(s, &P);
+  FILE *f = fopen(path, "w");
+  if (!f) return gp_error_set(err, GP_ERR_IO, "--write-lammps %s: %s", path, strerror(errno));
+  const double pi = acos(-1.0);
+  fprintf(f, "grainpress bench state at t = %.17g (piston x = %.17g), %zu grains\n\n",
+          gp_sim_time(s), gp_sim_piston_x(s), P.n);
+  fprintf(f, "%zu atoms\n2 atom types\n\n", P.n);
+  fprintf(f, "0 %.17g xlo xhi\n0 %.17g ylo yhi\n0 %.17g zlo zhi\n\nAtoms\n\n", p->X, p->W,
+          p->D);
+  for (size_t i = 0; i < P.n; i++) {
+    double r = P.r[i];
+    double rho = P.m[i] / (4.0 / 3.0 * pi * r * r * r);
+    fprintf(f, "%zu 1 %.17g %.17g %.17g %.17g %.17g\n", i + 1, 2.0 * r, rho, P.x[i][0],
+            P.x[i][1], P.x[i][2]);
+  }
+  fprintf(f, "\nVelocities\n\n");
+  for (size_t i = 0; i < P.n; i++)
+    fprintf(f, "%zu %.17g %.17g %.17g %.17g %.17g %.17g\n", i + 1, P.v[i][0], P.v[i][1],
+            P.v[i][2], P.w[i][0], P.w[i][1], P.w[i][2]);
+  int bad = ferror(f);
+  if (fclose(f) != 0) bad = 1;
+  if (bad) return gp_error_set(err, GP_ERR_IO, "--write-lammps %s: write failed", path);
+  return GP_OK;
+}
+
+/* A settled run: loaded from the cache when a valid one is there, else made
+ * (fill + settle to t = 0) and saved to the cache.  *how says which. */
+static gp_rc bench_settled(const bench_opts *o, const gp_params *p, gp_run **out,
+                           char *how, size_t hown, gp_error *err) {
+  gp_rc rc = GP_OK;
+  gp_run *run = NULL;
+  char dir[BENCH_PATH_MAX] = "", path[BENCH_PATH_MAX] = "";
+  *out = NULL;
+  if (o->use_cache) {
+    if (o->cache_dir[0])
+      snprintf(dir, sizeof dir, "%s", o->cache_dir);
+    else
+      bench_default_cache(dir, sizeof dir);
+  }
+  if (dir[0]) {
+    char hex[17];
+    gp_params_hash(p, hex);
+    snprintf(path, sizeof path, "%s/bench-settled-%s.h5", dir, hex);
+    struct stat st;
+    if (stat(path, &st) == 0) {
+      gp_error lerr = {0};
+      int used_prev = 0;
+      gp_run *r = NULL;
+      if (gp_checkpoint_load(path, o->threads, &r, &used_prev, &lerr) == GP_OK) {
+        const gp_sim *s = gp_run_sim(r);
+        char hex2[17];
+        gp_params_hash(gp_sim_params(s), hex2);
+        if (strcmp(hex, hex2) == 0 && gp_sim_step_count(s) == gp_sim_settle_steps(s)) {
+          snprintf(how, hown, "loaded %s%s", path, used_prev ? ".prev" : "");
+          *out = r;
+          return GP_OK;
+        }
+        fprintf(stderr, "grainpress bench: cached %s is not the settled state of these "
+                        "parameters (hash %s, step %" PRId64 "); settling again\n",
+                path, hex2, gp_sim_step_count(s));
+        gp_run_destroy(r);
+      } else {
+        fprintf(stderr, "grainpress bench: cached %s refused (%s); settling again\n", path,
+                lerr.msg);
+      }
+    }
+  }
+
+  rc = gp_run_create(p, o->threads, &run, err);
+  if (rc != GP_OK) goto end;
+  gp_sim *s = gp_run_sim(run);
+  int64_t nsettle = gp_sim_settle_steps(s) - gp_sim_step_count(s);
+  double t0 = bench_now();
+  rc = gp_sim_step(s, nsettle, err);
+  if (rc != GP_OK) {
+    gp_error_prefix(err, "settling the benchmark bed: ");
+    goto end;
+  }
+  double tsettle = bench_now() - t0;
+  int saved = 0;
+  if (path[0]) {
+    gp_error serr = {0};
+    gp_provenance prov = {"grainpress bench settled state"};
+    if (bench_mkdirs(dir) != 0)
+      fprintf(stderr, "grainpress bench: cache directory %s: %s; not caching\n", dir,
+              strerror(errno));
+    else if (gp_checkpoint_save(run, path, &prov, &serr) != GP_OK)
+      fprintf(stderr, "grainpress bench: caching the settled state in %s failed: %s\n", path,
+              serr.msg);
+    else
+      saved = 1;
+  }
+  snprintf(how, hown, "settled %" PRId64 " steps in %.3f s%s%s", nsettle, tsettle,
+           saved ? ", saved " : ", not cached", saved ? path : "");
+  *out = run;
+  run = NULL;
+end:
+  gp_run_destroy(run);
+  return rc;
+}
+
+int gp_cmd_bench(int argc, char **argv) {
+  bench_opts o;
+  int status = 1;
+  gp_run *run = NULL;
+  gp_error err = {0};
+  gp_params p;
+  char how[2 * BENCH_PATH_MAX];
+
+  int prc = bench_parse(argc, argv, &o);
+  if (prc == 1) return 0;
+  if (prc == 2) return 2;
+
+  gp_gsl_quiet();
+  if (bench_params(&o, &p, &err) != GP_OK) {
+    fprintf(stderr, "grainpress bench: %s\n", err.msg);
+    /* a value the user gave (--dt, --settle-time) that the engine refuses */
+    return (o.dt > 0.0 || o.settle_time > 0.0) ? 2 : 1;
+  }
+  double travel = gp_params_piston_speed(&p) * p.dt * (double)o.steps;
+  if (travel > p.s_max) {
+    fprintf(stderr, "grainpress bench: --steps %" PRId64 " moves the piston %.3g, more than "
+                    "the benchmark's %.3g; use fewer steps\n", o.steps, travel, p.s_max);
+    return 2;
+  }
+
+  if (bench_settled(&o, &p, &run, how, sizeof how, &err) != GP_OK) {
+    fprintf(stderr, "grainpress bench: %s\n", err.msg);
+    goto end;
+  }
+  gp_sim *s = gp_run_sim(run);
+  gp_sim_set_threads(s, o.threads);
+  gp_sim_record_contacts(s, 0);
+  if (o.write_lammps && bench_write_lammps(s, o.write_lammps, &err) != GP_OK) {
+    fprintf(stderr, "grainpress bench: %s\n", err.msg);
+    goto end;
+  }
+
+  gp_particles P;
+  gp_sim_particles(s, &P);
+  int64_t rebuilds0 = gp_sim_rebuilds(s);
+  double t0 = bench_now();
+  gp_rc rc = gp_sim_step(s, o.steps, &err);
+  double secs = bench_now() - t0;
+  if (rc != GP_OK) {
+    fprintf(stderr, "grainpress bench: timed steps failed: %s\n", err.msg);
+    goto end;
+  }
+  printf("problem: D=%g W=%g X=%g I=%g phi0=%.6g seed=%" PRIu64 " t_settle=%g\n", p.D, p.W,
+         p.X, p.I, p.phi0, p.seed, p.t_settle);
+  printf("settle: %s\n", how);
+  printf("piston_speed: %.6g\n", gp_params_piston_speed(&p));
+  printf("contacts: %zu\n", gp_sim_n_contacts(s));
+  printf("rebuilds: %" PRId64 "\n", gp_sim_rebuilds(s) - rebuilds0);
+  printf("state_hash: %016" PRIx64 "\n", bench_state_hash(s));
+  printf("particles: %zu\n", P.n);
+  printf("steps: %" PRId64 "\n", o.steps);
+  printf("threads: %d\n", gp_sim_threads(s));
+  printf("dt: %.6g\n", gp_sim_dt(s));
+  printf("seconds: %.6f\n", secs);
+  printf("particle_steps_per_s: %.6g\n", secs > 0 ? (double)P.n * (double)o.steps / secs : 0.0);
+  fflush(stdout);
+  status = 0;
+end:
+  gp_run_destroy(run);
+  return status;
+}
