@@ -464,7 +464,8 @@ int gp_cmd_bench(int argc, char **argv) {
   printf("problem: D=%g W=%g X=%g I=%g phi0=%.6g seed=%" PRIu64 " t_settle=%g\n", p.D, p.W,
          p.X, p.I, p.phi0, p.seed, p.t_settle);
   printf("settle: %s\n", how);
-  printf("piston_speed: %.6g\n", gp_params_piston_speed(&p));
+  printf("piston_speed: %.12g\n", gp_params_piston_speed(&p));
+  printf("skin: %.6g\n", gp_sim_params(s)->skin);
   printf("contacts: %zu\n", gp_sim_n_contacts(s));
   printf("rebuilds: %" PRId64 "\n", gp_sim_rebuilds(s) - rebuilds0);
   printf("state_hash: %016" PRIx64 "\n", bench_state_hash(s));

@@ -10,7 +10,8 @@ BEGIN {
   srand(seed);
   pi = atan2(0, -1); rho = 6 / pi;
   dy = sqrt(3) / 2; dz = sqrt(2 / 3);
-  ny = int(W / dy); dyw = W / ny;          # rows stretched to fit the period
+  ny = int(W / dy); if (ny % 2) ny--;      # even: rows alternate across the period
+  dyw = W / ny;                            # rows stretched to fit the period
   nx = int(X - 1) + 1;
   n = 0;
   for (k = 0; 0.5 + k * dz <= D - 0.5 + 1e-9; k++)
