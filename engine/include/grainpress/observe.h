@@ -45,6 +45,33 @@ static inline double gp_profile_at(const gp_profile *pr, size_t k, gp_field f) {
  * divided by W D.  The profile spans the piston face to the far wall. */
 gp_rc gp_cg_compute(const gp_sim *s, gp_profile *out, gp_error *err);
 
+/* The same coarse graining on plain arrays (unit tests, tools): no sim needed.
+ * Positions are in the lab frame; the profile starts at x0 (the piston face)
+ * and spans length.  Contacts follow the gp_contact convention of sim.h
+ * (indices into these arrays, f on grain i, branch = x_i - x_j for pairs and
+ * x_i - c for walls).  Masses and radii are taken as given (V = 4/3 pi r^3). */
+typedef struct gp_cg_input {
+  size_t n;
+  const double (*x)[3];
+  const double (*v)[3];
+  const double *r;
+  const double *m;
+  const gp_contact *contacts; /* may be NULL when ncontacts == 0 */
+  size_t ncontacts;
+  double W, D;   /* cross-section W D divides every field */
+  double x0;     /* lab x of the profile origin (piston face) */
+  double length; /* profile extent from x0 (far wall at x0 + length) */
+  double width;  /* kernel standard deviation (cg_width) */
+  double dx;     /* bin spacing (cg_dx) */
+  double g;      /* gravity now, for the weight term of K_z */
+} gp_cg_input;
+
+/* Coarse grain in into out.  out must be zeroed or hold a profile from
+ * gp_profile_init; its storage is resized to floor(length / dx) bins (at
+ * least 1).  Returns GP_ERR_INVALID (naming the value) for a non-positive
+ * W, D, width, dx or length, or a contact index out of range. */
+gp_rc gp_cg_compute_arrays(const gp_cg_input *in, gp_profile *out, gp_error *err);
+
 /* The front fit of one sample (SPEC "Front"). */
 typedef struct gp_front {
   int ok;          /* 1 when the fit had >= 3 points and a positive slope */
@@ -80,7 +107,9 @@ typedef struct gp_sample {
  * each value rests on; NaN where a value could not be computed. */
 typedef struct gp_summary {
   double nu_m; int nu_m_fallback; /* 1 when the plug never spanned 5D..10D */
+  int n_nu_m;        /* samples nu_m is averaged over (1 for the fallback) */
   double phi0;       /* measured */
+  int n_phi0;        /* 1 (the t = 0 sample), 0 when there is none */
   double theta_deg, theta_std; int n_theta;
   double Ls_slope, Ls_slope_err, Ls_predicted; int n_Ls;
   double Ky, Ky_std, Kz, Kz_std; int n_K;
@@ -129,6 +158,16 @@ double gp_sigma_t_pred(const gp_params *p, double nu_m, double phi0, double tan_
 /* The model sigma_xx(x = 0) at plug length L (SPEC). */
 double gp_model_sigma_p(const gp_params *p, double nu_m, double phi0, double tan_theta,
                         double kz, double L);
+/* The summary of n samples whose fronts were fitted with nu_m and phi0
+ * (the second half of gp_observer_analyse; pr[i] is sample i's profile).
+ * Windows (SPEC "Summary averages"): theta, L(s), K, sigma_T, alpha, Z over
+ * samples with front.ok and 2D <= L <= 10D; K, alpha, Z of each such sample
+ * averaged over L/4 <= x <= 3L/4; the K_z fit over samples with front.ok,
+ * L >= 2D and sigma_p > 0.  Fills every field of out except the nu_m and
+ * phi0 bookkeeping, which it copies from the arguments. */
+void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
+                        const gp_params *p, double nu_m, int nu_m_fallback, int n_nu_m,
+                        double phi0, int n_phi0, gp_summary *out);
 /* |x-component| of the major principal stress eigenvector of a symmetric
  * tensor (xx, yy, zz, xy, xz, yz). */
 double gp_alpha_of(const double s6[6]);

@@ -1,0 +1,290 @@
+/* summary.c: the run summary (SPEC.md "Observables", "Summary averages"):
+ * window averages of theta, K_y, K_z, sigma_T, alpha and Z, the slope of
+ * L(s), the threshold stress predicted by limit equilibrium (paper eq.
+ * "threshold") and K_z fitted to the piston stress with the paper's model
+ * (paper eq. "model" at x = 0) by GSL nonlinear least squares.  Works on
+ * samples whose fronts are already fitted; choosing nu_m and phi0 is the
+ * observer's job (observer.c). */
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_fit.h>
+#include <gsl/gsl_math.h>
+#include <gsl/gsl_multifit_nlinear.h>
+#include <gsl/gsl_vector.h>
+#include <math.h>
+#include <string.h>
+
+#include "grainpress/alloc.h"
+#include "grainpress/observe.h"
+
+/* rho_p = 6 / pi: a grain of diameter d has mass d^3 (SPEC "Units"). */
+#define GP_RHO_P (6.0 / M_PI)
+#define GP_G 1.0
+
+double gp_sigma_t_pred(const gp_params *p, double nu_m, double phi0, double tan_theta) {
+  /* sigma_T = mu D rho_p nu_m g (1 + phi0^2 cos^2 theta) / (2 tan theta) */
+  if (!(tan_theta > 0.0)) return NAN;
+  double cos2 = 1.0 / (1.0 + tan_theta * tan_theta);
+  return p->mu_t * p->D * GP_RHO_P * nu_m * GP_G * (1.0 + phi0 * phi0 * cos2) / (2.0 * tan_theta);
+}
+
+double gp_model_sigma_p(const gp_params *p, double nu_m, double phi0, double tan_theta,
+                        double kz, double L) {
+  /* sigma_xx(0) = (D rho_p nu_m g / (2 K_z))
+   *   ((mu K_z (1 + phi0^2 cos^2 theta) / tan theta + 1) exp(2 mu K_z L / D) - 1) */
+  if (!(tan_theta > 0.0) || !(kz > 0.0)) return NAN;
+  double mu = p->mu_t, D = p->D;
+  double cos2 = 1.0 / (1.0 + tan_theta * tan_theta);
+  double a = D * GP_RHO_P * nu_m * GP_G / (2.0 * kz);
+  return a * ((mu * kz * (1.0 + phi0 * phi0 * cos2) / tan_theta + 1.0) * exp(2.0 * mu * kz * L / D) - 1.0);
+}
+
+typedef struct gp_kzfit {
+  const double *L, *s;
+  size_t n;
+  const gp_params *p;
+  double nu_m, phi0, tt;
+} gp_kzfit;
+
+/* Relative residuals (model - sigma) / sigma with K_z = exp(q): every sample
+ * weighs alike across the exponential range, and K_z stays positive. */
+static int gp_kzfit_f(const gsl_vector *x, void *data, gsl_vector *r) {
+  const gp_kzfit *d = data;
+  double kz = exp(gsl_vector_get(x, 0));
+  for (size_t i = 0; i < d->n; i++) {
+    double m = gp_model_sigma_p(d->p, d->nu_m, d->phi0, d->tt, kz, d->L[i]);
+    double ri = (m - d->s[i]) / d->s[i];
+    gsl_vector_set(r, i, isfinite(ri) ? ri : 1e100);
+  }
+  return GSL_SUCCESS;
+}
+
+static double gp_kzfit_cost(const gp_kzfit *d, double kz) {
+  double c = 0.0;
+  for (size_t i = 0; i < d->n; i++) {
+    double ri = (gp_model_sigma_p(d->p, d->nu_m, d->phi0, d->tt, kz, d->L[i]) - d->s[i]) / d->s[i];
+    c += isfinite(ri) ? ri * ri : 1e200;
+  }
+  return c;
+}
+
+gp_rc gp_fit_kz(const double *L, const double *sigma, size_t n, const gp_params *p,
+                double nu_m, double phi0, double tan_theta, double *kz, double *kz_err,
+                gp_error *err) {
+  gp_rc rc = GP_OK;
+  double *Ls = NULL, *ss = NULL;
+  gsl_multifit_nlinear_workspace *w = NULL;
+  gsl_matrix *covar = NULL;
+  *kz = NAN;
+  *kz_err = NAN;
+  if (!(tan_theta > 0.0) || !(nu_m > 0.0) || !isfinite(phi0)) {
+    rc = gp_error_set(err, GP_ERR_INVALID,
+                      "K_z fit: needs tan(theta) = %g > 0, nu_m = %g > 0, finite phi0 = %g",
+                      tan_theta, nu_m, phi0);
+    goto end;
+  }
+  Ls = gp_malloc((n ? n : 1) * sizeof(double), "K_z fit L");
+  ss = gp_malloc((n ? n : 1) * sizeof(double), "K_z fit sigma");
+  size_t m = 0;
+  for (size_t i = 0; i < n; i++) {
+    if (!(L[i] >= 2.0 * p->D) || !(sigma[i] > 0.0) || !isfinite(L[i]) || !isfinite(sigma[i]))
+      continue;
+    Ls[m] = L[i];
+    ss[m] = sigma[i];
+    m++;
+  }
+  if (m < 2) {
+    rc = gp_error_set(err, GP_ERR_INVALID,
+                      "K_z fit: %zu sample(s) with L >= 2D = %g and sigma_p > 0, need >= 2", m,
+                      2.0 * p->D);
+    goto end;
+  }
+  gp_kzfit d = {Ls, ss, m, p, nu_m, phi0, tan_theta};
+  /* Start from the best of a coarse log scan, K_z in [0.02, 20]. */
+  double q0 = log(0.5), c0 = INFINITY;
+  for (int j = 0; j <= 60; j++) {
+    double q = log(0.02) + j * (log(20.0) - log(0.02)) / 60.0;
+    double c = gp_kzfit_cost(&d, exp(q));
+    if (c < c0) {
+      c0 = c;
+      q0 = q;
+    }
+  }
+  gp_gsl_quiet();
+  gsl_multifit_nlinear_fdf fdf = {.f = gp_kzfit_f, .df = NULL, .fvv = NULL, .n = m, .p = 1,
+                                  .params = &d};
+  gsl_multifit_nlinear_parameters fpar = gsl_multifit_nlinear_default_parameters();
+  w = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &fpar, m, 1);
+  covar = gsl_matrix_alloc(1, 1);
+  if (!w || !covar) {
+    rc = gp_error_set(err, GP_ERR_NUMERIC, "K_z fit: GSL workspace allocation failed (n = %zu)", m);
+    goto end;
+  }
+  double x0v[1] = {q0};
+  gsl_vector_view x0 = gsl_vector_view_array(x0v, 1);
+  int info = 0;
+  int st = gsl_multifit_nlinear_init(&x0.vector, &fdf, w);
+  if (st == GSL_SUCCESS) st = gsl_multifit_nlinear_driver(200, 1e-12, 1e-12, 1e-12, NULL, NULL, &info, w);
+  /* ENOPROG: no step lowers the cost any more, i.e. we sit on the minimum
+   * to working precision (happens for noise-free data). */
+  if (st != GSL_SUCCESS && st != GSL_ENOPROG) {
+    rc = gp_error_set(err, GP_ERR_NUMERIC, "K_z fit: GSL %s after %zu iterations (n = %zu)",
+                      gsl_strerror(st), gsl_multifit_nlinear_niter(w), m);
+    goto end;
+  }
+  double q = gsl_vector_get(gsl_multifit_nlinear_position(w), 0);
+  gsl_vector *f = gsl_multifit_nlinear_residual(w);
+  double chi2 = 0.0;
+  for (size_t i = 0; i < m; i++) chi2 += gsl_vector_get(f, i) * gsl_vector_get(f, i);
+  st = gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w), 0.0, covar);
+  if (st != GSL_SUCCESS || !isfinite(q)) {
+    rc = gp_error_set(err, GP_ERR_NUMERIC, "K_z fit: covariance failed (%s), ln K_z = %g",
+                      gsl_strerror(st), q);
+    goto end;
+  }
+  *kz = exp(q);
+  /* Standard error: residual variance chi2 / (n - 1) times the covariance;
+   * d K_z = K_z d q. */
+  *kz_err = *kz * sqrt(chi2 / (double)(m - 1) * gsl_matrix_get(covar, 0, 0));
+end:
+  if (w) gsl_multifit_nlinear_free(w);
+  if (covar) gsl_matrix_free(covar);
+  gp_free(Ls);
+  gp_free(ss);
+  return rc;
+}
+
+/* Running mean and sample standard deviation. */
+typedef struct gp_acc {
+  double sum, sum2;
+  int n;
+} gp_acc;
+
+static void gp_acc_add(gp_acc *a, double v) {
+  if (!isfinite(v)) return;
+  a->sum += v;
+  a->sum2 += v * v;
+  a->n++;
+}
+static double gp_acc_mean(const gp_acc *a) { return a->n ? a->sum / a->n : NAN; }
+static double gp_acc_std(const gp_acc *a) {
+  if (a->n < 2) return NAN;
+  double m = a->sum / a->n, v = (a->sum2 - a->n * m * m) / (a->n - 1);
+  return v > 0.0 ? sqrt(v) : 0.0;
+}
+
+/* Field f at x by linear interpolation between bin centres (NaN outside). */
+static double gp_profile_interp(const gp_profile *pr, gp_field f, double x) {
+  if (!pr->v || pr->nbins == 0) return NAN;
+  double u = x / pr->dx - 0.5;
+  if (u < 0.0 || u > (double)(pr->nbins - 1)) return NAN;
+  size_t k = (size_t)floor(u);
+  if (k >= pr->nbins - 1) return gp_profile_at(pr, pr->nbins - 1, f);
+  double t = u - (double)k;
+  return (1.0 - t) * gp_profile_at(pr, k, f) + t * gp_profile_at(pr, k + 1, f);
+}
+
+/* In the SPEC's averaging window: a fitted front with 2D <= L <= 10D. */
+static int gp_in_window(const gp_sample *s, double D) {
+  return s->front.ok && s->front.L >= 2.0 * D && s->front.L <= 10.0 * D;
+}
+
+void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
+                        const gp_params *p, double nu_m, int nu_m_fallback, int n_nu_m,
+                        double phi0, int n_phi0, gp_summary *out) {
+  const double D = p->D;
+  memset(out, 0, sizeof *out);
+  out->nu_m = nu_m;
+  out->nu_m_fallback = nu_m_fallback;
+  out->n_nu_m = n_nu_m;
+  out->phi0 = phi0;
+  out->n_phi0 = n_phi0;
+  out->n_samples = (int)n;
+
+  gp_acc th = {0}, ky = {0}, kz = {0}, st = {0}, al = {0}, zz = {0};
+  double *xs = gp_malloc((n ? n : 1) * sizeof(double), "summary s");
+  double *ys = gp_malloc((n ? n : 1) * sizeof(double), "summary L");
+  double *fl = gp_malloc((n ? n : 1) * sizeof(double), "summary fit L");
+  double *fs = gp_malloc((n ? n : 1) * sizeof(double), "summary fit sigma");
+  size_t nls = 0, nfit = 0;
+  double max_ov = NAN;
+  int nplug = 0, nk = 0;
+  for (size_t i = 0; i < n; i++) {
+    const gp_sample *s = &smp[i];
+    if (isfinite(s->max_overlap) && !(s->max_overlap <= max_ov)) max_ov = s->max_overlap;
+    if (s->front.ok && s->front.L >= 2.0 * D && s->sigma_p > 0.0 && isfinite(s->sigma_p)) {
+      fl[nfit] = s->front.L;
+      fs[nfit] = s->sigma_p;
+      nfit++;
+    }
+    if (!gp_in_window(s, D)) continue;
+    double L = s->front.L;
+    gp_acc_add(&th, s->front.theta_deg);
+    xs[nls] = s->s;
+    ys[nls] = L;
+    nls++;
+    double a = 0.25 * L, b = 0.75 * L;
+    double kyi = gp_profile_mean(&pr[i], GP_F_KY, a, b);
+    double kzi = gp_profile_mean(&pr[i], GP_F_KZ, a, b);
+    if (isfinite(kyi) && isfinite(kzi)) {
+      gp_acc_add(&ky, kyi);
+      gp_acc_add(&kz, kzi);
+      nk++;
+    }
+    gp_acc_add(&st, gp_profile_interp(&pr[i], GP_F_SXX, L));
+    double ali = gp_profile_mean(&pr[i], GP_F_ALPHA, a, b);
+    double zi = gp_profile_mean(&pr[i], GP_F_Z, a, b);
+    if (isfinite(ali) && isfinite(zi)) {
+      gp_acc_add(&al, ali);
+      gp_acc_add(&zz, zi);
+      nplug++;
+    }
+  }
+  out->max_overlap = max_ov;
+
+  out->theta_deg = gp_acc_mean(&th);
+  out->theta_std = gp_acc_std(&th);
+  out->n_theta = th.n;
+  double tt = tan(out->theta_deg * M_PI / 180.0);
+
+  out->Ls_slope = out->Ls_slope_err = NAN;
+  out->Ls_predicted = phi0 < 1.0 ? phi0 / (1.0 - phi0) : NAN;
+  out->n_Ls = 0;
+  if (nls >= 3) {
+    double c0, c1, c00, c01, c11, ss;
+    gp_gsl_quiet();
+    if (gsl_fit_linear(xs, 1, ys, 1, nls, &c0, &c1, &c00, &c01, &c11, &ss) == GSL_SUCCESS) {
+      out->Ls_slope = c1;
+      out->Ls_slope_err = sqrt(c11);
+      out->n_Ls = (int)nls;
+    }
+  }
+
+  out->Ky = gp_acc_mean(&ky);
+  out->Ky_std = gp_acc_std(&ky);
+  out->Kz = gp_acc_mean(&kz);
+  out->Kz_std = gp_acc_std(&kz);
+  out->n_K = nk;
+
+  out->sigmaT = gp_acc_mean(&st);
+  out->sigmaT_std = gp_acc_std(&st);
+  out->n_sigmaT = st.n;
+  out->sigmaT_pred = gp_sigma_t_pred(p, nu_m, phi0, tt);
+
+  out->Kz_fit = out->Kz_fit_err = NAN;
+  out->n_fit = (int)nfit;
+  if (nfit >= 2 && tt > 0.0) {
+    gp_error e;
+    if (gp_fit_kz(fl, fs, nfit, p, nu_m, phi0, tt, &out->Kz_fit, &out->Kz_fit_err, &e) != GP_OK) {
+      out->Kz_fit = out->Kz_fit_err = NAN; /* n_fit still says what it was tried on */
+    }
+  }
+
+  out->alpha = gp_acc_mean(&al);
+  out->Z = gp_acc_mean(&zz);
+  out->n_plug = nplug;
+
+  gp_free(xs);
+  gp_free(ys);
+  gp_free(fl);
+  gp_free(fs);
+}
