@@ -47,6 +47,10 @@ typedef struct gp_tbuf {
   size_t nrec, caprec;
   double piston_fx, max_overlap;
   size_t ncontacts;
+  /* worst overlap (for the health message) and first bad grain */
+  uint32_t ov_i, ov_j;
+  int ov_kind;
+  long bad; /* index of the first unhealthy grain in this thread's range, or -1 */
 } gp_tbuf;
 
 struct gp_sim {
@@ -71,12 +75,16 @@ struct gp_sim {
   double piston_fx;
   double max_overlap;
   size_t ncontacts;
+  uint32_t ov_i, ov_j; /* grains of the largest overlap */
+  int ov_kind;
+  long bad;            /* first unhealthy grain of the last evaluation, or -1 */
   double pf_sum;       /* running sum of piston_fx since reset */
   int64_t pf_count;
 
   int threads;
   gp_tbuf *tb;
   int ntb;
+  size_t tb_n;         /* grains the thread buffers were sized for */
   int record;
   gp_contact *rec;
   size_t nrec, caprec;
@@ -88,13 +96,31 @@ void gp_nlist_free(gp_nlist *nl);
 /* Rebuild the list if any grain moved more than skin/2 since the last
  * build (or the list is invalid); sorts grains by cell on rebuild. */
 void gp_nlist_update(gp_sim *s);
+/* Unconditional rebuild: keep open contacts' history by ids, sort by cell,
+ * xref = x, build, restore history. */
+void gp_nlist_rebuild(gp_sim *s);
+/* Largest squared displacement since the last build (minimum image in y). */
+double gp_nlist_max_displacement2(const gp_sim *s);
+/* Give the listed pairs (ids, lower id first) their history and mark them
+ * touching; returns how many were not in the list. */
+size_t gp_nlist_set_history(gp_sim *s, size_t nrec, const uint32_t (*ids)[2],
+                            const gp_hist *h);
 /* Build the pair list from s->nl.xref (no sorting, no history change except
  * transfer by ids).  Used by update and after a checkpoint load. */
 void gp_nlist_build(gp_sim *s);
 
 /* Forces and torques at the current state, updating histories (forces.c). */
 void gp_forces_compute(gp_sim *s);
+/* The same, called by every thread inside an enclosing parallel region of
+ * s->threads threads; ends with the per-thread results combined. */
+void gp_forces_in_region(gp_sim *s);
+/* Gravity ramp g(t) and piston position / velocity at step k. */
+double gp_sim_gravity_at(const gp_sim *s, int64_t k);
+double gp_sim_piston_at(const gp_sim *s, int64_t k);
+double gp_sim_piston_speed_at(const gp_sim *s, int64_t k);
 
+/* (Re)allocate the per-thread force buffers for s->threads and s->n. */
+void gp_sim_prepare_threads(gp_sim *s);
 /* Allocate the per-grain arrays for n grains (zeroed). */
 void gp_sim_alloc_grains(gp_sim *s, size_t n);
 /* A bare sim with params resolved and derived fields set, no grains (sim.c);
@@ -102,6 +128,9 @@ void gp_sim_alloc_grains(gp_sim *s, size_t n);
 gp_rc gp_sim_create_empty(const gp_params *p, gp_sim **out, gp_error *err);
 /* Fill the cell (fill.c). */
 gp_rc gp_fill(gp_sim *s, gp_error *err);
+
+/* Sites of the densest hexagonal fill lattice in an X by W by D cell (fill.c). */
+size_t gp_fill_capacity(double X, double W, double D);
 
 /* Look up the pair history of grains with ids a, b (a < b); NULL when none. */
 const gp_hist *gp_nlist_find_hist(const gp_sim *s, uint32_t ida, uint32_t idb);

@@ -13,6 +13,7 @@
 #include "grainpress/error.h"
 
 #define GP_SWEEP_MAX 64
+#define GP_PI 3.14159265358979323846
 
 typedef struct gp_params {
   /* geometry and driving */

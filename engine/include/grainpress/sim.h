@@ -81,7 +81,9 @@ int64_t gp_sim_settle_steps(const gp_sim *s); /* the step at which t = 0 */
 double gp_sim_piston_x(const gp_sim *s);   /* s = u max(t, 0) */
 double gp_sim_gravity(const gp_sim *s);    /* the ramp g(t) in [0, 1] */
 
-/* x-force of all grains on the piston in the last force evaluation (> 0 when pushed). */
+/* Normal force between the piston and the grains in the last force
+ * evaluation: the x-component of the piston's force on the grains, equal
+ * and opposite to theirs on the piston; > 0 in compression. */
 double gp_sim_piston_force(const gp_sim *s);
 /* Sum of that force over the steps since the last reset, and their count;
  * reset with gp_sim_piston_force_reset (the sample interval's running sum). */

@@ -1,0 +1,139 @@
+/* fill.c: the initial state.  Grains with diameters uniform in [d_min, 1]
+ * (GSL mt19937 seeded with the job's seed) on a hexagonal close-packed
+ * lattice of spacing 1 (diameter-1 grains would touch), in whichever of two
+ * orientations holds more sites in the cell: close-packed layers parallel
+ * to the plates (best for a gap of one or two diameters), or close-packed
+ * planes upright, parallel to x-z and stacked across the width (best for
+ * wider gaps).  Sites are filled level by level from the bottom until the
+ * grains' volume reaches phi0 * nu_ref * W D X; the last level is thinned
+ * at random: its sites are shuffled and filled in that order
+ * (docs/physics.md "Fill"). */
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "grainpress/alloc.h"
+#include "sim_impl.h"
+
+typedef struct site {
+  double x[3];
+  size_t order;
+} site;
+
+/* Even count of lattice lines across a periodic width W with spacing >= a. */
+static int periodic_count(double W, double a) {
+  int n = (int)floor(W / a + 1e-9);
+  if (n % 2) n--;
+  return n;
+}
+
+/* Sites of one orientation; returns the count, and the sites when out != NULL. */
+static size_t lattice(double X, double W, double D, int upright, site *out) {
+  const double s3 = sqrt(3.0), s23 = sqrt(2.0 / 3.0);
+  size_t n = 0;
+  if (!upright) {
+    int nr = periodic_count(W, s3 / 2);
+    if (nr < 2) return 0;
+    double dy = W / nr;
+    for (int L = 0; 0.5 + L * s23 <= D - 0.5 + 1e-9; L++)
+      for (int r = 0; r < nr; r++)
+        for (double x = 0.5 + fmod(0.5 * (r % 2) + 0.5 * (L % 2), 1.0); x <= X - 0.5; x += 1) {
+          if (out) {
+            out[n].x[0] = x;
+            out[n].x[1] = (r + (L % 2) / 3.0) * dy;
+            out[n].x[2] = 0.5 + L * s23;
+            out[n].order = n;
+          }
+          n++;
+        }
+  } else {
+    int nq = periodic_count(W, s23);
+    if (nq < 2) return 0;
+    double ey = W / nq;
+    for (int q = 0; q < nq; q++)
+      for (int k = 0; 0.5 + (q % 2) * s3 / 6 + k * s3 / 2 <= D - 0.5 + 1e-9; k++)
+        for (double x = 0.5 + fmod(0.5 * (k % 2) + 0.5 * (q % 2), 1.0); x <= X - 0.5; x += 1) {
+          if (out) {
+            out[n].x[0] = x;
+            out[n].x[1] = q * ey;
+            out[n].x[2] = 0.5 + (q % 2) * s3 / 6 + k * s3 / 2;
+            out[n].order = n;
+          }
+          n++;
+        }
+  }
+  return n;
+}
+
+size_t gp_fill_capacity(double X, double W, double D) {
+  size_t a = lattice(X, W, D, 0, NULL), b = lattice(X, W, D, 1, NULL);
+  return a > b ? a : b;
+}
+
+static int by_level(const void *pa, const void *pb) {
+  const site *a = pa, *b = pb;
+  if (a->x[2] < b->x[2] - 1e-9) return -1;
+  if (a->x[2] > b->x[2] + 1e-9) return 1;
+  return a->order < b->order ? -1 : (a->order > b->order);
+}
+
+gp_rc gp_fill(gp_sim *s, gp_error *err) {
+  const gp_params *p = &s->p;
+  const double X = s->box[0], W = s->box[1], D = s->box[2];
+  int upright = lattice(X, W, D, 1, NULL) > lattice(X, W, D, 0, NULL);
+  size_t ns = lattice(X, W, D, upright, NULL);
+  site *sites = gp_malloc((ns ? ns : 1) * sizeof *sites, "fill sites");
+  lattice(X, W, D, upright, sites);
+  qsort(sites, ns, sizeof *sites, by_level);
+  double *diam = gp_malloc((ns ? ns : 1) * sizeof *diam, "fill diameters");
+  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, (unsigned long)p->seed);
+
+  double v_target = p->phi0 * p->nu_ref * W * D * X, v_sum = 0;
+  size_t n = 0;
+  int full = 0;
+  for (size_t a = 0; a < ns && !full;) {
+    size_t b = a;
+    while (b < ns && fabs(sites[b].x[2] - sites[a].x[2]) < 1e-9) b++;
+    gsl_ran_shuffle(rng, sites + a, b - a, sizeof *sites); /* thin the level at random */
+    for (size_t k = a; k < b; k++) {
+      double d = p->d_min + (1.0 - p->d_min) * gsl_rng_uniform(rng);
+      double v = GP_PI / 6.0 * d * d * d;
+      /* stop at the grain that brings the volume closest to the target */
+      if (v_sum + v > v_target && (v_sum + v - v_target) > (v_target - v_sum)) {
+        full = 1;
+        break;
+      }
+      if (n != k) sites[n] = sites[k];
+      diam[n++] = d;
+      v_sum += v;
+      if (v_sum >= v_target) {
+        full = 1;
+        break;
+      }
+    }
+    a = b;
+  }
+  gsl_rng_free(rng);
+  gp_rc rc = GP_OK;
+  if (n == 0) {
+    rc = gp_error_set(err, GP_ERR_INVALID, "phi0 = %g gives no grain in the cell", p->phi0);
+    goto end;
+  }
+  gp_sim_alloc_grains(s, n);
+  for (size_t i = 0; i < n; i++) {
+    double r = 0.5 * diam[i];
+    s->id[i] = (uint32_t)i;
+    memcpy(s->x[i], sites[i].x, sizeof s->x[i]);
+    s->r[i] = r;
+    s->m[i] = diam[i] * diam[i] * diam[i]; /* rho_p = 6/pi: m = d^3 */
+    s->inv_m[i] = 1.0 / s->m[i];
+    s->inv_I[i] = 1.0 / (0.4 * s->m[i] * r * r); /* I = m d^2 / 10 */
+  }
+end:
+  gp_free(sites);
+  gp_free(diam);
+  return rc;
+}

@@ -1,0 +1,300 @@
+/* params.c: the parameter table, defaults, parsing, derivation and the
+ * canonical form.  The rules for derived values are written in
+ * docs/physics.md ("Parameters"). */
+#include "grainpress/params.h"
+#include "sim_impl.h"
+
+#include <errno.h>
+#include <inttypes.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define OFF(f) offsetof(gp_params, f)
+#define INF HUGE_VAL
+
+/* name, type, offset, min, max, zero_is_auto, min_exclusive, in_hash, help */
+static const gp_param_info table[] = {
+    {"D", GP_PT_DOUBLE, OFF(D), 1, 100, 0, 0, 1, "plate gap (largest diameter = 1)"},
+    {"W", GP_PT_DOUBLE, OFF(W), 3, 1e4, 1, 0, 1, "periodic width; 0 = 100/D"},
+    {"X", GP_PT_DOUBLE, OFF(X), 4, 1e5, 1, 0, 1, "cell length in x; 0 = derived from the stop"},
+    {"phi0", GP_PT_DOUBLE, OFF(phi0), 0, 0.7, 0, 1, 1, "initial packing fraction nu0/nu_ref"},
+    {"I", GP_PT_DOUBLE, OFF(I), 0, 100, 0, 1, 1, "inertial number, u = I D^1.5"},
+    {"d_min", GP_PT_DOUBLE, OFF(d_min), 0.1, 1, 0, 0, 1, "smallest diameter"},
+    {"nu_ref", GP_PT_DOUBLE, OFF(nu_ref), 0.1, 0.74, 0, 0, 1,
+     "plug solid fraction the fill assumes to reach phi0"},
+    {"seed", GP_PT_U64, OFF(seed), 0, 1.8446744073709552e19, 0, 0, 1, "fill RNG seed"},
+    {"dt", GP_PT_DOUBLE, OFF(dt), 0, 1, 1, 1, 1, "time step; 0 = 0.8 of the stability bound"},
+    {"t_settle", GP_PT_DOUBLE, OFF(t_settle), 0, 1e3, 0, 1, 1, "gravity ramp duration"},
+    {"L_stop", GP_PT_DOUBLE, OFF(L_stop), 0, 1e5, 1, 1, 1, "stop at this plug length; 0 = 10 D"},
+    {"s_max", GP_PT_DOUBLE, OFF(s_max), 0, 1e5, 1, 1, 1, "stop at this piston travel"},
+    {"sample_ds", GP_PT_DOUBLE, OFF(sample_ds), 0, 1e3, 0, 1, 1, "piston travel between samples"},
+    {"cg_width", GP_PT_DOUBLE, OFF(cg_width), 0.05, 100, 0, 0, 1, "coarse-graining width"},
+    {"cg_dx", GP_PT_DOUBLE, OFF(cg_dx), 0.01, 100, 0, 0, 1, "coarse-graining bin spacing"},
+    {"k_n", GP_PT_DOUBLE, OFF(k_n), 0, 1e9, 0, 1, 1, "normal stiffness"},
+    {"gamma_n", GP_PT_DOUBLE, OFF(gamma_n), 0, 1e9, 0, 0, 1, "normal dissipation"},
+    {"k_t", GP_PT_DOUBLE, OFF(k_t), 0, 1e9, 0, 0, 1, "sliding stiffness"},
+    {"gamma_t", GP_PT_DOUBLE, OFF(gamma_t), 0, 1e9, 0, 0, 1, "sliding dissipation"},
+    {"mu_t", GP_PT_DOUBLE, OFF(mu_t), 0, 10, 0, 0, 1, "sliding friction"},
+    {"k_r", GP_PT_DOUBLE, OFF(k_r), 0, 1e9, 0, 0, 1, "rolling stiffness"},
+    {"gamma_r", GP_PT_DOUBLE, OFF(gamma_r), 0, 1e9, 0, 0, 1, "rolling dissipation"},
+    {"mu_r", GP_PT_DOUBLE, OFF(mu_r), 0, 10, 0, 0, 1, "rolling friction between grains"},
+    {"mu_r_wall", GP_PT_DOUBLE, OFF(mu_r_wall), 0, 10, 0, 0, 1, "rolling friction at walls"},
+    {"skin", GP_PT_DOUBLE, OFF(skin), 0.01, 1, 0, 0, 1, "Verlet skin"},
+    {"overlap_max", GP_PT_DOUBLE, OFF(overlap_max), 0.001, 0.5, 0, 0, 1,
+     "health limit: overlap / smaller diameter"},
+    {"sweep", GP_PT_STRING, OFF(sweep), 0, 0, 0, 0, 0, "label grouping jobs (not hashed)"},
+};
+
+const gp_param_info *gp_params_table(size_t *n) {
+  *n = sizeof table / sizeof table[0];
+  return table;
+}
+
+const gp_param_info *gp_params_find(const char *name) {
+  for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
+    if (strcmp(table[i].name, name) == 0) return &table[i];
+  return NULL;
+}
+
+void gp_params_defaults(gp_params *p) {
+  memset(p, 0, sizeof *p);
+  p->D = 5;
+  p->phi0 = 0.5;
+  p->I = 0.01;
+  p->d_min = 0.5;
+  p->nu_ref = 0.57;
+  p->seed = 1;
+  p->t_settle = 10;
+  p->sample_ds = 0.5;
+  p->cg_width = 1;
+  p->cg_dx = 0.5;
+  p->k_n = 1e5;
+  p->gamma_n = 1e3;
+  p->k_t = 8e4;
+  p->gamma_t = 0;
+  p->mu_t = 0.4;
+  p->k_r = 8e4;
+  p->gamma_r = 0;
+  p->mu_r = 1e-3;
+  p->mu_r_wall = 1;
+  p->skin = 0.1;
+  p->overlap_max = 0.05;
+}
+
+double gp_params_get(const gp_params *p, const gp_param_info *info) {
+  const char *base = (const char *)p + info->offset;
+  switch (info->type) {
+  case GP_PT_DOUBLE: return *(const double *)base;
+  case GP_PT_U64: return (double)*(const uint64_t *)base;
+  case GP_PT_STRING: return NAN;
+  }
+  return NAN;
+}
+
+static void range_text(const gp_param_info *in, char *buf, size_t n) {
+  const char *lo = in->min_exclusive ? "(" : "[";
+  if (in->max >= 1e18)
+    snprintf(buf, n, "an integer >= %.17g", in->min);
+  else if (in->zero_is_auto)
+    snprintf(buf, n, "0 (derived) or in %s%g, %g]", lo, in->min, in->max);
+  else
+    snprintf(buf, n, "in %s%g, %g]", lo, in->min, in->max);
+}
+
+static int in_range(const gp_param_info *in, double v) {
+  if (in->zero_is_auto && v == 0) return 1;
+  if (!(v <= in->max)) return 0;
+  return in->min_exclusive ? v > in->min : v >= in->min;
+}
+
+gp_rc gp_params_set(gp_params *p, const char *name, const char *value, gp_error *err) {
+  const gp_param_info *in = gp_params_find(name);
+  if (!in) return gp_error_set(err, GP_ERR_INVALID, "unknown parameter '%s'", name);
+  char *base = (char *)p + in->offset;
+  char range[96];
+  range_text(in, range, sizeof range);
+  if (in->type == GP_PT_STRING) {
+    size_t len = strlen(value);
+    if (len >= GP_SWEEP_MAX)
+      return gp_error_set(err, GP_ERR_INVALID, "%s = '%s': longer than %d characters", name,
+                          value, GP_SWEEP_MAX - 1);
+    for (size_t i = 0; i < len; i++) {
+      unsigned char c = (unsigned char)value[i];
+      if (c < 0x20 || c == 0x7f)
+        return gp_error_set(err, GP_ERR_INVALID, "%s: control characters are not allowed",
+                            name);
+    }
+    memcpy(base, value, len + 1);
+    return GP_OK;
+  }
+  while (*value == ' ' || *value == '\t') value++;
+  if (!*value) return gp_error_set(err, GP_ERR_INVALID, "%s: empty value; must be %s", name, range);
+  char *end = NULL;
+  errno = 0;
+  if (in->type == GP_PT_U64) {
+    if (*value == '-')
+      return gp_error_set(err, GP_ERR_INVALID, "%s = %s: must be %s", name, value, range);
+    unsigned long long u = strtoull(value, &end, 10);
+    while (end && (*end == ' ' || *end == '\t')) end++;
+    if (errno || !end || *end)
+      return gp_error_set(err, GP_ERR_INVALID, "%s = %s: not an integer; must be %s", name,
+                          value, range);
+    *(uint64_t *)base = (uint64_t)u;
+    return GP_OK;
+  }
+  double v = strtod(value, &end);
+  while (end && (*end == ' ' || *end == '\t')) end++;
+  if (errno || !end || *end || !isfinite(v))
+    return gp_error_set(err, GP_ERR_INVALID, "%s = %s: not a number; must be %s", name, value,
+                        range);
+  if (!in_range(in, v))
+    return gp_error_set(err, GP_ERR_INVALID, "%s = %s: must be %s", name, value, range);
+  *(double *)base = v;
+  return GP_OK;
+}
+
+double gp_params_piston_speed(const gp_params *p) { return p->I * pow(p->D, 1.5); }
+
+/* Stability of velocity Verlet for one contact of reduced mass m with spring k
+ * and dashpot gamma (the dashpot sees the half-step velocity): with
+ * b = gamma dt / m and h^2 = k dt^2 / m the amplification matrix has
+ * det = 1 - b and trace = 2 - h^2 - b, stable iff b < 2 and h^2 < 4 - 2b
+ * (docs/physics.md "Time step"). */
+static double pair_bound(double m, double k, double gamma) {
+  double a = k / m, c = gamma / m;
+  double b_damp = gamma > 0 ? 2.0 / c : INF;
+  double b_spring = a > 0 ? (-c + sqrt(c * c + 4.0 * a)) / a : INF;
+  return fmin(b_damp, b_spring);
+}
+
+double gp_params_dt_bound(const gp_params *p) {
+  double m_min = p->d_min * p->d_min * p->d_min;
+  double m_pair = 0.5 * m_min; /* two of the lightest grains */
+  double bound = pair_bound(m_pair, p->k_n, p->gamma_n);
+  /* the undamped sliding and rolling springs: omega dt < 2, with the
+   * tangential effective mass 2/7 m_eff of two solid spheres */
+  if (p->k_t > 0) bound = fmin(bound, pair_bound(m_pair * 2.0 / 7.0, p->k_t, p->gamma_t));
+  if (p->k_r > 0) {
+    /* rolling: torque d^2 k_r against I = m d^2/10 of each (d = 2 R_eff = d_min/2) */
+    double lever = 0.5 * p->d_min;
+    double inertia = m_min * p->d_min * p->d_min / 10.0;
+    double k_rot = p->k_r * lever * lever * 2.0; /* relative rotation of two grains */
+    bound = fmin(bound, pair_bound(inertia, k_rot, p->gamma_r * lever * lever * 2.0));
+  }
+  return bound;
+}
+
+static double mean_volume(double d_min) {
+  /* E[d^3] for d uniform in [d_min, 1] */
+  double e3 = (1.0 - pow(d_min, 4)) / (4.0 * (1.0 - d_min));
+  if (d_min >= 1.0) e3 = 1.0;
+  return GP_PI / 6.0 * e3;
+}
+
+double gp_params_phi0_max(const gp_params *p) {
+  double W = p->W > 0 ? p->W : 100.0 / p->D;
+  double X = p->X > 0 ? p->X : 100.0;
+  double sites_per_volume = (double)gp_fill_capacity(X, W, p->D) / (W * p->D * X);
+  /* 0.98: the diameters are random, a full lattice holds 2% less volume at times */
+  return 0.98 * sites_per_volume * mean_volume(p->d_min) / p->nu_ref;
+}
+
+gp_rc gp_params_resolve(gp_params *p, gp_error *err) {
+  gp_params q = *p;
+  size_t n;
+  const gp_param_info *t = gp_params_table(&n);
+  for (size_t i = 0; i < n; i++) {
+    if (t[i].type != GP_PT_DOUBLE) continue;
+    double v = gp_params_get(&q, &t[i]);
+    if (!in_range(&t[i], v)) {
+      char range[96];
+      range_text(&t[i], range, sizeof range);
+      return gp_error_set(err, GP_ERR_INVALID, "%s = %.17g: must be %s", t[i].name, v, range);
+    }
+  }
+  if (q.W == 0) q.W = 100.0 / q.D;
+  if (q.W < 3)
+    return gp_error_set(err, GP_ERR_INVALID,
+                        "W = %g (100/D for D = %g): must be >= 3; set W explicitly", q.W, q.D);
+  double bound = gp_params_dt_bound(&q);
+  if (q.dt == 0) q.dt = 0.8 * bound;
+  if (q.dt > bound)
+    return gp_error_set(err, GP_ERR_INVALID,
+                        "dt = %g: above the stability bound %.4g of the lightest contact "
+                        "(2 m_eff / gamma_n with d_min = %g); use dt <= %.4g",
+                        q.dt, bound, q.d_min, bound);
+  if (q.L_stop == 0 && q.s_max == 0) q.L_stop = 10.0 * q.D;
+  double ratio = q.phi0 / (1.0 - q.phi0); /* L/s without slip (SPEC) */
+  if (q.s_max == 0) {
+    /* enough travel for the plug to reach L_stop: mass conservation with
+     * 50% slack, plus the travel before the loose bed touches the top plate */
+    q.s_max = 1.5 * q.L_stop / ratio + 3.0 * q.D;
+  }
+  double L_reach = q.s_max * ratio;
+  if (q.L_stop > 0 && q.L_stop < L_reach) L_reach = q.L_stop;
+  /* the cell holds the travel, the plug, the transition zone (about
+   * D (1 - phi0) / tan 10 deg) and the phi0 window 5D..10D at t = 0 */
+  double X_min = q.s_max + L_reach + 2.0 * q.D;
+  double X_window = 10.0 * q.D + 3.0 * q.cg_width;
+  if (X_min < X_window) X_min = X_window;
+  if (q.X == 0) q.X = ceil(q.s_max + L_reach + 6.0 * q.D * (1.0 - q.phi0) + 2.0 * q.D);
+  if (q.X < X_window) q.X = ceil(X_window);
+  if (q.X < X_min)
+    return gp_error_set(err, GP_ERR_INVALID,
+                        "X = %g: too short for s_max = %g and a plug of up to %g (needs "
+                        "X >= %.1f so the front never reaches the far wall)",
+                        q.X, q.s_max, L_reach, X_min);
+  double phi_max = gp_params_phi0_max(&q);
+  if (q.phi0 > phi_max)
+    return gp_error_set(err, GP_ERR_INVALID,
+                        "phi0 = %g: the hexagonal fill reaches at most phi0 = %.3f for D = %g, "
+                        "W = %g (nu_ref = %g, d_min = %g)",
+                        q.phi0, phi_max, q.D, q.W, q.nu_ref, q.d_min);
+  if (q.sample_ds > q.s_max)
+    return gp_error_set(err, GP_ERR_INVALID, "sample_ds = %g: larger than s_max = %g",
+                        q.sample_ds, q.s_max);
+  long steps = lround(q.sample_ds / (gp_params_piston_speed(&q) * q.dt));
+  if (steps < 1)
+    return gp_error_set(err, GP_ERR_INVALID,
+                        "sample_ds = %g: shorter than one step of the piston (u dt = %g)",
+                        q.sample_ds, gp_params_piston_speed(&q) * q.dt);
+  if (q.cg_dx > q.X / 4)
+    return gp_error_set(err, GP_ERR_INVALID, "cg_dx = %g: must be <= X/4 = %g", q.cg_dx,
+                        q.X / 4);
+  *p = q;
+  return GP_OK;
+}
+
+size_t gp_params_canonical(const gp_params *p, char *buf, size_t n) {
+  size_t nt, len = 0;
+  const gp_param_info *t = gp_params_table(&nt);
+  if (n) buf[0] = 0;
+  for (size_t i = 0; i < nt; i++) {
+    if (!t[i].in_hash) continue;
+    char item[96];
+    if (t[i].type == GP_PT_U64)
+      snprintf(item, sizeof item, "%s%s=%" PRIu64, len ? ";" : "", t[i].name,
+               *(const uint64_t *)((const char *)p + t[i].offset));
+    else
+      snprintf(item, sizeof item, "%s%s=%.17g", len ? ";" : "", t[i].name,
+               gp_params_get(p, &t[i]));
+    size_t il = strlen(item);
+    if (len + il < n) memcpy(buf + len, item, il + 1);
+    len += il;
+  }
+  return len;
+}
+
+void gp_params_hash(const gp_params *p, char hex[17]) {
+  char buf[4096];
+  size_t len = gp_params_canonical(p, buf, sizeof buf);
+  if (len >= sizeof buf) len = sizeof buf - 1;
+  uint64_t h = 1469598103934665603ULL;
+  for (size_t i = 0; i < len; i++) {
+    h ^= (unsigned char)buf[i];
+    h *= 1099511628211ULL;
+  }
+  snprintf(hex, 17, "%016" PRIx64, h);
+}

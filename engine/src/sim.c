@@ -1,0 +1,266 @@
+/* sim.c: the simulation handle: creation, the velocity-Verlet step loop
+ * with its health checks, and the accessors.
+ *
+ * One step (SPEC "Integration"): half kick with the last forces, drift,
+ * step counter + 1, neighbour list update, forces at the new positions with
+ * the half-step velocities (so dashpots and spring rates see v(n + 1/2)),
+ * half kick.  The piston is kinematic: x = u max(t, 0). */
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "grainpress/alloc.h"
+#include "sim_impl.h"
+
+double gp_sim_gravity_at(const gp_sim *s, int64_t k) {
+  double t = (double)k * s->dt - s->p.t_settle;
+  if (t >= 0) return 1.0;
+  double g = (t + s->p.t_settle) / s->p.t_settle;
+  return g < 0 ? 0 : g;
+}
+
+double gp_sim_piston_at(const gp_sim *s, int64_t k) {
+  return k > s->settle_steps ? s->u * (double)(k - s->settle_steps) * s->dt : 0.0;
+}
+
+double gp_sim_piston_speed_at(const gp_sim *s, int64_t k) {
+  return k >= s->settle_steps ? s->u : 0.0;
+}
+
+void gp_sim_alloc_grains(gp_sim *s, size_t n) {
+  size_t m = n ? n : 1;
+  s->n = n;
+  s->id = gp_calloc(m, sizeof *s->id, "grain ids");
+  s->x = gp_calloc(m, sizeof *s->x, "grain positions");
+  s->v = gp_calloc(m, sizeof *s->v, "grain velocities");
+  s->w = gp_calloc(m, sizeof *s->w, "grain angular velocities");
+  s->f = gp_calloc(m, sizeof *s->f, "grain forces");
+  s->tq = gp_calloc(m, sizeof *s->tq, "grain torques");
+  s->r = gp_calloc(m, sizeof *s->r, "grain radii");
+  s->m = gp_calloc(m, sizeof *s->m, "grain masses");
+  s->inv_m = gp_calloc(m, sizeof *s->inv_m, "grain inverse masses");
+  s->inv_I = gp_calloc(m, sizeof *s->inv_I, "grain inverse inertia");
+  s->wall = gp_calloc(m, sizeof *s->wall, "wall history");
+  s->wall_touch = gp_calloc(m, sizeof *s->wall_touch, "wall touching");
+  s->nl.xref = gp_calloc(m, sizeof *s->nl.xref, "reference positions");
+  s->nl.order = gp_calloc(m, sizeof *s->nl.order, "sort order");
+}
+
+gp_rc gp_sim_create_empty(const gp_params *p, gp_sim **out, gp_error *err) {
+  *out = NULL;
+  gp_gsl_quiet();
+  gp_params q = *p;
+  gp_rc rc = gp_params_resolve(&q, err);
+  if (rc) return rc;
+  gp_sim *s = gp_calloc(1, sizeof *s, "sim");
+  s->p = q;
+  s->dt = q.dt;
+  s->u = gp_params_piston_speed(&q);
+  s->settle_steps = (int64_t)llround(q.t_settle / q.dt);
+  if (s->settle_steps < 1) s->settle_steps = 1; /* the t = 0 sample follows a step */
+  s->box[0] = q.X;
+  s->box[1] = q.W;
+  s->box[2] = q.D;
+  s->threads = 1;
+  s->bad = -1;
+  gp_nlist_init(&s->nl);
+  *out = s;
+  return GP_OK;
+}
+
+gp_rc gp_sim_create(const gp_params *p, gp_sim **out, gp_error *err) {
+  gp_sim *s = NULL;
+  gp_rc rc = gp_sim_create_empty(p, &s, err);
+  if (rc) goto fail;
+  rc = gp_fill(s, err);
+  if (rc) goto fail;
+  gp_nlist_rebuild(s);
+  gp_forces_compute(s);
+  *out = s;
+  return GP_OK;
+fail:
+  gp_sim_destroy(s);
+  *out = NULL;
+  return rc;
+}
+
+void gp_sim_destroy(gp_sim *s) {
+  if (!s) return;
+  gp_free(s->id);
+  gp_free(s->x);
+  gp_free(s->v);
+  gp_free(s->w);
+  gp_free(s->f);
+  gp_free(s->tq);
+  gp_free(s->r);
+  gp_free(s->m);
+  gp_free(s->inv_m);
+  gp_free(s->inv_I);
+  gp_free(s->wall);
+  gp_free(s->wall_touch);
+  gp_nlist_free(&s->nl);
+  for (int t = 0; t < s->ntb; t++) {
+    gp_free(s->tb[t].f);
+    gp_free(s->tb[t].tq);
+    gp_free(s->tb[t].rec);
+  }
+  gp_free(s->tb);
+  gp_free(s->rec);
+  gp_free(s);
+}
+
+void gp_sim_set_threads(gp_sim *s, int threads) { s->threads = threads < 1 ? 1 : threads; }
+int gp_sim_threads(const gp_sim *s) { return s->threads; }
+void gp_sim_record_contacts(gp_sim *s, int on) { s->record = on != 0; }
+
+const gp_contact *gp_sim_contacts(const gp_sim *s, size_t *n) {
+  *n = s->nrec;
+  return s->rec;
+}
+
+const gp_params *gp_sim_params(const gp_sim *s) { return &s->p; }
+
+void gp_sim_particles(const gp_sim *s, gp_particles *out) {
+  out->n = s->n;
+  out->id = s->id;
+  out->x = (const double (*)[3])s->x;
+  out->v = (const double (*)[3])s->v;
+  out->w = (const double (*)[3])s->w;
+  out->r = s->r;
+  out->m = s->m;
+}
+
+int64_t gp_sim_step_count(const gp_sim *s) { return s->step; }
+double gp_sim_dt(const gp_sim *s) { return s->dt; }
+double gp_sim_time(const gp_sim *s) { return (double)s->step * s->dt - s->p.t_settle; }
+int64_t gp_sim_settle_steps(const gp_sim *s) { return s->settle_steps; }
+double gp_sim_piston_x(const gp_sim *s) { return gp_sim_piston_at(s, s->step); }
+double gp_sim_gravity(const gp_sim *s) { return gp_sim_gravity_at(s, s->step); }
+double gp_sim_piston_force(const gp_sim *s) { return s->piston_fx; }
+
+void gp_sim_piston_force_sum(const gp_sim *s, double *sum, int64_t *count) {
+  *sum = s->pf_sum;
+  *count = s->pf_count;
+}
+
+void gp_sim_piston_force_reset(gp_sim *s) {
+  s->pf_sum = 0;
+  s->pf_count = 0;
+}
+
+double gp_sim_max_overlap(const gp_sim *s) { return s->max_overlap; }
+size_t gp_sim_n_contacts(const gp_sim *s) { return s->ncontacts; }
+int64_t gp_sim_rebuilds(const gp_sim *s) { return s->nl.nbuilds; }
+
+double gp_sim_kinetic_energy(const gp_sim *s) {
+  double e = 0;
+  for (size_t i = 0; i < s->n; i++) {
+    double v2 = s->v[i][0] * s->v[i][0] + s->v[i][1] * s->v[i][1] + s->v[i][2] * s->v[i][2];
+    double w2 = s->w[i][0] * s->w[i][0] + s->w[i][1] * s->w[i][1] + s->w[i][2] * s->w[i][2];
+    e += 0.5 * s->m[i] * v2 + 0.5 * w2 / s->inv_I[i];
+  }
+  return e;
+}
+
+static const char *wall_name(int kind) {
+  switch (kind) {
+  case GP_CONTACT_BOTTOM: return "the bottom plate";
+  case GP_CONTACT_TOP: return "the top plate";
+  case GP_CONTACT_PISTON: return "the piston";
+  case GP_CONTACT_FAR: return "the far wall";
+  }
+  return "?";
+}
+
+/* The health checks after a force evaluation (issue 2): a non-finite or
+ * escaped grain, or an overlap above overlap_max. */
+static gp_rc health(const gp_sim *s, gp_error *err) {
+  double t = gp_sim_time(s);
+  if (s->bad >= 0) {
+    size_t i = (size_t)s->bad;
+    const double *x = s->x[i];
+    const char *what = "has a non-finite position or force";
+    if (isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2])) {
+      if (x[2] <= 0) what = "left the cell through the bottom plate";
+      else if (x[2] >= s->box[2]) what = "left the cell through the top plate";
+      else if (x[0] <= gp_sim_piston_x(s)) what = "went behind the piston";
+      else if (x[0] >= s->box[0]) what = "went through the far wall";
+    }
+    return gp_error_set(err, GP_ERR_UNSTABLE,
+                        "grain %u at (%.6g, %.6g, %.6g) %s at t = %.6g (step %lld, dt = %g)",
+                        s->id[i], x[0], x[1], x[2], what, t, (long long)s->step, s->dt);
+  }
+  if (s->max_overlap > s->p.overlap_max) {
+    if (s->ov_kind == GP_CONTACT_PAIR)
+      return gp_error_set(err, GP_ERR_UNSTABLE,
+                          "grains %u and %u at (%.6g, %.6g, %.6g) overlap by %.4g of the "
+                          "smaller diameter (overlap_max = %g) at t = %.6g (step %lld)",
+                          s->id[s->ov_i], s->id[s->ov_j], s->x[s->ov_i][0], s->x[s->ov_i][1],
+                          s->x[s->ov_i][2], s->max_overlap, s->p.overlap_max, t,
+                          (long long)s->step);
+    return gp_error_set(err, GP_ERR_UNSTABLE,
+                        "grain %u at (%.6g, %.6g, %.6g) overlaps %s by %.4g of its diameter "
+                        "(overlap_max = %g) at t = %.6g (step %lld)",
+                        s->id[s->ov_i], s->x[s->ov_i][0], s->x[s->ov_i][1], s->x[s->ov_i][2],
+                        wall_name(s->ov_kind), s->max_overlap, s->p.overlap_max, t,
+                        (long long)s->step);
+  }
+  return GP_OK;
+}
+
+gp_rc gp_sim_step(gp_sim *s, int64_t nsteps, gp_error *err) {
+  if (nsteps <= 0) return GP_OK;
+  if (!s->nl.valid) gp_nlist_rebuild(s);
+  gp_sim_prepare_threads(s);
+  const double dt = s->dt, hdt = 0.5 * dt, W = s->box[1];
+  const double lim = 0.25 * s->p.skin * s->p.skin; /* (skin / 2)^2 */
+  const size_t n = s->n;
+  double maxd2 = 0;
+  int stop = 0;
+#pragma omp parallel num_threads(s->threads)
+  for (int64_t k = 0; k < nsteps; k++) {
+#pragma omp single
+    maxd2 = 0;
+#pragma omp for schedule(static) reduction(max : maxd2)
+    for (size_t i = 0; i < n; i++) {
+      double *x = s->x[i], *v = s->v[i], *w = s->w[i];
+      const double im = s->inv_m[i], iI = s->inv_I[i];
+      for (int a = 0; a < 3; a++) {
+        v[a] += hdt * s->f[i][a] * im;
+        w[a] += hdt * s->tq[i][a] * iI;
+        x[a] += dt * v[a];
+      }
+      if (x[1] < 0) x[1] += W;
+      else if (x[1] >= W) x[1] -= W;
+      double d[3] = {x[0] - s->nl.xref[i][0], x[1] - s->nl.xref[i][1], x[2] - s->nl.xref[i][2]};
+      if (d[1] > 0.5 * W) d[1] -= W;
+      else if (d[1] < -0.5 * W) d[1] += W;
+      double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      if (d2 > maxd2) maxd2 = d2;
+    }
+#pragma omp single
+    {
+      s->step++;
+      if (maxd2 > lim) gp_nlist_rebuild(s);
+    }
+    gp_forces_in_region(s);
+#pragma omp for schedule(static)
+    for (size_t i = 0; i < n; i++) {
+      const double im = s->inv_m[i], iI = s->inv_I[i];
+      for (int a = 0; a < 3; a++) {
+        s->v[i][a] += hdt * s->f[i][a] * im;
+        s->w[i][a] += hdt * s->tq[i][a] * iI;
+      }
+    }
+#pragma omp single
+    {
+      s->pf_sum += s->piston_fx;
+      s->pf_count++;
+      if (s->bad >= 0 || s->max_overlap > s->p.overlap_max) stop = 1;
+    }
+    if (stop) break;
+  }
+  if (stop) return health(s, err);
+  return GP_OK;
+}
