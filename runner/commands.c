@@ -1,0 +1,815 @@
+/* commands.c: the grainpress subcommands: argument parsing, output
+ * formatting, exit codes.  The work itself is in jobfile.c (job files),
+ * queue.c and store.c (the database) and worker.c (running jobs). */
+#define _XOPEN_SOURCE 700
+#include "commands.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "grainpress/alloc.h"
+#include "jobfile.h"
+#include "queue.h"
+#include "worker.h"
+
+#define DEFAULT_DB "grainpress.db"
+
+int gp_exit_code(gp_rc rc) {
+  switch ((int)rc) {
+  case GP_OK: return GP_EXIT_OK;
+  case GP_ERR_INVALID: return GP_EXIT_USAGE;
+  case GP_ERR_IO: return GP_EXIT_IO;
+  case GP_ERR_CORRUPT: return GP_EXIT_DB;
+  default: return (int)rc == (int)GP_ERR_DB ? GP_EXIT_DB : GP_EXIT_FAIL;
+  }
+}
+
+static int report(const gp_error *e) {
+  fprintf(stderr, "grainpress: %s\n", e->msg);
+  return gp_exit_code(e->rc);
+}
+
+static int usage_error(const char *cmd, const char *fmt, const char *arg) {
+  fprintf(stderr, "grainpress %s: ", cmd);
+  fprintf(stderr, fmt, arg);
+  fprintf(stderr, "\n(see grainpress %s --help)\n", cmd);
+  return GP_EXIT_USAGE;
+}
+
+/* "--name VALUE" or "--name=VALUE" at argv[*i]; advances *i. 1 when matched. */
+static int opt_value(int argc, char **argv, int *i, const char *name, const char **val,
+                     int *missing) {
+  size_t n = strlen(name);
+  if (strncmp(argv[*i], name, n) != 0) return 0;
+  if (argv[*i][n] == '=') {
+    *val = argv[*i] + n + 1;
+    return 1;
+  }
+  if (argv[*i][n] != 0) return 0;
+  if (*i + 1 >= argc) {
+    *missing = 1;
+    return 1;
+  }
+  *val = argv[++*i];
+  return 1;
+}
+
+static int parse_double(const char *s, double *out) {
+  char *end;
+  errno = 0;
+  double v = strtod(s, &end);
+  if (errno || end == s || *end || !isfinite(v)) return -1;
+  *out = v;
+  return 0;
+}
+
+static int parse_int(const char *s, long long *out) {
+  char *end;
+  errno = 0;
+  long long v = strtoll(s, &end, 10);
+  if (errno || end == s || *end) return -1;
+  *out = v;
+  return 0;
+}
+
+static int is_help(const char *a) { return !strcmp(a, "--help") || !strcmp(a, "-h"); }
+
+/* ---- enqueue ---------------------------------------------------------- */
+
+static const char ENQUEUE_HELP[] =
+    "usage: grainpress enqueue [--db PATH] FILE... \n"
+    "       grainpress enqueue [--db PATH] --set NAME=VALUE [--set NAME=VALUE ...]\n"
+    "Add the jobs of job files (INI: [job] / [sweep] sections, docs/cli.md) or of\n"
+    "--set parameters (a comma list sweeps) to the queue.  Everything is validated\n"
+    "first: one bad job anywhere and nothing is written (exit 2).  A job whose\n"
+    "parameters (seed included) are already in the database is not added again.\n"
+    "Prints the id of each added job on stdout, one per line.\n";
+
+/* Parse files and sets into l (all or nothing). */
+static gp_rc collect_jobs(char **files, int nfiles, const char **sets, int nsets,
+                          gp_joblist *l, gp_error *err) {
+  gp_rc rc = GP_OK;
+  for (int f = 0; f < nfiles; f++)
+    if ((rc = gp_jobfile_parse(files[f], l, err)) != GP_OK) return rc;
+  if (nsets) rc = gp_jobfile_parse_sets(sets, (size_t)nsets, l, err);
+  return rc;
+}
+
+/* Enqueue all of l in one transaction; ids[] (l->n) get the ids, added[] 0/1. */
+static gp_rc enqueue_all(gp_queue *q, const gp_joblist *l, int64_t *ids, int *added,
+                         char (*states)[16], gp_error *err) {
+  gp_rc rc = gp_queue_exec(q, "BEGIN IMMEDIATE", err);
+  if (rc != GP_OK) return rc;
+  for (size_t i = 0; i < l->n; i++)
+    if ((rc = gp_queue_enqueue(q, &l->v[i].p, &ids[i], &added[i], states[i], err)) != GP_OK) {
+      sqlite3_exec(gp_queue_db(q), "ROLLBACK", NULL, NULL, NULL);
+      return rc;
+    }
+  return gp_queue_exec(q, "COMMIT", err);
+}
+
+static void describe(const gp_params *p, char *buf, size_t n) {
+  snprintf(buf, n, "D=%g W=%g phi0=%g I=%g seed=%llu%s%s", p->D, p->W, p->phi0, p->I,
+           (unsigned long long)p->seed, p->sweep[0] ? " sweep=" : "", p->sweep);
+}
+
+int gp_cmd_enqueue(int argc, char **argv) {
+  const char *db = DEFAULT_DB;
+  const char **sets = gp_calloc((size_t)argc + 1, sizeof *sets, "sets");
+  char **files = gp_calloc((size_t)argc + 1, sizeof *files, "files");
+  int nsets = 0, nfiles = 0, code = GP_EXIT_OK;
+  gp_joblist l;
+  gp_joblist_init(&l);
+  gp_queue *q = NULL;
+  int64_t *ids = NULL;
+  int *added = NULL;
+  char(*states)[16] = NULL;
+  gp_error e;
+  for (int i = 1; i < argc; i++) {
+    const char *v = NULL;
+    int missing = 0;
+    if (is_help(argv[i])) {
+      fputs(ENQUEUE_HELP, stdout);
+      goto end;
+    } else if (opt_value(argc, argv, &i, "--db", &v, &missing)) {
+      if (missing) { code = usage_error("enqueue", "%s needs a value", "--db"); goto end; }
+      db = v;
+    } else if (opt_value(argc, argv, &i, "--set", &v, &missing)) {
+      if (missing) { code = usage_error("enqueue", "%s needs NAME=VALUE", "--set"); goto end; }
+      sets[nsets++] = v;
+    } else if (argv[i][0] == '-' && argv[i][1]) {
+      code = usage_error("enqueue", "unknown option %s", argv[i]);
+      goto end;
+    } else {
+      files[nfiles++] = argv[i];
+    }
+  }
+  if (!nfiles && !nsets) {
+    code = usage_error("enqueue", "%s", "give job files or --set NAME=VALUE");
+    goto end;
+  }
+  if (collect_jobs(files, nfiles, sets, nsets, &l, &e) != GP_OK) {
+    fprintf(stderr, "grainpress enqueue: %s\nnothing was enqueued\n", e.msg);
+    code = e.rc == GP_ERR_IO ? GP_EXIT_USAGE : gp_exit_code(e.rc);
+    goto end;
+  }
+  if (gp_queue_open(db, 0, &q, &e) != GP_OK) { code = report(&e); goto end; }
+  ids = gp_calloc(l.n + 1, sizeof *ids, "ids");
+  added = gp_calloc(l.n + 1, sizeof *added, "added");
+  states = gp_calloc(l.n + 1, sizeof *states, "states");
+  if (enqueue_all(q, &l, ids, added, states, &e) != GP_OK) {
+    fprintf(stderr, "grainpress enqueue: %s\nnothing was enqueued\n", e.msg);
+    code = gp_exit_code(e.rc);
+    goto end;
+  }
+  int nadd = 0;
+  for (size_t i = 0; i < l.n; i++) {
+    char d[300];
+    describe(&l.v[i].p, d, sizeof d);
+    if (added[i]) {
+      printf("%lld\n", (long long)ids[i]);
+      nadd++;
+    } else {
+      fprintf(stderr, "job %lld already present (%s): %s from %s; not added\n",
+              (long long)ids[i], states[i], d, l.v[i].origin);
+    }
+  }
+  fprintf(stderr, "enqueued %d new job(s), %zu already present, database %s\n", nadd,
+          l.n - (size_t)nadd, db);
+end:
+  gp_queue_close(q);
+  gp_joblist_free(&l);
+  gp_free(ids);
+  gp_free(added);
+  gp_free(states);
+  gp_free(sets);
+  gp_free(files);
+  return code;
+}
+
+/* ---- work and run ------------------------------------------------------ */
+
+static const char WORK_HELP[] =
+    "usage: grainpress work [--db PATH] [--jobs N] [--threads T] [--max-jobs K]\n"
+    "                       [--until-empty] [--lease SECONDS] [--checkpoint-every SECONDS]\n"
+    "Claim queued jobs and run them, one after the other.\n"
+    "  --jobs N              run N workers as separate processes (default 1)\n"
+    "  --threads T           force-loop threads per job (default 1)\n"
+    "  --max-jobs K          each worker stops after K jobs\n"
+    "  --until-empty         return when nothing is queued and no lease has expired\n"
+    "                        (otherwise poll for new jobs until SIGINT/SIGTERM)\n"
+    "  --lease SECONDS       lease length, renewed every third of it (default 60); a\n"
+    "                        job whose lease expired is taken over by another worker\n"
+    "  --checkpoint-every S  wall seconds between checkpoints (default 300; 0: as often\n"
+    "                        as possible)\n"
+    "SIGINT/SIGTERM: checkpoint, give the job back to the queue, exit 0.\n"
+    "Exit status: 0, or 1 when a job failed, 3 on a database error.\n";
+
+static const char RUN_HELP[] =
+    "usage: grainpress run [--db PATH] [--threads T] [--checkpoint-every S] [--lease S]\n"
+    "                      (--set NAME=VALUE ... | FILE)\n"
+    "Enqueue one job (or find it when its parameters are already queued) and work it\n"
+    "in the foreground; prints its summary.  Exit status 1 when the job failed.\n";
+
+/* Options shared by work and run; returns -1 when argv[*i] is not one,
+ * else 0 or an exit code > 0. */
+static int worker_option(const char *cmd, int argc, char **argv, int *i, gp_worker_opts *o,
+                         const char **db) {
+  const char *v = NULL;
+  int missing = 0;
+  double d;
+  if (opt_value(argc, argv, i, "--db", &v, &missing)) {
+    if (missing) return usage_error(cmd, "%s needs a value", "--db");
+    *db = v;
+    return 0;
+  }
+  if (opt_value(argc, argv, i, "--threads", &v, &missing)) {
+    if (missing || parse_double(v, &d) || d < 1 || d > 1024 || d != floor(d))
+      return usage_error(cmd, "--threads %s: must be an integer in 1..1024", v ? v : "");
+    o->threads = (int)d;
+    return 0;
+  }
+  if (opt_value(argc, argv, i, "--lease", &v, &missing)) {
+    if (missing || parse_double(v, &d) || d < 0.5 || d > 86400)
+      return usage_error(cmd, "--lease %s: must be seconds in 0.5..86400", v ? v : "");
+    o->lease_s = d;
+    return 0;
+  }
+  if (opt_value(argc, argv, i, "--checkpoint-every", &v, &missing)) {
+    if (missing || parse_double(v, &d) || d < 0)
+      return usage_error(cmd, "--checkpoint-every %s: must be seconds >= 0", v ? v : "");
+    o->checkpoint_every = d;
+    return 0;
+  }
+  return -1;
+}
+
+/* Fork n workers, forward SIGINT/SIGTERM to them, wait.  In a child,
+ * *child is set and the child's exit code returned. */
+static int work_fork(const char *db, const gp_worker_opts *o, int n, int *child) {
+  pid_t *pids = gp_calloc((size_t)n, sizeof *pids, "worker pids");
+  int code = GP_EXIT_OK, forwarded = 0;
+  *child = 0;
+  fflush(NULL);
+  for (int k = 0; k < n; k++) {
+    pid_t pid = fork();
+    if (pid < 0) {
+      fprintf(stderr, "grainpress work: fork: %s\n", strerror(errno));
+      code = GP_EXIT_FAIL;
+      n = k;
+      break;
+    }
+    if (pid == 0) {
+      gp_free(pids);
+      int ran, failed;
+      gp_error e;
+      *child = 1;
+      if (gp_worker_run(db, o, &ran, &failed, &e) != GP_OK) return report(&e);
+      return failed ? GP_EXIT_FAIL : GP_EXIT_OK;
+    }
+    pids[k] = pid;
+  }
+  for (int left = n; left > 0;) {
+    int status;
+    pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) {
+        if (gp_worker_stop && !forwarded) {
+          for (int k = 0; k < n; k++)
+            if (pids[k] > 0) kill(pids[k], SIGTERM);
+          forwarded = 1;
+        }
+        continue;
+      }
+      break;
+    }
+    for (int k = 0; k < n; k++)
+      if (pids[k] == pid) pids[k] = 0;
+    left--;
+    int c = WIFEXITED(status) ? WEXITSTATUS(status) : GP_EXIT_FAIL;
+    if (c > code) code = c;
+  }
+  gp_free(pids);
+  return code;
+}
+
+int gp_cmd_work(int argc, char **argv) {
+  const char *db = DEFAULT_DB;
+  gp_worker_opts o;
+  gp_worker_opts_default(&o);
+  long long njobs = 1, k;
+  for (int i = 1; i < argc; i++) {
+    const char *v = NULL;
+    int missing = 0, r;
+    if (is_help(argv[i])) {
+      fputs(WORK_HELP, stdout);
+      return GP_EXIT_OK;
+    }
+    if ((r = worker_option("work", argc, argv, &i, &o, &db)) >= 0) {
+      if (r) return r;
+    } else if (opt_value(argc, argv, &i, "--jobs", &v, &missing)) {
+      if (missing || parse_int(v, &njobs) || njobs < 1 || njobs > 1024)
+        return usage_error("work", "--jobs %s: must be an integer in 1..1024", v ? v : "");
+    } else if (opt_value(argc, argv, &i, "--max-jobs", &v, &missing)) {
+      if (missing || parse_int(v, &k) || k < 1)
+        return usage_error("work", "--max-jobs %s: must be an integer >= 1", v ? v : "");
+      o.max_jobs = (int)k;
+    } else if (!strcmp(argv[i], "--until-empty")) {
+      o.until_empty = 1;
+    } else {
+      return usage_error("work", "unknown argument %s", argv[i]);
+    }
+  }
+  o.progress = njobs == 1 && isatty(STDERR_FILENO);
+  gp_worker_signals_install();
+  if (njobs > 1) {
+    int child;
+    return work_fork(db, &o, (int)njobs, &child);
+  }
+  int ran, failed;
+  gp_error e;
+  if (gp_worker_run(db, &o, &ran, &failed, &e) != GP_OK) return report(&e);
+  return failed ? GP_EXIT_FAIL : GP_EXIT_OK;
+}
+
+static int print_summary_of(const char *db, int64_t id);
+
+int gp_cmd_run(int argc, char **argv) {
+  const char *db = DEFAULT_DB;
+  gp_worker_opts o;
+  gp_worker_opts_default(&o);
+  const char **sets = gp_calloc((size_t)argc + 1, sizeof *sets, "sets");
+  char **files = gp_calloc((size_t)argc + 1, sizeof *files, "files");
+  int nsets = 0, nfiles = 0, code = GP_EXIT_OK;
+  gp_joblist l;
+  gp_joblist_init(&l);
+  gp_queue *q = NULL;
+  gp_error e;
+  for (int i = 1; i < argc; i++) {
+    const char *v = NULL;
+    int missing = 0, r;
+    if (is_help(argv[i])) {
+      fputs(RUN_HELP, stdout);
+      goto end;
+    }
+    if ((r = worker_option("run", argc, argv, &i, &o, &db)) >= 0) {
+      if (r) { code = r; goto end; }
+    } else if (opt_value(argc, argv, &i, "--set", &v, &missing)) {
+      if (missing) { code = usage_error("run", "%s needs NAME=VALUE", "--set"); goto end; }
+      sets[nsets++] = v;
+    } else if (argv[i][0] == '-' && argv[i][1]) {
+      code = usage_error("run", "unknown option %s", argv[i]);
+      goto end;
+    } else {
+      files[nfiles++] = argv[i];
+    }
+  }
+  if (collect_jobs(files, nfiles, sets, nsets, &l, &e) != GP_OK) {
+    fprintf(stderr, "grainpress run: %s\n", e.msg);
+    code = GP_EXIT_USAGE;
+    goto end;
+  }
+  if (l.n != 1) {
+    fprintf(stderr, "grainpress run: these parameters make %zu jobs; run takes one "
+            "(use enqueue + work for sweeps)\n", l.n);
+    code = GP_EXIT_USAGE;
+    goto end;
+  }
+  if (gp_queue_open(db, 0, &q, &e) != GP_OK) { code = report(&e); goto end; }
+  int64_t id;
+  int added;
+  char state[16];
+  if (enqueue_all(q, &l, &id, &added, &state, &e) != GP_OK) { code = report(&e); goto end; }
+  gp_queue_close(q);
+  q = NULL;
+  if (!added && !strcmp(state, "done")) {
+    fprintf(stderr, "job %lld has these parameters and is done already\n", (long long)id);
+    code = print_summary_of(db, id);
+    goto end;
+  }
+  fprintf(stderr, "job %lld (%s)\n", (long long)id, added ? "new" : state);
+  o.only_id = id;
+  o.max_jobs = 1;
+  o.progress = isatty(STDERR_FILENO);
+  gp_worker_signals_install();
+  int ran, failed;
+  if (gp_worker_run(db, &o, &ran, &failed, &e) != GP_OK) { code = report(&e); goto end; }
+  if (gp_worker_stop) goto end;
+  if (failed) { code = GP_EXIT_FAIL; goto end; }
+  if (!ran) {
+    fprintf(stderr, "grainpress run: job %lld could not be claimed (it is %s; see grainpress "
+            "show %lld)\n", (long long)id, state, (long long)id);
+    code = GP_EXIT_FAIL;
+    goto end;
+  }
+  code = print_summary_of(db, id);
+end:
+  gp_queue_close(q);
+  gp_joblist_free(&l);
+  gp_free(sets);
+  gp_free(files);
+  return code;
+}
+
+/* ---- query and table output -------------------------------------------- */
+
+/* A cell as text: shortest %.Ng that reads back exactly (csv) or %.6g. */
+static void cell_text(sqlite3_stmt *st, int c, int csv, char *buf, size_t n) {
+  switch (sqlite3_column_type(st, c)) {
+  case SQLITE_NULL: snprintf(buf, n, "%s", csv ? "" : "-"); break;
+  case SQLITE_INTEGER: snprintf(buf, n, "%lld", (long long)sqlite3_column_int64(st, c)); break;
+  case SQLITE_FLOAT: {
+    double v = sqlite3_column_double(st, c);
+    if (!csv) {
+      snprintf(buf, n, "%.6g", v);
+      break;
+    }
+    for (int prec = 15; prec <= 17; prec++) {
+      snprintf(buf, n, "%.*g", prec, v);
+      if (strtod(buf, NULL) == v) break;
+    }
+    break;
+  }
+  default: snprintf(buf, n, "%s", (const char *)sqlite3_column_text(st, c)); break;
+  }
+}
+
+static void csv_field(FILE *f, const char *s) {
+  if (!strpbrk(s, ",\"\n\r")) {
+    fputs(s, f);
+    return;
+  }
+  fputc('"', f);
+  for (; *s; s++) {
+    if (*s == '"') fputc('"', f);
+    fputc(*s, f);
+  }
+  fputc('"', f);
+}
+
+/* Run one prepared statement and print its rows (CSV with header or an
+ * aligned table).  Returns GP_OK or a database error. */
+static gp_rc print_rows(sqlite3 *db, sqlite3_stmt *st, int csv, FILE *f, gp_error *err) {
+  int nc = sqlite3_column_count(st);
+  size_t nrows = 0, cap = 0;
+  char **cells = NULL;
+  size_t *width = gp_calloc((size_t)nc + 1, sizeof *width, "column widths");
+  gp_rc rc = GP_OK;
+  if (csv) {
+    for (int c = 0; c < nc; c++) {
+      if (c) fputc(',', f);
+      csv_field(f, sqlite3_column_name(st, c));
+    }
+    fputc('\n', f);
+  }
+  for (int c = 0; c < nc; c++) width[c] = strlen(sqlite3_column_name(st, c));
+  int r;
+  while ((r = sqlite3_step(st)) == SQLITE_ROW) {
+    char buf[4096];
+    for (int c = 0; c < nc; c++) {
+      cell_text(st, c, csv, buf, sizeof buf);
+      if (csv) {
+        if (c) fputc(',', f);
+        csv_field(f, buf);
+        continue;
+      }
+      if (nrows * (size_t)nc + (size_t)c >= cap) {
+        cap = cap ? 2 * cap : 256;
+        cells = gp_realloc(cells, cap * sizeof *cells, "table cells");
+      }
+      cells[nrows * (size_t)nc + (size_t)c] = gp_strdup(buf, "table cell");
+      if (strlen(buf) > width[c]) width[c] = strlen(buf);
+    }
+    if (csv) fputc('\n', f);
+    else nrows++;
+  }
+  if (r != SQLITE_DONE) rc = gp_db_error(db, err, "query");
+  if (!csv && rc == GP_OK) {
+    for (int c = 0; c < nc; c++)
+      fprintf(f, "%s%-*s", c ? "  " : "", (int)width[c], sqlite3_column_name(st, c));
+    fputc('\n', f);
+    for (int c = 0; c < nc; c++) {
+      fprintf(f, "%s", c ? "  " : "");
+      for (size_t k = 0; k < width[c]; k++) fputc('-', f);
+    }
+    fputc('\n', f);
+    for (size_t i = 0; i < nrows; i++) {
+      for (int c = 0; c < nc; c++) {
+        const char *s = cells[i * (size_t)nc + (size_t)c];
+        int numeric = s[0] && strspn(s, "0123456789.-+eE") == strlen(s);
+        fprintf(f, numeric ? "%s%*s" : "%s%-*s", c ? "  " : "", (int)width[c], s);
+      }
+      fputc('\n', f);
+    }
+    fprintf(f, "(%zu row%s)\n", nrows, nrows == 1 ? "" : "s");
+  }
+  if (!csv)
+    for (size_t i = 0; i < nrows * (size_t)nc; i++) gp_free(cells[i]);
+  gp_free(cells);
+  gp_free(width);
+  return rc;
+}
+
+static const char QUERY_HELP[] =
+    "usage: grainpress query [--db PATH] [--csv | --table] \"SQL\"\n"
+    "Run one read-only SQL statement (the database is opened read-only) and print\n"
+    "its rows as an aligned table (default) or as CSV with a header line (--csv).\n"
+    "Views: summary, samples, profiles, fig5_gap, fig6_phi0, fig7_inertial;\n"
+    "tables: jobs, sample_data, profile_data, summaries, events (docs/cli.md).\n";
+
+static gp_rc run_query(const char *db, const char *sql, int csv, gp_error *err) {
+  gp_queue *q = NULL;
+  sqlite3_stmt *st = NULL;
+  gp_rc rc = gp_queue_open(db, 1, &q, err);
+  if (rc != GP_OK) goto end;
+  const char *tail = NULL;
+  if (sqlite3_prepare_v2(gp_queue_db(q), sql, -1, &st, &tail) != SQLITE_OK) {
+    rc = gp_error_set(err, GP_ERR_INVALID, "query: %s", sqlite3_errmsg(gp_queue_db(q)));
+    goto end;
+  }
+  if (!st) {
+    rc = gp_error_set(err, GP_ERR_INVALID, "query: no SQL statement given");
+    goto end;
+  }
+  if (tail && tail[strspn(tail, " \t\r\n;")]) {
+    rc = gp_error_set(err, GP_ERR_INVALID, "query: one statement at a time (extra: %.60s)",
+                      tail);
+    goto end;
+  }
+  if (!sqlite3_stmt_readonly(st)) {
+    rc = gp_error_set(err, GP_ERR_INVALID, "query: read-only statements only");
+    goto end;
+  }
+  rc = print_rows(gp_queue_db(q), st, csv, stdout, err);
+end:
+  sqlite3_finalize(st);
+  gp_queue_close(q);
+  return rc;
+}
+
+int gp_cmd_query(int argc, char **argv) {
+  const char *db = DEFAULT_DB, *sql = NULL;
+  int csv = 0;
+  for (int i = 1; i < argc; i++) {
+    const char *v = NULL;
+    int missing = 0;
+    if (is_help(argv[i])) {
+      fputs(QUERY_HELP, stdout);
+      return GP_EXIT_OK;
+    } else if (opt_value(argc, argv, &i, "--db", &v, &missing)) {
+      if (missing) return usage_error("query", "%s needs a value", "--db");
+      db = v;
+    } else if (!strcmp(argv[i], "--csv")) {
+      csv = 1;
+    } else if (!strcmp(argv[i], "--table")) {
+      csv = 0;
+    } else if (argv[i][0] == '-' && argv[i][1] && !sql) {
+      return usage_error("query", "unknown option %s", argv[i]);
+    } else if (!sql) {
+      sql = argv[i];
+    } else {
+      return usage_error("query", "one SQL argument only (extra: %s); quote the statement",
+                         argv[i]);
+    }
+  }
+  if (!sql) return usage_error("query", "%s", "give an SQL statement");
+  gp_error e;
+  if (run_query(db, sql, csv, &e) != GP_OK) return report(&e);
+  return GP_EXIT_OK;
+}
+
+/* ---- status and show --------------------------------------------------- */
+
+static const char STATUS_HELP[] =
+    "usage: grainpress status [--db PATH]\n"
+    "Counts of jobs by state, and the running jobs with their progress, worker and\n"
+    "the age of their last heartbeat.\n";
+
+static int simple_args(const char *cmd, const char *help, int argc, char **argv,
+                       const char **db, const char **pos) {
+  for (int i = 1; i < argc; i++) {
+    const char *v = NULL;
+    int missing = 0;
+    if (is_help(argv[i])) {
+      fputs(help, stdout);
+      return -1;
+    } else if (opt_value(argc, argv, &i, "--db", &v, &missing)) {
+      if (missing) return usage_error(cmd, "%s needs a value", "--db");
+      *db = v;
+    } else if (pos && !*pos && !(argv[i][0] == '-' && argv[i][1])) {
+      *pos = argv[i];
+    } else {
+      return usage_error(cmd, "unexpected argument %s", argv[i]);
+    }
+  }
+  if (pos && !*pos) return usage_error(cmd, "%s", "give a job id");
+  return 0;
+}
+
+static int open_or_report(const char *db, int readonly, gp_queue **q) {
+  gp_error e;
+  struct stat sb;
+  if (stat(db, &sb) != 0) {
+    fprintf(stderr, "grainpress: database %s: %s (enqueue jobs first)\n", db, strerror(errno));
+    return GP_EXIT_DB;
+  }
+  if (gp_queue_open(db, readonly, q, &e) != GP_OK) return report(&e);
+  return 0;
+}
+
+int gp_cmd_status(int argc, char **argv) {
+  const char *db = DEFAULT_DB;
+  int r = simple_args("status", STATUS_HELP, argc, argv, &db, NULL);
+  if (r) return r < 0 ? GP_EXIT_OK : r;
+  gp_queue *q = NULL;
+  if ((r = open_or_report(db, 0, &q))) return r;
+  gp_error e;
+  int code = GP_EXIT_OK;
+  sqlite3_stmt *st = NULL;
+  char sql[1024];
+  printf("database %s\n", db);
+  if (sqlite3_prepare_v2(gp_queue_db(q),
+                         "SELECT sum(state = 'queued'), sum(state = 'running'), "
+                         "sum(state = 'done'), sum(state = 'failed'), sum(state = 'cancelled'), "
+                         "count(*) FROM jobs", -1, &st, NULL) != SQLITE_OK ||
+      sqlite3_step(st) != SQLITE_ROW) {
+    code = report((gp_db_error(gp_queue_db(q), &e, "status"), &e));
+    goto end;
+  }
+  printf("jobs %d: queued %d  running %d  done %d  failed %d  cancelled %d\n",
+         sqlite3_column_int(st, 5), sqlite3_column_int(st, 0), sqlite3_column_int(st, 1),
+         sqlite3_column_int(st, 2), sqlite3_column_int(st, 3), sqlite3_column_int(st, 4));
+  sqlite3_finalize(st);
+  st = NULL;
+  snprintf(sql, sizeof sql,
+           "SELECT id AS job, sweep, worker, printf('%%.0f s', %.3f - heartbeat_at) AS heartbeat, "
+           "printf('%%.0f s', lease_expires - %.3f) AS lease_left, attempts, "
+           "printf('%%.2f / %%.2f', coalesce(progress_s, 0), s_max) AS \"s / s_max\", "
+           "progress_L AS L, progress_sigma_p AS sigma_p, progress_rate AS \"particle-steps/s\" "
+           "FROM jobs WHERE state = 'running' ORDER BY id", gp_now(), gp_now());
+  if (sqlite3_prepare_v2(gp_queue_db(q), sql, -1, &st, NULL) != SQLITE_OK) {
+    code = report((gp_db_error(gp_queue_db(q), &e, "status"), &e));
+    goto end;
+  }
+  printf("\nrunning:\n");
+  if (print_rows(gp_queue_db(q), st, 0, stdout, &e) != GP_OK) code = report(&e);
+  sqlite3_finalize(st);
+  st = NULL;
+  if (sqlite3_prepare_v2(gp_queue_db(q),
+                         "SELECT id AS job, sweep, attempts, last_error FROM jobs "
+                         "WHERE state = 'failed' ORDER BY id", -1, &st, NULL) == SQLITE_OK) {
+    printf("\nfailed:\n");
+    if (print_rows(gp_queue_db(q), st, 0, stdout, &e) != GP_OK) code = report(&e);
+  }
+end:
+  sqlite3_finalize(st);
+  gp_queue_close(q);
+  return code;
+}
+
+/* Print the rows of sql (one bound integer ?1 = id) as "name: value" lines. */
+static gp_rc print_record(sqlite3 *db, const char *sql, int64_t id, gp_error *err) {
+  sqlite3_stmt *st = NULL;
+  gp_rc rc = GP_OK;
+  if (sqlite3_prepare_v2(db, sql, -1, &st, NULL) != SQLITE_OK) {
+    rc = gp_db_error(db, err, "show");
+    goto end;
+  }
+  sqlite3_bind_int64(st, 1, id);
+  int r;
+  while ((r = sqlite3_step(st)) == SQLITE_ROW) {
+    for (int c = 0; c < sqlite3_column_count(st); c++) {
+      char buf[4096];
+      cell_text(st, c, 1, buf, sizeof buf);
+      printf("  %-16s %s\n", sqlite3_column_name(st, c), buf);
+    }
+  }
+  if (r != SQLITE_DONE) rc = gp_db_error(db, err, "show");
+end:
+  sqlite3_finalize(st);
+  return rc;
+}
+
+static const char SHOW_HELP[] =
+    "usage: grainpress show [--db PATH] ID\n"
+    "Everything about job ID: parameters, state, attempts, errors and events,\n"
+    "the checkpoint file, the summary.\n";
+
+static int show_job(const char *db, int64_t id, int with_events) {
+  gp_queue *q = NULL;
+  int r;
+  if ((r = open_or_report(db, 1, &q))) return r;
+  gp_error e;
+  gp_job job;
+  int found = 0, code = GP_EXIT_OK;
+  if (gp_queue_get(q, id, &job, &found, &e) != GP_OK) { code = report(&e); goto end; }
+  if (!found) {
+    fprintf(stderr, "grainpress show: job %lld: no such job in %s\n", (long long)id, db);
+    code = GP_EXIT_USAGE;
+    goto end;
+  }
+  sqlite3 *d = gp_queue_db(q);
+  char dir[4096];
+  gp_queue_job_dir(q, id, dir, sizeof dir);
+  printf("job %lld\n", (long long)id);
+  if (print_record(d, "SELECT state, attempts, max_attempts, worker, "
+                   "datetime(created_at, 'unixepoch', 'localtime') AS created, "
+                   "datetime(started_at, 'unixepoch', 'localtime') AS started, "
+                   "datetime(finished_at, 'unixepoch', 'localtime') AS finished, "
+                   "datetime(heartbeat_at, 'unixepoch', 'localtime') AS heartbeat, "
+                   "datetime(lease_expires, 'unixepoch', 'localtime') AS lease_expires, "
+                   "last_error, hash, checkpoint, progress_step, progress_s, progress_L, "
+                   "(SELECT count(*) FROM sample_data WHERE job_id = ?1) AS sample_rows, "
+                   "(SELECT count(*) FROM profile_data WHERE job_id = ?1) AS profile_rows "
+                   "FROM jobs WHERE id = ?1", id, &e) != GP_OK) {
+    code = report(&e);
+    goto end;
+  }
+  printf("  %-16s %s\n", "run_dir", dir);
+  printf("parameters\n");
+  size_t np;
+  const gp_param_info *t = gp_params_table(&np);
+  for (size_t i = 0; i < np; i++) {
+    if (t[i].type == GP_PT_STRING)
+      printf("  %-16s %s\n", t[i].name, (const char *)&job.p + t[i].offset);
+    else
+      printf("  %-16s %.17g\n", t[i].name, gp_params_get(&job.p, &t[i]));
+  }
+  printf("summary%s\n", strcmp(job.state, "done") ? " (none: the job is not done)" : "");
+  if (print_record(d, "SELECT * FROM summaries WHERE job_id = ?1", id, &e) != GP_OK) {
+    code = report(&e);
+    goto end;
+  }
+  if (with_events) {
+    sqlite3_stmt *st = NULL;
+    printf("events\n");
+    if (sqlite3_prepare_v2(d, "SELECT datetime(at, 'unixepoch', 'localtime') AS at, worker, "
+                           "event, detail FROM events WHERE job_id = ?1 ORDER BY id", -1, &st,
+                           NULL) == SQLITE_OK) {
+      sqlite3_bind_int64(st, 1, id);
+      if (print_rows(d, st, 0, stdout, &e) != GP_OK) code = report(&e);
+    }
+    sqlite3_finalize(st);
+  }
+end:
+  gp_queue_close(q);
+  return code;
+}
+
+static int print_summary_of(const char *db, int64_t id) { return show_job(db, id, 0); }
+
+static int parse_id(const char *cmd, const char *s, int64_t *id) {
+  long long v;
+  if (parse_int(s, &v) || v < 1) return usage_error(cmd, "job id %s: must be an integer >= 1", s);
+  *id = v;
+  return 0;
+}
+
+int gp_cmd_show(int argc, char **argv) {
+  const char *db = DEFAULT_DB, *pos = NULL;
+  int64_t id;
+  int r = simple_args("show", SHOW_HELP, argc, argv, &db, &pos);
+  if (r) return r < 0 ? GP_EXIT_OK : r;
+  if ((r = parse_id("show", pos, &id))) return r;
+  return show_job(db, id, 1);
+}
+
+static const char CANCEL_HELP[] =
+    "usage: grainpress cancel [--db PATH] ID\n"
+    "Cancel a queued, running or failed job (a running job's worker drops it at its\n"
+    "next heartbeat).  Done jobs cannot be cancelled.\n";
+static const char RETRY_HELP[] =
+    "usage: grainpress retry [--db PATH] ID\n"
+    "Put a failed or cancelled job back in the queue with its attempts reset; it\n"
+    "resumes from its checkpoint when it has one.\n";
+
+static int transition(const char *cmd, const char *help, int argc, char **argv,
+                      gp_rc (*fn)(gp_queue *, int64_t, gp_error *)) {
+  const char *db = DEFAULT_DB, *pos = NULL;
+  int64_t id;
+  int r = simple_args(cmd, help, argc, argv, &db, &pos);
+  if (r) return r < 0 ? GP_EXIT_OK : r;
+  if ((r = parse_id(cmd, pos, &id))) return r;
+  gp_queue *q = NULL;
+  if ((r = open_or_report(db, 0, &q))) return r;
+  gp_error e;
+  int code = GP_EXIT_OK;
+  if (fn(q, id, &e) != GP_OK) code = report(&e);
+  else printf("job %lld %s\n", (long long)id, fn == gp_queue_cancel ? "cancelled" : "queued");
+  gp_queue_close(q);
+  return code;
+}
+
+int gp_cmd_cancel(int argc, char **argv) {
+  return transition("cancel", CANCEL_HELP, argc, argv, gp_queue_cancel);
+}
+
+int gp_cmd_retry(int argc, char **argv) {
+  return transition("retry", RETRY_HELP, argc, argv, gp_queue_retry);
+}

@@ -1,0 +1,579 @@
+/* queue.c: open + migrate, enqueue, claim, lease, release, fail, cancel,
+ * retry.  See queue.h for the concurrency contract.  Not here: sample,
+ * profile and summary rows (store.c), the worker loop (worker.c). */
+#define _XOPEN_SOURCE 700
+#include "queue.h"
+
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "grainpress/alloc.h"
+#include "schema.h"
+
+struct gp_queue {
+  sqlite3 *db;
+  char *path;
+  char *dir; /* absolute directory of the database */
+};
+
+double gp_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+gp_rc gp_db_error(sqlite3 *db, gp_error *err, const char *what) {
+  return gp_error_set(err, GP_ERR_DB, "database: %s: %s", what,
+                      db ? sqlite3_errmsg(db) : "out of memory");
+}
+
+sqlite3 *gp_queue_db(const gp_queue *q) { return q->db; }
+const char *gp_queue_path(const gp_queue *q) { return q->path; }
+
+void gp_queue_job_dir(const gp_queue *q, int64_t id, char *buf, size_t n) {
+  snprintf(buf, n, "%s/runs/job-%lld", q->dir, (long long)id);
+}
+
+gp_rc gp_queue_exec(gp_queue *q, const char *sql, gp_error *err) {
+  if (sqlite3_exec(q->db, sql, NULL, NULL, NULL) != SQLITE_OK) return gp_db_error(q->db, err, sql);
+  return GP_OK;
+}
+
+static int user_version(sqlite3 *db) {
+  sqlite3_stmt *st = NULL;
+  int v = -1;
+  if (sqlite3_prepare_v2(db, "PRAGMA user_version", -1, &st, NULL) == SQLITE_OK &&
+      sqlite3_step(st) == SQLITE_ROW)
+    v = sqlite3_column_int(st, 0);
+  sqlite3_finalize(st);
+  return v;
+}
+
+gp_rc gp_queue_migrate(sqlite3 *db, const char *path, gp_error *err) {
+  gp_rc rc = GP_OK;
+  for (;;) {
+    int v = user_version(db);
+    if (v < 0) return gp_db_error(db, err, "reading user_version");
+    if (v > gp_schema_count)
+      return gp_error_set(err, GP_ERR_CORRUPT,
+                          "database %s: schema version %d is newer than this grainpress "
+                          "(%d); use a newer grainpress", path, v, gp_schema_count);
+    if (v == gp_schema_count) return GP_OK;
+    if (sqlite3_exec(db, "BEGIN IMMEDIATE", NULL, NULL, NULL) != SQLITE_OK)
+      return gp_db_error(db, err, "begin migration");
+    v = user_version(db); /* another process may have migrated meanwhile */
+    if (v < gp_schema_count && v >= 0) {
+      char set[64];
+      snprintf(set, sizeof set, "PRAGMA user_version = %d", v + 1);
+      if (sqlite3_exec(db, gp_schema_migrations[v], NULL, NULL, NULL) != SQLITE_OK ||
+          sqlite3_exec(db, set, NULL, NULL, NULL) != SQLITE_OK) {
+        gp_error e;
+        gp_db_error(db, &e, "migration");
+        sqlite3_exec(db, "ROLLBACK", NULL, NULL, NULL);
+        rc = gp_error_set(err, GP_ERR_DB, "database %s: migration to schema version %d: %s",
+                          path, v + 1, e.msg);
+        return rc;
+      }
+    }
+    if (sqlite3_exec(db, "COMMIT", NULL, NULL, NULL) != SQLITE_OK) {
+      rc = gp_db_error(db, err, "commit migration");
+      sqlite3_exec(db, "ROLLBACK", NULL, NULL, NULL);
+      return rc;
+    }
+  }
+}
+
+gp_rc gp_queue_open(const char *path, int readonly, gp_queue **out, gp_error *err) {
+  gp_rc rc = GP_OK;
+  gp_queue *q = gp_calloc(1, sizeof *q, "queue");
+  *out = NULL;
+  q->path = gp_strdup(path, "queue path");
+  int flags = readonly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  if (sqlite3_open_v2(path, &q->db, flags, NULL) != SQLITE_OK) {
+    rc = gp_error_set(err, GP_ERR_IO, "database %s: cannot open: %s", path,
+                      q->db ? sqlite3_errmsg(q->db) : "out of memory");
+    goto end;
+  }
+  sqlite3_busy_timeout(q->db, 30000);
+  sqlite3_extended_result_codes(q->db, 1);
+  /* The directory next to the database, absolute, for run directories. */
+  {
+    char *copy = gp_strdup(path, "db dir"), *slash = strrchr(copy, '/');
+    const char *d = ".";
+    if (slash == copy) d = "/";
+    else if (slash) { *slash = 0; d = copy; }
+    char *abs = realpath(d, NULL);
+    q->dir = gp_strdup(abs ? abs : d, "db dir");
+    free(abs); /* from libc's realpath, not gp_malloc */
+    gp_free(copy);
+  }
+  int v = user_version(q->db);
+  if (v < 0) {
+    rc = gp_error_set(err, GP_ERR_CORRUPT, "database %s: not an SQLite database: %s", path,
+                      sqlite3_errmsg(q->db));
+    goto end;
+  }
+  if (readonly) {
+    if (sqlite3_exec(q->db, "PRAGMA query_only = 1", NULL, NULL, NULL) != SQLITE_OK) {
+      rc = gp_db_error(q->db, err, "query_only");
+      goto end;
+    }
+    if (v != gp_schema_count) {
+      rc = gp_error_set(err, GP_ERR_CORRUPT,
+                        "database %s: schema version %d, this grainpress expects %d (%s)",
+                        path, v, gp_schema_count,
+                        v < gp_schema_count ? "run grainpress status once to migrate it"
+                                            : "use a newer grainpress");
+      goto end;
+    }
+  } else {
+    if (sqlite3_exec(q->db, "PRAGMA journal_mode = WAL", NULL, NULL, NULL) != SQLITE_OK ||
+        sqlite3_exec(q->db, "PRAGMA synchronous = NORMAL", NULL, NULL, NULL) != SQLITE_OK) {
+      rc = gp_error_set(err, GP_ERR_DB, "database %s: cannot switch to WAL: %s", path,
+                        sqlite3_errmsg(q->db));
+      goto end;
+    }
+    rc = gp_queue_migrate(q->db, path, err);
+    if (rc != GP_OK) goto end;
+  }
+  sqlite3_exec(q->db, "PRAGMA foreign_keys = ON", NULL, NULL, NULL);
+  *out = q;
+  q = NULL;
+end:
+  gp_queue_close(q);
+  return rc;
+}
+
+void gp_queue_close(gp_queue *q) {
+  if (!q) return;
+  sqlite3_close(q->db);
+  gp_free(q->path);
+  gp_free(q->dir);
+  gp_free(q);
+}
+
+/* ---- parameters <-> columns ------------------------------------------ */
+
+/* "D","W",... in table order, into buf; with prefix/suffix per column. */
+static void param_columns(char *buf, size_t n, const char *each) {
+  size_t np, len = 0;
+  const gp_param_info *t = gp_params_table(&np);
+  buf[0] = 0;
+  for (size_t i = 0; i < np && len < n; i++)
+    len += (size_t)snprintf(buf + len, n - len, "%s%s", i ? ", " : "",
+                            each ? each : t[i].name);
+}
+
+static void quoted_columns(char *buf, size_t n) {
+  size_t np, len = 0;
+  const gp_param_info *t = gp_params_table(&np);
+  buf[0] = 0;
+  for (size_t i = 0; i < np && len < n; i++)
+    len += (size_t)snprintf(buf + len, n - len, "%s\"%s\"", i ? ", " : "", t[i].name);
+}
+
+static void bind_params(sqlite3_stmt *st, int first, const gp_params *p) {
+  size_t np;
+  const gp_param_info *t = gp_params_table(&np);
+  for (size_t i = 0; i < np; i++) {
+    const char *field = (const char *)p + t[i].offset;
+    int k = first + (int)i;
+    if (t[i].type == GP_PT_DOUBLE) {
+      double v;
+      memcpy(&v, field, sizeof v);
+      sqlite3_bind_double(st, k, v);
+    } else if (t[i].type == GP_PT_U64) {
+      uint64_t v;
+      memcpy(&v, field, sizeof v);
+      sqlite3_bind_int64(st, k, (sqlite3_int64)v);
+    } else {
+      sqlite3_bind_text(st, k, field, -1, SQLITE_TRANSIENT);
+    }
+  }
+}
+
+/* Columns first.. of st into p (defaults for anything not in the table). */
+static void read_params(sqlite3_stmt *st, int first, gp_params *p) {
+  size_t np;
+  const gp_param_info *t = gp_params_table(&np);
+  gp_params_defaults(p);
+  for (size_t i = 0; i < np; i++) {
+    char *field = (char *)p + t[i].offset;
+    int k = first + (int)i;
+    if (t[i].type == GP_PT_DOUBLE) {
+      double v = sqlite3_column_double(st, k);
+      memcpy(field, &v, sizeof v);
+    } else if (t[i].type == GP_PT_U64) {
+      uint64_t v = (uint64_t)sqlite3_column_int64(st, k);
+      memcpy(field, &v, sizeof v);
+    } else {
+      const unsigned char *s = sqlite3_column_text(st, k);
+      snprintf(field, GP_SWEEP_MAX, "%s", s ? (const char *)s : "");
+    }
+  }
+}
+
+gp_rc gp_queue_event(gp_queue *q, int64_t id, const char *worker, const char *event,
+                     const char *detail, gp_error *err) {
+  sqlite3_stmt *st = NULL;
+  gp_rc rc = GP_OK;
+  if (sqlite3_prepare_v2(q->db,
+                         "INSERT INTO events (job_id, at, worker, event, detail) "
+                         "VALUES (?, ?, ?, ?, ?)", -1, &st, NULL) != SQLITE_OK) {
+    rc = gp_db_error(q->db, err, "event");
+    goto end;
+  }
+  sqlite3_bind_int64(st, 1, id);
+  sqlite3_bind_double(st, 2, gp_now());
+  sqlite3_bind_text(st, 3, worker, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(st, 4, event, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(st, 5, detail, -1, SQLITE_TRANSIENT);
+  if (sqlite3_step(st) != SQLITE_DONE) rc = gp_db_error(q->db, err, "event");
+end:
+  sqlite3_finalize(st);
+  return rc;
+}
+
+gp_rc gp_queue_enqueue(gp_queue *q, const gp_params *p, int64_t *id, int *added, char *state,
+                       gp_error *err) {
+  gp_rc rc = GP_OK;
+  sqlite3_stmt *st = NULL;
+  char cols[2048], marks[1024], sql[4096];
+  char hex[17];
+  size_t need = gp_params_canonical(p, NULL, 0);
+  char *canon = gp_malloc(need + 1, "canonical params");
+  gp_params_canonical(p, canon, need + 1);
+  gp_params_hash(p, hex);
+  quoted_columns(cols, sizeof cols);
+  param_columns(marks, sizeof marks, "?");
+  snprintf(sql, sizeof sql,
+           "INSERT INTO jobs (hash, canonical, state, created_at, %s) "
+           "VALUES (?, ?, 'queued', ?, %s) ON CONFLICT (hash) DO NOTHING", cols, marks);
+  *added = 0;
+  if (sqlite3_prepare_v2(q->db, sql, -1, &st, NULL) != SQLITE_OK) {
+    rc = gp_db_error(q->db, err, "enqueue");
+    goto end;
+  }
+  sqlite3_bind_text(st, 1, hex, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(st, 2, canon, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_double(st, 3, gp_now());
+  bind_params(st, 4, p);
+  if (sqlite3_step(st) != SQLITE_DONE) {
+    rc = gp_db_error(q->db, err, "enqueue");
+    goto end;
+  }
+  *added = sqlite3_changes(q->db) > 0;
+  sqlite3_finalize(st);
+  st = NULL;
+  if (sqlite3_prepare_v2(q->db, "SELECT id, state FROM jobs WHERE hash = ?", -1, &st, NULL) !=
+      SQLITE_OK) {
+    rc = gp_db_error(q->db, err, "enqueue lookup");
+    goto end;
+  }
+  sqlite3_bind_text(st, 1, hex, -1, SQLITE_TRANSIENT);
+  if (sqlite3_step(st) != SQLITE_ROW) {
+    rc = gp_db_error(q->db, err, "enqueue lookup");
+    goto end;
+  }
+  *id = sqlite3_column_int64(st, 0);
+  if (state) snprintf(state, 16, "%s", (const char *)sqlite3_column_text(st, 1));
+  if (*added) rc = gp_queue_event(q, *id, NULL, "enqueued", canon, err);
+end:
+  sqlite3_finalize(st);
+  gp_free(canon);
+  return rc;
+}
+
+/* Read job id into job (inside the caller's transaction, if any). */
+static gp_rc job_read(gp_queue *q, int64_t id, gp_job *job, int *found, gp_error *err) {
+  gp_rc rc = GP_OK;
+  sqlite3_stmt *st = NULL;
+  char cols[2048], sql[4096];
+  quoted_columns(cols, sizeof cols);
+  snprintf(sql, sizeof sql,
+           "SELECT id, hash, state, attempts, max_attempts, %s FROM jobs WHERE id = ?", cols);
+  *found = 0;
+  if (sqlite3_prepare_v2(q->db, sql, -1, &st, NULL) != SQLITE_OK) {
+    rc = gp_db_error(q->db, err, "read job");
+    goto end;
+  }
+  sqlite3_bind_int64(st, 1, id);
+  int r = sqlite3_step(st);
+  if (r == SQLITE_ROW) {
+    memset(job, 0, sizeof *job);
+    job->id = sqlite3_column_int64(st, 0);
+    snprintf(job->hash, sizeof job->hash, "%s", (const char *)sqlite3_column_text(st, 1));
+    snprintf(job->state, sizeof job->state, "%s", (const char *)sqlite3_column_text(st, 2));
+    job->attempts = sqlite3_column_int(st, 3);
+    job->max_attempts = sqlite3_column_int(st, 4);
+    read_params(st, 5, &job->p);
+    *found = 1;
+  } else if (r != SQLITE_DONE) {
+    rc = gp_db_error(q->db, err, "read job");
+  }
+end:
+  sqlite3_finalize(st);
+  return rc;
+}
+
+gp_rc gp_queue_get(gp_queue *q, int64_t id, gp_job *job, int *found, gp_error *err) {
+  return job_read(q, id, job, found, err);
+}
+
+gp_rc gp_queue_claim(gp_queue *q, const char *worker, double lease_s, int64_t only_id,
+                     gp_job *job, int *got, gp_error *err) {
+  gp_rc rc = GP_OK;
+  sqlite3_stmt *sel = NULL, *upd = NULL, *giveup = NULL;
+  int in_tx = 0;
+  *got = 0;
+  if ((rc = gp_queue_exec(q, "BEGIN IMMEDIATE", err)) != GP_OK) goto end;
+  in_tx = 1;
+  if (sqlite3_prepare_v2(q->db,
+                         "SELECT id, state, attempts, max_attempts, worker FROM jobs "
+                         "WHERE (state = 'queued' OR (state = 'running' AND lease_expires < ?1)) "
+                         "AND (?2 <= 0 OR id = ?2) "
+                         "ORDER BY priority DESC, id LIMIT 1", -1, &sel, NULL) != SQLITE_OK ||
+      sqlite3_prepare_v2(q->db,
+                         "UPDATE jobs SET state = 'running', worker = ?1, lease_expires = ?2, "
+                         "heartbeat_at = ?3, attempts = attempts + 1, "
+                         "started_at = coalesce(started_at, ?3) WHERE id = ?4", -1, &upd,
+                         NULL) != SQLITE_OK ||
+      sqlite3_prepare_v2(q->db,
+                         "UPDATE jobs SET state = 'failed', worker = NULL, lease_expires = NULL, "
+                         "finished_at = ?1, last_error = ?2 WHERE id = ?3", -1, &giveup,
+                         NULL) != SQLITE_OK) {
+    rc = gp_db_error(q->db, err, "claim");
+    goto end;
+  }
+  for (;;) {
+    double now = gp_now();
+    sqlite3_reset(sel);
+    sqlite3_bind_double(sel, 1, now);
+    sqlite3_bind_int64(sel, 2, only_id);
+    int r = sqlite3_step(sel);
+    if (r == SQLITE_DONE) break;
+    if (r != SQLITE_ROW) {
+      rc = gp_db_error(q->db, err, "claim");
+      goto end;
+    }
+    int64_t id = sqlite3_column_int64(sel, 0);
+    int running = strcmp((const char *)sqlite3_column_text(sel, 1), "running") == 0;
+    int attempts = sqlite3_column_int(sel, 2), max_attempts = sqlite3_column_int(sel, 3);
+    char prev[128] = "";
+    if (sqlite3_column_text(sel, 4))
+      snprintf(prev, sizeof prev, "%s", (const char *)sqlite3_column_text(sel, 4));
+    sqlite3_reset(sel);
+    if (attempts >= max_attempts) {
+      char msg[300];
+      snprintf(msg, sizeof msg, "gave up after %d attempts (last worker %s lost its lease)",
+               attempts, prev[0] ? prev : "?");
+      sqlite3_reset(giveup);
+      sqlite3_bind_double(giveup, 1, now);
+      sqlite3_bind_text(giveup, 2, msg, -1, SQLITE_TRANSIENT);
+      sqlite3_bind_int64(giveup, 3, id);
+      if (sqlite3_step(giveup) != SQLITE_DONE) {
+        rc = gp_db_error(q->db, err, "give up job");
+        goto end;
+      }
+      if ((rc = gp_queue_event(q, id, prev, "gave_up", msg, err)) != GP_OK) goto end;
+      continue;
+    }
+    sqlite3_bind_text(upd, 1, worker, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_double(upd, 2, now + lease_s);
+    sqlite3_bind_double(upd, 3, now);
+    sqlite3_bind_int64(upd, 4, id);
+    if (sqlite3_step(upd) != SQLITE_DONE) {
+      rc = gp_db_error(q->db, err, "claim");
+      goto end;
+    }
+    int found = 0;
+    if ((rc = job_read(q, id, job, &found, err)) != GP_OK) goto end;
+    job->taken_over = running;
+    snprintf(job->prev_worker, sizeof job->prev_worker, "%s", prev);
+    char detail[200];
+    snprintf(detail, sizeof detail, "attempt %d%s%s", job->attempts,
+             running ? ", lease of " : "", running ? prev : "");
+    if ((rc = gp_queue_event(q, id, worker, running ? "taken_over" : "claimed", detail, err)) !=
+        GP_OK)
+      goto end;
+    *got = found;
+    break;
+  }
+  rc = gp_queue_exec(q, "COMMIT", err);
+  in_tx = 0;
+end:
+  if (in_tx) sqlite3_exec(q->db, "ROLLBACK", NULL, NULL, NULL);
+  if (rc != GP_OK) *got = 0;
+  sqlite3_finalize(sel);
+  sqlite3_finalize(upd);
+  sqlite3_finalize(giveup);
+  return rc;
+}
+
+static void bind_opt(sqlite3_stmt *st, int k, double v) {
+  if (isfinite(v)) sqlite3_bind_double(st, k, v);
+  else sqlite3_bind_null(st, k);
+}
+
+gp_rc gp_queue_heartbeat(gp_queue *q, int64_t id, const char *worker, double lease_s,
+                         const gp_progress *pr, int *mine, gp_error *err) {
+  gp_rc rc = GP_OK;
+  sqlite3_stmt *st = NULL;
+  double now = gp_now();
+  *mine = 0;
+  if (sqlite3_prepare_v2(q->db,
+                         "UPDATE jobs SET lease_expires = ?1, heartbeat_at = ?2, "
+                         "progress_step = coalesce(?5, progress_step), "
+                         "progress_s = coalesce(?6, progress_s), progress_L = ?7, "
+                         "progress_sigma_p = coalesce(?8, progress_sigma_p), "
+                         "progress_rate = coalesce(?9, progress_rate) "
+                         "WHERE id = ?3 AND worker = ?4 AND state = 'running'", -1, &st,
+                         NULL) != SQLITE_OK) {
+    rc = gp_db_error(q->db, err, "heartbeat");
+    goto end;
+  }
+  sqlite3_bind_double(st, 1, now + lease_s);
+  sqlite3_bind_double(st, 2, now);
+  sqlite3_bind_int64(st, 3, id);
+  sqlite3_bind_text(st, 4, worker, -1, SQLITE_TRANSIENT);
+  if (pr) {
+    sqlite3_bind_int64(st, 5, pr->step);
+    bind_opt(st, 6, pr->s);
+    bind_opt(st, 7, pr->L);
+    bind_opt(st, 8, pr->sigma_p);
+    bind_opt(st, 9, pr->rate);
+  }
+  if (sqlite3_step(st) != SQLITE_DONE) {
+    rc = gp_db_error(q->db, err, "heartbeat");
+    goto end;
+  }
+  *mine = sqlite3_changes(q->db) > 0;
+end:
+  sqlite3_finalize(st);
+  return rc;
+}
+
+/* One UPDATE of a job still held by worker, plus its event, in a transaction. */
+static gp_rc owned_update(gp_queue *q, int64_t id, const char *worker, const char *sql,
+                          const char *text, const char *event, gp_error *err) {
+  gp_rc rc = GP_OK;
+  sqlite3_stmt *st = NULL;
+  int in_tx = 0;
+  if ((rc = gp_queue_exec(q, "BEGIN IMMEDIATE", err)) != GP_OK) goto end;
+  in_tx = 1;
+  if (sqlite3_prepare_v2(q->db, sql, -1, &st, NULL) != SQLITE_OK) {
+    rc = gp_db_error(q->db, err, event);
+    goto end;
+  }
+  sqlite3_bind_int64(st, 1, id);
+  sqlite3_bind_text(st, 2, worker, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_double(st, 3, gp_now());
+  sqlite3_bind_text(st, 4, text, -1, SQLITE_TRANSIENT);
+  if (sqlite3_step(st) != SQLITE_DONE) {
+    rc = gp_db_error(q->db, err, event);
+    goto end;
+  }
+  if (sqlite3_changes(q->db) > 0 && (rc = gp_queue_event(q, id, worker, event, text, err)) != GP_OK)
+    goto end;
+  rc = gp_queue_exec(q, "COMMIT", err);
+  in_tx = 0;
+end:
+  if (in_tx) sqlite3_exec(q->db, "ROLLBACK", NULL, NULL, NULL);
+  sqlite3_finalize(st);
+  return rc;
+}
+
+gp_rc gp_queue_release(gp_queue *q, int64_t id, const char *worker, const char *why,
+                       gp_error *err) {
+  return owned_update(q, id, worker,
+                      "UPDATE jobs SET state = 'queued', worker = NULL, lease_expires = NULL, "
+                      "attempts = max(attempts - 1, 0), heartbeat_at = ?3 "
+                      "WHERE id = ?1 AND worker = ?2 AND state = 'running'",
+                      why, "released", err);
+}
+
+gp_rc gp_queue_fail(gp_queue *q, int64_t id, const char *worker, const char *msg,
+                    gp_error *err) {
+  return owned_update(q, id, worker,
+                      "UPDATE jobs SET state = 'failed', worker = NULL, lease_expires = NULL, "
+                      "finished_at = ?3, last_error = ?4 "
+                      "WHERE id = ?1 AND worker = ?2 AND state = 'running'",
+                      msg, "failed", err);
+}
+
+gp_rc gp_queue_set_checkpoint(gp_queue *q, int64_t id, const char *path, gp_error *err) {
+  gp_rc rc = GP_OK;
+  sqlite3_stmt *st = NULL;
+  if (sqlite3_prepare_v2(q->db, "UPDATE jobs SET checkpoint = ? WHERE id = ?", -1, &st, NULL) !=
+      SQLITE_OK) {
+    rc = gp_db_error(q->db, err, "set checkpoint");
+    goto end;
+  }
+  sqlite3_bind_text(st, 1, path, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_int64(st, 2, id);
+  if (sqlite3_step(st) != SQLITE_DONE) rc = gp_db_error(q->db, err, "set checkpoint");
+end:
+  sqlite3_finalize(st);
+  return rc;
+}
+
+/* state change of job id allowed from the states in `from` (SQL list). */
+static gp_rc user_transition(gp_queue *q, int64_t id, const char *sql, const char *allowed,
+                             const char *event, gp_error *err) {
+  gp_rc rc = GP_OK;
+  sqlite3_stmt *st = NULL;
+  int in_tx = 0;
+  gp_job job;
+  int found = 0;
+  if ((rc = gp_queue_exec(q, "BEGIN IMMEDIATE", err)) != GP_OK) goto end;
+  in_tx = 1;
+  if ((rc = job_read(q, id, &job, &found, err)) != GP_OK) goto end;
+  if (!found) {
+    rc = gp_error_set(err, GP_ERR_INVALID, "job %lld: no such job", (long long)id);
+    goto end;
+  }
+  if (!strstr(allowed, job.state)) {
+    rc = gp_error_set(err, GP_ERR_INVALID, "job %lld is %s: %s applies to %s jobs only",
+                      (long long)id, job.state, event, allowed);
+    goto end;
+  }
+  if (sqlite3_prepare_v2(q->db, sql, -1, &st, NULL) != SQLITE_OK) {
+    rc = gp_db_error(q->db, err, event);
+    goto end;
+  }
+  sqlite3_bind_int64(st, 1, id);
+  sqlite3_bind_double(st, 2, gp_now());
+  if (sqlite3_step(st) != SQLITE_DONE) {
+    rc = gp_db_error(q->db, err, event);
+    goto end;
+  }
+  char detail[64];
+  snprintf(detail, sizeof detail, "was %s", job.state);
+  if ((rc = gp_queue_event(q, id, NULL, event, detail, err)) != GP_OK) goto end;
+  rc = gp_queue_exec(q, "COMMIT", err);
+  in_tx = 0;
+end:
+  if (in_tx) sqlite3_exec(q->db, "ROLLBACK", NULL, NULL, NULL);
+  sqlite3_finalize(st);
+  return rc;
+}
+
+gp_rc gp_queue_cancel(gp_queue *q, int64_t id, gp_error *err) {
+  return user_transition(q, id,
+                         "UPDATE jobs SET state = 'cancelled', worker = NULL, "
+                         "lease_expires = NULL, finished_at = ?2 WHERE id = ?1",
+                         "queued, running or failed", "cancelled", err);
+}
+
+gp_rc gp_queue_retry(gp_queue *q, int64_t id, gp_error *err) {
+  return user_transition(q, id,
+                         "UPDATE jobs SET state = 'queued', attempts = 0, worker = NULL, "
+                         "lease_expires = NULL, finished_at = NULL, heartbeat_at = ?2 "
+                         "WHERE id = ?1",
+                         "failed or cancelled", "retried", err);
+}

@@ -1,0 +1,114 @@
+/* queue.h: the job queue in SQLite.  Opening migrates the schema
+ * (schema/NNN_*.sql, PRAGMA user_version); enqueue, claim, heartbeat,
+ * release, fail, cancel and retry are each one short transaction.
+ *
+ * Concurrency: WAL mode, a busy timeout, claims inside BEGIN IMMEDIATE.
+ * A claimed job is the claiming worker's while its lease lasts; every
+ * later write for the job checks (id, worker, state = 'running') in the
+ * same statement, so a worker that lost its lease changes nothing.
+ * All job values reach SQL as bound parameters; column names come from
+ * the engine's parameter table only. */
+#ifndef GP_RUNNER_QUEUE_H
+#define GP_RUNNER_QUEUE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include <sqlite3.h>
+
+#include "grainpress/error.h"
+#include "grainpress/params.h"
+
+typedef struct gp_queue gp_queue;
+
+/* The runner's own error code for a failed database operation (exit code
+ * 3); outside the engine's enum on purpose, never returned by the engine. */
+#define GP_ERR_DB ((gp_rc)(GP_ERR_INTERNAL + 16))
+
+/* A claimed (or looked-up) job. */
+typedef struct gp_job {
+  int64_t id;
+  gp_params p;
+  char hash[17];
+  char state[16];
+  int attempts, max_attempts;
+  int taken_over;         /* 1 when the claim took an expired lease over */
+  char prev_worker[128];  /* the worker whose lease expired, when taken_over */
+} gp_job;
+
+/* Progress written with each heartbeat (NaN: unknown). */
+typedef struct gp_progress {
+  int64_t step;
+  double s, L, sigma_p, rate;
+} gp_progress;
+
+/* Open (creating when missing unless readonly) and migrate the database at
+ * path.  readonly: SQLITE_OPEN_READONLY and PRAGMA query_only, no
+ * migration (an outdated database is refused).  GP_ERR_IO when the file
+ * cannot be opened, GP_ERR_CORRUPT when it is not a grainpress database or
+ * is newer than this program. */
+gp_rc gp_queue_open(const char *path, int readonly, gp_queue **out, gp_error *err);
+/* Close; NULL is a no-op. */
+void gp_queue_close(gp_queue *q);
+
+sqlite3 *gp_queue_db(const gp_queue *q);
+const char *gp_queue_path(const gp_queue *q);
+/* The directory of job id's files: <dir of the database>/runs/job-<id>. */
+void gp_queue_job_dir(const gp_queue *q, int64_t id, char *buf, size_t n);
+
+/* Apply the pending migrations of schema/ to db (each in BEGIN IMMEDIATE,
+ * so concurrent openers migrate once).  For gp_queue_open and tests. */
+gp_rc gp_queue_migrate(sqlite3 *db, const char *path, gp_error *err);
+
+/* Run one statement without results ("BEGIN IMMEDIATE", "COMMIT", ...). */
+gp_rc gp_queue_exec(gp_queue *q, const char *sql, gp_error *err);
+
+/* Insert the resolved params p as a queued job unless a job with the same
+ * hash exists.  *id gets the job's id, *added 1 when it is new; state (16
+ * bytes, may be NULL) the existing job's state.  No transaction of its own. */
+gp_rc gp_queue_enqueue(gp_queue *q, const gp_params *p, int64_t *id, int *added, char *state,
+                       gp_error *err);
+
+/* Claim the best queued job (or one whose lease expired), or job only_id
+ * when only_id > 0.  Jobs that used up max_attempts are marked failed on
+ * the way.  *got is 0 when there is nothing to claim. */
+gp_rc gp_queue_claim(gp_queue *q, const char *worker, double lease_s, int64_t only_id,
+                     gp_job *job, int *got, gp_error *err);
+
+/* Renew the lease of job id for worker (and store pr, which may be NULL).
+ * *mine is 0 when the job is no longer this worker's (taken over,
+ * cancelled): the worker must drop it. */
+gp_rc gp_queue_heartbeat(gp_queue *q, int64_t id, const char *worker, double lease_s,
+                         const gp_progress *pr, int *mine, gp_error *err);
+
+/* Give job id back to the queue (a clean stop: attempts not counted). */
+gp_rc gp_queue_release(gp_queue *q, int64_t id, const char *worker, const char *why,
+                       gp_error *err);
+
+/* Mark job id failed with message msg (when it is still worker's). */
+gp_rc gp_queue_fail(gp_queue *q, int64_t id, const char *worker, const char *msg,
+                    gp_error *err);
+
+/* Record the checkpoint path of job id. */
+gp_rc gp_queue_set_checkpoint(gp_queue *q, int64_t id, const char *path, gp_error *err);
+
+/* cancel: queued/running/failed -> cancelled; retry: failed/cancelled ->
+ * queued with attempts reset.  GP_ERR_INVALID naming the state otherwise,
+ * or when there is no such job. */
+gp_rc gp_queue_cancel(gp_queue *q, int64_t id, gp_error *err);
+gp_rc gp_queue_retry(gp_queue *q, int64_t id, gp_error *err);
+
+/* Append an event row (job, worker, event, detail). */
+gp_rc gp_queue_event(gp_queue *q, int64_t id, const char *worker, const char *event,
+                     const char *detail, gp_error *err);
+
+/* Read job id (params, state, attempts).  *found 0 when there is none. */
+gp_rc gp_queue_get(gp_queue *q, int64_t id, gp_job *job, int *found, gp_error *err);
+
+/* Unix time in seconds. */
+double gp_now(void);
+
+/* Error helper: set err from the database's last error, naming what. */
+gp_rc gp_db_error(sqlite3 *db, gp_error *err, const char *what);
+
+#endif

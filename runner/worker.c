@@ -1,0 +1,363 @@
+/* worker.c: claim -> resume or start -> checkpoint cadence -> finish;
+ * signals.  The job's state lives in the database and its checkpoint;
+ * this process can die at any instruction and another worker picks the
+ * job up from the newest checkpoint once the lease expires.
+ *
+ * Test hook (never set in production): GP_FAULT=ckpt-kill:N dies by
+ * SIGKILL in the middle of writing the Nth checkpoint (a half-written
+ * checkpoint.h5.tmp is left behind); GP_FAULT=ckpt-torn:N writes the Nth
+ * checkpoint, tears checkpoint.h5 to half its size and dies, so the next
+ * worker must fall back to checkpoint.h5.prev. */
+#define _XOPEN_SOURCE 700
+#include "worker.h"
+
+#include <errno.h>
+#include <stdarg.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "grainpress/alloc.h"
+#include "grainpress/checkpoint.h"
+#include "grainpress/run.h"
+#include "queue.h"
+#include "store.h"
+
+volatile sig_atomic_t gp_worker_stop = 0;
+
+static void on_signal(int sig) { gp_worker_stop = sig; }
+
+void gp_worker_signals_install(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0; /* no SA_RESTART: sleeps and waits return early */
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+}
+
+void gp_worker_opts_default(gp_worker_opts *o) {
+  memset(o, 0, sizeof *o);
+  o->lease_s = 60;
+  o->checkpoint_every = 300;
+  o->threads = 1;
+  o->poll_s = 1;
+}
+
+typedef enum { JOB_DONE, JOB_FAILED, JOB_STOPPED, JOB_LOST } job_outcome;
+
+/* What the sample callback collects between flushes. */
+typedef struct cb_ctx {
+  gp_pending *pend;
+  size_t npend, cap;
+  double last_L;
+} cb_ctx;
+
+static int on_sample(void *ctx, const gp_run *run, size_t i) {
+  cb_ctx *c = ctx;
+  if (c->npend == c->cap) {
+    c->cap = c->cap ? 2 * c->cap : 16;
+    c->pend = gp_realloc(c->pend, c->cap * sizeof *c->pend, "pending samples");
+  }
+  c->pend[c->npend].idx = i;
+  gp_observer_provisional(gp_run_observer(run), &c->pend[c->npend].front);
+  c->last_L = c->pend[c->npend].front.L;
+  c->npend++;
+  return gp_worker_stop != 0;
+}
+
+static int mkdir_p(const char *path) {
+  char buf[4096];
+  snprintf(buf, sizeof buf, "%s", path);
+  for (char *p = buf + 1; *p; p++)
+    if (*p == '/') {
+      *p = 0;
+      if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+      *p = '/';
+    }
+  if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+  return 0;
+}
+
+static int file_exists(const char *path) {
+  struct stat st;
+  return stat(path, &st) == 0;
+}
+
+static void log_line(const gp_worker_opts *o, const char *worker, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static void log_line(const gp_worker_opts *o, const char *worker, const char *fmt, ...) {
+  char msg[4600];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  time_t t = time(NULL);
+  struct tm tm;
+  char ts[32];
+  localtime_r(&t, &tm);
+  strftime(ts, sizeof ts, "%Y-%m-%d %H:%M:%S", &tm);
+  fprintf(stderr, "%s%s [%s] %s\n", o->progress ? "\r\033[K" : "", ts, worker, msg);
+}
+
+/* Parse GP_FAULT ("ckpt-kill:N" / "ckpt-torn:N"). */
+static void fault_config(int *kind, int *nth) {
+  const char *f = getenv("GP_FAULT");
+  *kind = 0;
+  *nth = 0;
+  if (!f) return;
+  if (strncmp(f, "ckpt-kill:", 10) == 0) *kind = 1, *nth = atoi(f + 10);
+  else if (strncmp(f, "ckpt-torn:", 10) == 0) *kind = 2, *nth = atoi(f + 10);
+}
+
+static void truncate_copy(const char *from, const char *to, int inplace) {
+  FILE *in = fopen(from, "rb");
+  if (!in) return;
+  fseek(in, 0, SEEK_END);
+  long size = ftell(in);
+  fseek(in, 0, SEEK_SET);
+  char *buf = gp_malloc((size_t)size + 1, "fault copy");
+  size_t got = fread(buf, 1, (size_t)size, in);
+  fclose(in);
+  FILE *out = fopen(inplace ? from : to, "wb");
+  if (out) {
+    fwrite(buf, 1, got / 2, out);
+    fclose(out);
+  }
+  gp_free(buf);
+}
+
+/* Save the checkpoint (with the fault hook). */
+static gp_rc checkpoint_save(const gp_run *run, const char *path, int64_t id, int *count,
+                             gp_error *err) {
+  char what[64];
+  snprintf(what, sizeof what, "job %lld", (long long)id);
+  gp_provenance prov = {what};
+  int kind, nth;
+  fault_config(&kind, &nth);
+  (*count)++;
+  if (kind == 1 && *count == nth) {
+    char scratch[1300], tmp[1300];
+    snprintf(scratch, sizeof scratch, "%s.fault", path);
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    if (gp_checkpoint_save(run, scratch, &prov, err) == GP_OK) truncate_copy(scratch, tmp, 0);
+    remove(scratch);
+    raise(SIGKILL);
+  }
+  gp_rc rc = gp_checkpoint_save(run, path, &prov, err);
+  if (rc == GP_OK && kind == 2 && *count == nth) {
+    truncate_copy(path, NULL, 1);
+    raise(SIGKILL);
+  }
+  return rc;
+}
+
+static void fmt_eta(double s, char *buf, size_t n) {
+  if (!isfinite(s) || s < 0) {
+    snprintf(buf, n, "?");
+    return;
+  }
+  long t = (long)(s + 0.5);
+  snprintf(buf, n, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+}
+
+/* Run one claimed job to an outcome. */
+static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
+                           const gp_worker_opts *o, gp_error *err, gp_rc *dbrc) {
+  job_outcome out = JOB_FAILED;
+  gp_run *run = NULL;
+  gp_error e;
+  cb_ctx cb = {NULL, 0, 0, NAN};
+  char dir[1024], ckpt[1100], prev[1200], msg[4096];
+  int nckpt = 0, mine = 1;
+  *dbrc = GP_OK;
+  gp_queue_job_dir(q, job->id, dir, sizeof dir);
+  snprintf(ckpt, sizeof ckpt, "%s/checkpoint.h5", dir);
+  snprintf(prev, sizeof prev, "%s.prev", ckpt);
+  if (mkdir_p(dir) != 0) {
+    snprintf(msg, sizeof msg, "run directory %s: cannot create: %s", dir, strerror(errno));
+    goto fail;
+  }
+  if ((*dbrc = gp_queue_set_checkpoint(q, job->id, ckpt, err)) != GP_OK) goto end;
+
+  if (file_exists(ckpt) || file_exists(prev)) {
+    int used_prev = 0;
+    if (gp_checkpoint_load(ckpt, o->threads, &run, &used_prev, &e) != GP_OK) {
+      snprintf(msg, sizeof msg, "checkpoint %s unreadable and no usable older one: %s", ckpt,
+               e.msg);
+      goto fail;
+    }
+    char hex[17];
+    gp_params_hash(gp_sim_params(gp_run_sim(run)), hex);
+    if (strcmp(hex, job->hash) != 0) {
+      snprintf(msg, sizeof msg, "checkpoint %s holds parameters with hash %s, the job's is %s",
+               ckpt, hex, job->hash);
+      goto fail;
+    }
+    log_line(o, worker, "job %lld: resuming from %s at step %lld%s%s", (long long)job->id,
+             used_prev ? "checkpoint.h5.prev" : "checkpoint.h5",
+             (long long)gp_sim_step_count(gp_run_sim(run)), used_prev ? " (newest refused: " : "",
+             used_prev ? "see show)" : "");
+    if (used_prev) {
+      gp_error_prefix(&e, "checkpoint.h5 refused, resumed from .prev: ");
+      gp_queue_event(q, job->id, worker, "resumed_prev", e.msg, NULL);
+    }
+  } else {
+    if (gp_run_create(&job->p, o->threads, &run, &e) != GP_OK) {
+      snprintf(msg, sizeof msg, "%s", e.msg);
+      goto fail;
+    }
+  }
+
+  const gp_sim *sim = gp_run_sim(run);
+  gp_particles parts;
+  gp_sim_particles(sim, &parts);
+  int64_t last_step = gp_run_last_step(run);
+  int64_t chunk = 50;
+  double target = fmin(0.5, o->lease_s / 6.0);
+  double t_hb = gp_now(), t_ckpt = gp_now(), t_line = 0, rate = NAN;
+  int done = gp_run_done(run);
+  while (!done) {
+    int64_t s0 = gp_sim_step_count(sim);
+    double t0 = gp_now();
+    gp_rc rc = gp_run_advance(run, chunk, on_sample, &cb, &done, &e);
+    double t1 = gp_now();
+    int64_t steps = gp_sim_step_count(sim) - s0;
+    if (rc != GP_OK) {
+      snprintf(msg, sizeof msg, "step %lld: %s", (long long)gp_sim_step_count(sim), e.msg);
+      goto fail;
+    }
+    if (steps > 0 && t1 > t0) {
+      double sps = (double)steps / (t1 - t0);
+      rate = (double)parts.n * sps;
+      int64_t want = (int64_t)(sps * target);
+      chunk = want < 10 ? 10 : want > 1000000 ? 1000000 : want;
+    }
+    int stop = gp_worker_stop != 0;
+    int ckpt_due = !done && (stop || t1 - t_ckpt >= o->checkpoint_every);
+    if (stop || ckpt_due || done || t1 - t_hb >= o->lease_s / 3.0) {
+      gp_progress pr = {gp_sim_step_count(sim), gp_sim_piston_x(sim), cb.last_L, NAN, rate};
+      size_t ns = gp_observer_count(gp_run_observer(run));
+      if (ns) pr.sigma_p = gp_observer_get(gp_run_observer(run), ns - 1)->sigma_p;
+      if ((*dbrc = gp_store_progress(q, job->id, worker, o->lease_s, run, cb.pend, cb.npend, &pr,
+                                     &mine, err)) != GP_OK)
+        goto end;
+      if (!mine) {
+        log_line(o, worker, "job %lld: no longer this worker's (lease lost or cancelled); "
+                 "dropping it", (long long)job->id);
+        out = JOB_LOST;
+        goto end;
+      }
+      cb.npend = 0;
+      t_hb = t1;
+    }
+    if (ckpt_due) {
+      if (checkpoint_save(run, ckpt, job->id, &nckpt, &e) != GP_OK) {
+        /* A job whose checkpoints cannot be written cannot be interrupted safely. */
+        snprintf(msg, sizeof msg, "writing checkpoint %s: %s", ckpt, e.msg);
+        goto fail;
+      }
+      t_ckpt = gp_now();
+    }
+    if (stop) {
+      if ((*dbrc = gp_queue_release(q, job->id, worker, "signal", err)) != GP_OK) goto end;
+      log_line(o, worker, "job %lld: signal %d: checkpointed at step %lld and released",
+               (long long)job->id, (int)gp_worker_stop, (long long)gp_sim_step_count(sim));
+      out = JOB_STOPPED;
+      goto end;
+    }
+    if (o->progress && t1 - t_line >= 0.5) {
+      char eta[32];
+      int64_t step = gp_sim_step_count(sim);
+      fmt_eta(rate > 0 ? (double)(last_step - step) * (double)parts.n / rate : NAN, eta,
+              sizeof eta);
+      size_t ns = gp_observer_count(gp_run_observer(run));
+      double sp = ns ? gp_observer_get(gp_run_observer(run), ns - 1)->sigma_p : NAN;
+      fprintf(stderr, "\r\033[Kjob %lld  s %.2f / %.2f  L %.2f  sigma_n^p %.4g  %.3g "
+              "particle-steps/s  ETA %s", (long long)job->id, gp_sim_piston_x(sim),
+              job->p.s_max, cb.last_L, sp, rate, eta);
+      t_line = t1;
+    }
+  }
+  {
+    gp_summary sum;
+    if (gp_observer_analyse(gp_run_observer(run), &sum, &e) != GP_OK) {
+      snprintf(msg, sizeof msg, "analysis: %s", e.msg);
+      goto fail;
+    }
+    if ((*dbrc = gp_store_finish(q, job->id, worker, run, &sum, &mine, err)) != GP_OK) goto end;
+    if (!mine) {
+      log_line(o, worker, "job %lld: finished but no longer this worker's; results dropped",
+               (long long)job->id);
+      out = JOB_LOST;
+      goto end;
+    }
+    log_line(o, worker, "job %lld done: %d samples, nu_m %.4g, theta %.3g deg, Kz %.3g",
+             (long long)job->id, sum.n_samples, sum.nu_m, sum.theta_deg, sum.Kz);
+    out = JOB_DONE;
+  }
+  goto end;
+fail:
+  log_line(o, worker, "job %lld failed: %s", (long long)job->id, msg);
+  *dbrc = gp_queue_fail(q, job->id, worker, msg, err);
+  out = JOB_FAILED;
+end:
+  gp_run_destroy(run);
+  gp_free(cb.pend);
+  return out;
+}
+
+/* Sleep up to s seconds, returning early on a signal. */
+static void nap(double s) {
+  struct timespec ts = {(time_t)s, (long)((s - floor(s)) * 1e9)};
+  nanosleep(&ts, NULL);
+}
+
+gp_rc gp_worker_run(const char *dbpath, const gp_worker_opts *o, int *ran, int *failed,
+                    gp_error *err) {
+  gp_rc rc = GP_OK;
+  gp_queue *q = NULL;
+  char host[256] = "host", worker[320];
+  *ran = *failed = 0;
+  gethostname(host, sizeof host - 1);
+  host[sizeof host - 1] = 0;
+  snprintf(worker, sizeof worker, "%s:%ld", host, (long)getpid());
+  if ((rc = gp_queue_open(dbpath, 0, &q, err)) != GP_OK) goto end;
+  int njobs = 0;
+  while (!gp_worker_stop && (o->max_jobs <= 0 || njobs < o->max_jobs)) {
+    gp_job job;
+    int got = 0;
+    if ((rc = gp_queue_claim(q, worker, o->lease_s, o->only_id, &job, &got, err)) != GP_OK)
+      goto end;
+    if (!got) {
+      if (o->until_empty || o->only_id > 0) break;
+      nap(o->poll_s);
+      continue;
+    }
+    njobs++;
+    if (job.taken_over)
+      log_line(o, worker, "job %lld: taking over from %s (lease expired), attempt %d",
+               (long long)job.id, job.prev_worker, job.attempts);
+    else
+      log_line(o, worker, "job %lld: claimed (D %g, phi0 %g, I %g, seed %llu), attempt %d",
+               (long long)job.id, job.p.D, job.p.phi0, job.p.I,
+               (unsigned long long)job.p.seed, job.attempts);
+    gp_rc dbrc;
+    job_outcome r = job_run(q, &job, worker, o, err, &dbrc);
+    if (dbrc != GP_OK) {
+      rc = dbrc;
+      goto end;
+    }
+    if (r == JOB_DONE) (*ran)++;
+    if (r == JOB_FAILED) (*failed)++;
+    if (r == JOB_STOPPED) break;
+  }
+end:
+  gp_queue_close(q);
+  return rc;
+}

@@ -1,0 +1,42 @@
+/* worker.h: the worker loop of `grainpress work` and `grainpress run`:
+ * claim a job -> resume from its checkpoint or start it -> advance in
+ * short chunks, heartbeat, write samples, checkpoint on the wall-clock
+ * cadence and on SIGINT/SIGTERM -> finish (summary, rows, state) -> repeat.
+ * One worker is one process with one database connection; `work --jobs N`
+ * forks N of them (runner/commands.c). */
+#ifndef GP_RUNNER_WORKER_H
+#define GP_RUNNER_WORKER_H
+
+#include <signal.h>
+#include <stdint.h>
+
+#include "grainpress/error.h"
+
+typedef struct gp_worker_opts {
+  double lease_s;          /* lease length; heartbeat every lease/3 (default 60) */
+  double checkpoint_every; /* wall seconds between checkpoints; 0: after every chunk (300) */
+  int threads;             /* force-loop threads per job (1) */
+  int max_jobs;            /* stop after this many jobs; 0: no limit */
+  int until_empty;         /* return when nothing is claimable */
+  int64_t only_id;         /* > 0: claim this job only (grainpress run) */
+  int progress;            /* 1: a live progress line (terminal), 0: plain log lines */
+  double poll_s;           /* wait between claims when the queue is empty (1) */
+} gp_worker_opts;
+
+void gp_worker_opts_default(gp_worker_opts *o);
+
+/* Set by SIGINT/SIGTERM (the signal number); the worker checkpoints,
+ * releases its job and returns. */
+extern volatile sig_atomic_t gp_worker_stop;
+
+/* Install the SIGINT/SIGTERM handler (no SA_RESTART, so waits return). */
+void gp_worker_signals_install(void);
+
+/* Run the worker loop on the database dbpath until the options say stop
+ * (or a signal).  *ran and *failed count the jobs this worker finished and
+ * those it marked failed.  Returns GP_OK unless the database or the run
+ * directory failed. */
+gp_rc gp_worker_run(const char *dbpath, const gp_worker_opts *o, int *ran, int *failed,
+                    gp_error *err);
+
+#endif
