@@ -1,0 +1,219 @@
+/* checkpoint_snapshot.c: particle snapshots for pictures and ParaView (the
+ * paper's Figures 1 and 4): an H5MD time series of positions and velocities
+ * with radii and ids, one frame per call, and the XDMF companion listing
+ * every frame.  Frames are stored in id order (row k is grain id k), so a
+ * grain keeps its row across frames whatever the engine's re-sorting does.
+ *
+ * Snapshots are not checkpoints: they hold no contact history, and a
+ * snapshot file is appended in place (flushed and fsynced after each frame),
+ * never read back by the engine. */
+#define _POSIX_C_SOURCE 200809L
+
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "checkpoint_h5.h"
+#include "grainpress/alloc.h"
+#include "grainpress/checkpoint.h"
+#include "run_impl.h"
+#include "sim_impl.h"
+
+static const char *const SNAP_SERIES[2] = {"position", "velocity"};
+
+/* A new, empty series file for s's grains. */
+static gp_rc snap_create(gp_h5 *h, const gp_sim *s, const double *r_by_id,
+                         const double *m_by_id) {
+  gp_rc rc = GP_OK;
+  hid_t gp = -1, g = -1, pg = -1, gg = -1, el = -1, ob = -1;
+  size_t n = s->n, np;
+  hsize_t n1 = n, z1 = 0, z3[3] = {0, n, 3}, three = 3;
+  static const char *const boundary[3] = {"none", "periodic", "none"};
+  const gp_param_info *tab = gp_params_table(&np);
+  uint32_t *ids = gp_malloc((n ? n : 1) * sizeof *ids, "snapshot ids");
+  for (size_t k = 0; k < n; k++) ids[k] = (uint32_t)k;
+
+  if ((rc = gp_h5_put_h5md(h))) goto end;
+  if ((pg = gp_h5_group_create(h, h->file, "particles")) < 0) goto fail;
+  if ((gg = gp_h5_group_create(h, pg, "grains")) < 0) goto fail;
+  if ((g = gp_h5_group_create(h, gg, "box")) < 0) goto fail;
+  if ((rc = gp_h5_attr_put_int(h, g, "dimension", 3))) goto end;
+  if ((rc = gp_h5_attr_put_strs(h, g, "boundary", boundary, 3))) goto end;
+  if ((rc = gp_h5_write(h, g, "edges", H5T_NATIVE_DOUBLE, 1, &three, s->box))) goto end;
+  H5Gclose(g);
+  g = -1;
+  for (int k = 0; k < 2; k++) {
+    if ((el = gp_h5_group_create(h, gg, SNAP_SERIES[k])) < 0) goto fail;
+    if ((rc = gp_h5_write_ext(h, el, "step", H5T_NATIVE_INT64, 1, &z1, 1, 64, NULL))) goto end;
+    if ((rc = gp_h5_write_ext(h, el, "time", H5T_NATIVE_DOUBLE, 1, &z1, 1, 64, NULL))) goto end;
+    if ((rc = gp_h5_write_ext(h, el, "value", H5T_NATIVE_DOUBLE, 3, z3, 1, 1, NULL))) goto end;
+    H5Gclose(el);
+    el = -1;
+  }
+  if ((rc = gp_h5_write(h, gg, "id", H5T_NATIVE_UINT32, 1, &n1, ids))) goto end;
+  if ((rc = gp_h5_write(h, gg, "radius", H5T_NATIVE_DOUBLE, 1, &n1, r_by_id))) goto end;
+  if ((rc = gp_h5_write(h, gg, "mass", H5T_NATIVE_DOUBLE, 1, &n1, m_by_id))) goto end;
+  if ((ob = gp_h5_group_create(h, h->file, "observables")) < 0) goto fail;
+  if ((el = gp_h5_group_create(h, ob, "piston_position")) < 0) goto fail;
+  if ((rc = gp_h5_write_ext(h, el, "step", H5T_NATIVE_INT64, 1, &z1, 1, 64, NULL))) goto end;
+  if ((rc = gp_h5_write_ext(h, el, "time", H5T_NATIVE_DOUBLE, 1, &z1, 1, 64, NULL))) goto end;
+  if ((rc = gp_h5_write_ext(h, el, "value", H5T_NATIVE_DOUBLE, 1, &z1, 1, 64, NULL))) goto end;
+
+  if ((gp = gp_h5_group_create(h, h->file, "grainpress")) < 0) goto fail;
+  if ((rc = gp_h5_attr_put_i64(h, gp, "format_version", GP_CHECKPOINT_FORMAT, 0))) goto end;
+  if ((rc = gp_h5_attr_put_str(h, gp, "kind", "snapshots", 0))) goto end;
+  if ((g = gp_h5_group_create(h, gp, "provenance")) < 0) goto fail;
+  if ((rc = gp_h5_put_provenance(h, g, gp_sim_threads(s), NULL))) goto end;
+  H5Gclose(g);
+  if ((g = gp_h5_group_create(h, gp, "params")) < 0) goto fail;
+  for (size_t k = 0; k < np && rc == GP_OK; k++) {
+    const char *base = (const char *)&s->p + tab[k].offset;
+    if (tab[k].type == GP_PT_DOUBLE)
+      rc = gp_h5_attr_put_f64(h, g, tab[k].name, *(const double *)base, 0);
+    else if (tab[k].type == GP_PT_U64)
+      rc = gp_h5_attr_put_u64(h, g, tab[k].name, *(const uint64_t *)base, 0);
+    else
+      rc = gp_h5_attr_put_str(h, g, tab[k].name, base, 0);
+  }
+  if (rc) goto end;
+  rc = gp_h5_attr_put_i64(h, gp, "complete", 1, 0);
+  goto end;
+fail:
+  rc = h->err ? h->err->rc : GP_ERR_IO;
+end:
+  gp_free(ids);
+  if (el >= 0) H5Gclose(el);
+  if (ob >= 0) H5Gclose(ob);
+  if (g >= 0) H5Gclose(g);
+  if (gg >= 0) H5Gclose(gg);
+  if (pg >= 0) H5Gclose(pg);
+  if (gp >= 0) H5Gclose(gp);
+  return rc;
+}
+
+gp_rc gp_snapshot_append(const gp_run *r, const char *path, gp_error *err) {
+  gp_rc rc = GP_OK;
+  char label[600];
+  gp_h5 h = {-1, label, GP_H5_FNV_OFFSET, err};
+  hid_t gp = -1, gg = -1, el = -1;
+  struct stat st;
+  double (*x)[3] = NULL, (*v)[3] = NULL, *rad = NULL, *mass = NULL, *times = NULL;
+  char *xmf = gp_xdmf_path(path);
+  gp_h5_quiet();
+  snprintf(label, sizeof label, "snapshot file %s", path);
+  if (!r || !r->sim) {
+    rc = gp_error_set(err, GP_ERR_INVALID, "%s: no run to snapshot", label);
+    goto end;
+  }
+  const gp_sim *s = r->sim;
+  size_t n = s->n;
+  x = gp_malloc((n ? n : 1) * sizeof *x, "snapshot positions");
+  v = gp_malloc((n ? n : 1) * sizeof *v, "snapshot velocities");
+  rad = gp_malloc((n ? n : 1) * sizeof *rad, "snapshot radii");
+  mass = gp_malloc((n ? n : 1) * sizeof *mass, "snapshot masses");
+  unsigned char *seen = gp_calloc(n ? n : 1, 1, "snapshot id check");
+  for (size_t k = 0; k < n; k++) {
+    uint32_t id = s->id[k];
+    if (id >= n || seen[id]) {
+      gp_free(seen);
+      rc = gp_error_set(err, GP_ERR_INTERNAL,
+                        "%s: grain ids are not a permutation of 0..%zu (id %u at row %zu)", label,
+                        n - 1, id, k);
+      goto end;
+    }
+    seen[id] = 1;
+    memcpy(x[id], s->x[k], sizeof x[id]);
+    memcpy(v[id], s->v[k], sizeof v[id]);
+    rad[id] = s->r[k];
+    mass[id] = s->m[k];
+  }
+  gp_free(seen);
+
+  if (stat(path, &st) != 0) {
+    hid_t fapl = gp_h5_fapl();
+    h.file = H5Fcreate(path, H5F_ACC_EXCL, H5P_DEFAULT, fapl);
+    H5Pclose(fapl);
+    if (h.file < 0) {
+      char hs[256];
+      gp_h5_stack_text(hs, sizeof hs);
+      rc = gp_error_set(err, GP_ERR_IO, "%s: cannot create: %s", label, hs);
+      goto end;
+    }
+    if ((rc = snap_create(&h, s, rad, mass))) goto end;
+  } else {
+    hsize_t dims[1];
+    if ((rc = gp_h5_open_checked(&h, path, "snapshots", 1, &gp))) goto end;
+    H5Gclose(gp);
+    gp = -1;
+    if ((rc = gp_h5_shape(&h, h.file, "particles/grains/id", 1, dims))) goto end;
+    if (dims[0] != n) {
+      rc = gp_error_set(err, GP_ERR_INVALID, "%s: holds %llu grains, this run has %zu", label,
+                        (unsigned long long)dims[0], n);
+      goto end;
+    }
+  }
+  {
+    int64_t step = s->step;
+    double t = gp_sim_time(s), px = gp_sim_piston_x(s);
+    hsize_t rec1[1] = {1}, rec3[3] = {1, n, 3};
+    if ((gg = gp_h5_group_open(&h, h.file, "particles/grains")) < 0) goto fail;
+    for (int k = 0; k < 2; k++) {
+      if ((el = gp_h5_group_open(&h, gg, SNAP_SERIES[k])) < 0) goto fail;
+      if ((rc = gp_h5_append(&h, el, "step", H5T_NATIVE_INT64, 1, rec1, &step))) goto end;
+      if ((rc = gp_h5_append(&h, el, "time", H5T_NATIVE_DOUBLE, 1, rec1, &t))) goto end;
+      if ((rc = gp_h5_append(&h, el, "value", H5T_NATIVE_DOUBLE, 3, rec3, k ? (void *)v : (void *)x)))
+        goto end;
+      H5Gclose(el);
+      el = -1;
+    }
+    if ((el = gp_h5_group_open(&h, h.file, "observables/piston_position")) < 0) goto fail;
+    if ((rc = gp_h5_append(&h, el, "step", H5T_NATIVE_INT64, 1, rec1, &step))) goto end;
+    if ((rc = gp_h5_append(&h, el, "time", H5T_NATIVE_DOUBLE, 1, rec1, &t))) goto end;
+    if ((rc = gp_h5_append(&h, el, "value", H5T_NATIVE_DOUBLE, 1, rec1, &px))) goto end;
+    H5Gclose(el);
+    el = -1;
+  }
+  hsize_t nf;
+  if ((rc = gp_h5_shape(&h, gg, "position/time", 1, &nf))) goto end;
+  times = gp_malloc((nf ? nf : 1) * sizeof *times, "snapshot times");
+  if ((rc = gp_h5_read(&h, gg, "position/time", H5T_NATIVE_DOUBLE, 1, &nf, times))) goto end;
+  if (H5Fflush(h.file, H5F_SCOPE_GLOBAL) < 0) {
+    char hs[256];
+    gp_h5_stack_text(hs, sizeof hs);
+    rc = gp_error_set(err, GP_ERR_IO, "%s: cannot flush: %s", label, hs);
+    goto end;
+  }
+  H5Gclose(gg);
+  gg = -1;
+  if (H5Fclose(h.file) < 0) {
+    char hs[256];
+    h.file = -1;
+    gp_h5_stack_text(hs, sizeof hs);
+    rc = gp_error_set(err, GP_ERR_IO, "%s: cannot close: %s", label, hs);
+    goto end;
+  }
+  h.file = -1;
+  if ((rc = gp_fsync_path(path, 0, err))) goto end;
+  {
+    const char *b = strrchr(path, '/');
+    gp_xdmf_desc d = {b ? b + 1 : path, n, (size_t)nf, times};
+    rc = gp_xdmf_write(xmf, &d, err);
+  }
+  goto end;
+fail:
+  rc = err ? err->rc : GP_ERR_IO;
+end:
+  if (el >= 0) H5Gclose(el);
+  if (gg >= 0) H5Gclose(gg);
+  if (gp >= 0) H5Gclose(gp);
+  if (h.file >= 0) H5Fclose(h.file);
+  gp_free(x);
+  gp_free(v);
+  gp_free(rad);
+  gp_free(mass);
+  gp_free(times);
+  gp_free(xmf);
+  return rc;
+}

@@ -1,0 +1,135 @@
+/* test_checkpoint_util.h: shared by the checkpoint tests: a small, fast run
+ * (a few tens of grains, the piston moving within a few hundred steps) and
+ * a field-by-field bitwise comparison of two runs' whole primary state. */
+#ifndef GP_TEST_CHECKPOINT_UTIL_H
+#define GP_TEST_CHECKPOINT_UTIL_H
+
+#include <stdio.h>
+#include <string.h>
+
+#include "gp_test.h"
+#include "grainpress/checkpoint.h"
+#include "run_impl.h"
+#include "sim_impl.h"
+
+/* D = 3, W = 4, a 10 long cell, a short settle and a fast piston, so that
+ * a few hundred steps span neighbour rebuilds, samples and piston motion. */
+static void ck_small_params(gp_params *p) {
+  gp_error err = {0};
+  gp_params_defaults(p);
+  p->D = 3;
+  p->W = 4;
+  p->phi0 = 0.4;
+  p->X = 8;
+  p->t_settle = 0.02;
+  p->I = 1;
+  p->sample_ds = 0.25;
+  p->s_max = 2;
+  snprintf(p->sweep, sizeof p->sweep, "checkpoint-test");
+  if (gp_params_resolve(p, &err) != GP_OK) {
+    fprintf(stderr, "test params do not resolve: %s\n", err.msg);
+  }
+}
+
+static int ck_mem_eq(const char *what, const void *a, const void *b, size_t n) {
+  if (n == 0 || memcmp(a, b, n) == 0) return 1;
+  const unsigned char *x = a, *y = b;
+  size_t k = 0;
+  while (x[k] == y[k]) k++;
+  fprintf(stderr, "  %s differs (first at byte %zu of %zu)\n", what, k, n);
+  return 0;
+}
+
+/* 1 when a and b hold bitwise the same primary state (and observers). */
+static int ck_runs_equal(const gp_run *ra, const gp_run *rb) {
+  const gp_sim *a = ra->sim, *b = rb->sim;
+  int ok = 1;
+  if (a->n != b->n) {
+    fprintf(stderr, "  n: %zu vs %zu\n", a->n, b->n);
+    return 0;
+  }
+  size_t n = a->n;
+#define SC(field)                                                                    \
+  do {                                                                               \
+    if (memcmp(&a->field, &b->field, sizeof a->field) != 0) {                        \
+      fprintf(stderr, "  " #field " differs\n");                                     \
+      ok = 0;                                                                        \
+    }                                                                                \
+  } while (0)
+  SC(step);
+  SC(dt);
+  SC(settle_steps);
+  SC(piston_fx);
+  SC(max_overlap);
+  SC(ncontacts);
+  SC(pf_sum);
+  SC(pf_count);
+  SC(record);
+  SC(nl.piston_ref);
+  SC(nl.build_step);
+  SC(nl.nbuilds);
+  SC(nl.valid);
+  SC(nl.npairs);
+#undef SC
+  if (ra->done != rb->done) {
+    fprintf(stderr, "  done differs\n");
+    ok = 0;
+  }
+  ok &= ck_mem_eq("params", &a->p, &b->p, sizeof a->p);
+  ok &= ck_mem_eq("id", a->id, b->id, n * sizeof *a->id);
+  ok &= ck_mem_eq("x", a->x, b->x, n * sizeof *a->x);
+  ok &= ck_mem_eq("v", a->v, b->v, n * sizeof *a->v);
+  ok &= ck_mem_eq("w", a->w, b->w, n * sizeof *a->w);
+  ok &= ck_mem_eq("f", a->f, b->f, n * sizeof *a->f);
+  ok &= ck_mem_eq("tq", a->tq, b->tq, n * sizeof *a->tq);
+  ok &= ck_mem_eq("r", a->r, b->r, n * sizeof *a->r);
+  ok &= ck_mem_eq("m", a->m, b->m, n * sizeof *a->m);
+  ok &= ck_mem_eq("inv_m", a->inv_m, b->inv_m, n * sizeof *a->inv_m);
+  ok &= ck_mem_eq("inv_I", a->inv_I, b->inv_I, n * sizeof *a->inv_I);
+  ok &= ck_mem_eq("wall history", a->wall, b->wall, n * sizeof *a->wall);
+  ok &= ck_mem_eq("wall touching", a->wall_touch, b->wall_touch, n * sizeof *a->wall_touch);
+  ok &= ck_mem_eq("nlist xref", a->nl.xref, b->nl.xref, n * sizeof *a->nl.xref);
+  if (a->nl.npairs == b->nl.npairs) {
+    size_t m = a->nl.npairs;
+    ok &= ck_mem_eq("pair list", a->nl.pair, b->nl.pair, m * sizeof *a->nl.pair);
+    ok &= ck_mem_eq("pair history", a->nl.hist, b->nl.hist, m * sizeof *a->nl.hist);
+    ok &= ck_mem_eq("pair touching", a->nl.touching, b->nl.touching, m);
+  }
+  size_t na = gp_observer_count(ra->obs), nb = gp_observer_count(rb->obs);
+  if (na != nb) {
+    fprintf(stderr, "  observer samples: %zu vs %zu\n", na, nb);
+    return 0;
+  }
+  for (size_t k = 0; k < na; k++) {
+    const gp_profile *pa = gp_observer_profile(ra->obs, k), *pb = gp_observer_profile(rb->obs, k);
+    char what[64];
+    snprintf(what, sizeof what, "sample %zu", k);
+    ok &= ck_mem_eq(what, gp_observer_get(ra->obs, k), gp_observer_get(rb->obs, k),
+                    sizeof(gp_sample));
+    if (pa->nbins != pb->nbins || memcmp(&pa->dx, &pb->dx, sizeof pa->dx) != 0) {
+      fprintf(stderr, "  profile %zu: %zu bins dx %.17g vs %zu bins dx %.17g\n", k, pa->nbins,
+              pa->dx, pb->nbins, pb->dx);
+      ok = 0;
+    } else {
+      snprintf(what, sizeof what, "profile %zu", k);
+      ok &= ck_mem_eq(what, pa->v, pb->v, pa->nbins * GP_NFIELDS * sizeof(double));
+    }
+  }
+  return ok;
+}
+
+/* Number of pairs whose contact is open (history that must survive). */
+static size_t ck_open_contacts(const gp_sim *s) {
+  size_t c = 0;
+  for (size_t k = 0; k < s->nl.npairs; k++) c += s->nl.touching[k];
+  return c;
+}
+
+static size_t ck_open_wall_contacts(const gp_sim *s) {
+  size_t c = 0;
+  for (size_t i = 0; i < s->n; i++)
+    for (int k = 0; k < GP_NWALLS; k++) c += s->wall_touch[i][k];
+  return c;
+}
+
+#endif
