@@ -14,7 +14,7 @@
 
 /* D = 3, W = 4, a 10 long cell, a short settle and a fast piston, so that
  * a few hundred steps span neighbour rebuilds, samples and piston motion. */
-static void ck_small_params(gp_params *p) {
+static inline void ck_small_params(gp_params *p) {
   gp_error err = {0};
   gp_params_defaults(p);
   p->D = 3;
@@ -31,7 +31,7 @@ static void ck_small_params(gp_params *p) {
   }
 }
 
-static int ck_mem_eq(const char *what, const void *a, const void *b, size_t n) {
+static inline int ck_mem_eq(const char *what, const void *a, const void *b, size_t n) {
   if (n == 0 || memcmp(a, b, n) == 0) return 1;
   const unsigned char *x = a, *y = b;
   size_t k = 0;
@@ -41,7 +41,7 @@ static int ck_mem_eq(const char *what, const void *a, const void *b, size_t n) {
 }
 
 /* 1 when a and b hold bitwise the same primary state (and observers). */
-static int ck_runs_equal(const gp_run *ra, const gp_run *rb) {
+static inline int ck_runs_equal(const gp_run *ra, const gp_run *rb) {
   const gp_sim *a = ra->sim, *b = rb->sim;
   int ok = 1;
   if (a->n != b->n) {
@@ -119,13 +119,13 @@ static int ck_runs_equal(const gp_run *ra, const gp_run *rb) {
 }
 
 /* Number of pairs whose contact is open (history that must survive). */
-static size_t ck_open_contacts(const gp_sim *s) {
+static inline size_t ck_open_contacts(const gp_sim *s) {
   size_t c = 0;
   for (size_t k = 0; k < s->nl.npairs; k++) c += s->nl.touching[k];
   return c;
 }
 
-static size_t ck_open_wall_contacts(const gp_sim *s) {
+static inline size_t ck_open_wall_contacts(const gp_sim *s) {
   size_t c = 0;
   for (size_t i = 0; i < s->n; i++)
     for (int k = 0; k < GP_NWALLS; k++) c += s->wall_touch[i][k];
