@@ -59,7 +59,9 @@ static void joblist_push(gp_joblist *l, const gp_jobspec *js) {
 
 /* "FILE line N" or "--set #N". */
 static void where(const jf_ctx *c, int line, char *buf, size_t n) {
-  if (c->is_args)
+  if (c->is_args && line == 0)
+    snprintf(buf, n, "--set");
+  else if (c->is_args)
     snprintf(buf, n, "--set #%d", line);
   else
     snprintf(buf, n, "%s line %d", c->src, line);
@@ -244,7 +246,7 @@ static gp_rc expand(jf_ctx *c, gp_joblist *out, gp_error *err) {
     for (size_t k = 0; k < s->nkeys; k++) {
       total *= s->keys[k].nvals;
       if (total > GP_SWEEP_MAX_JOBS) {
-        where(c, s->line, w, sizeof w);
+        where(c, c->is_args ? 0 : s->line, w, sizeof w);
         rc = gp_error_set(err, GP_ERR_INVALID, "%s: [%s] expands to more than %d jobs", w,
                           s->name, GP_SWEEP_MAX_JOBS);
         goto end;
@@ -257,7 +259,7 @@ static gp_rc expand(jf_ctx *c, gp_joblist *out, gp_error *err) {
       size_t clen = 0;
       gp_params_defaults(&js.p);
       if (s->label[0] && gp_params_set(&js.p, "sweep", s->label, &e) != GP_OK) {
-        where(c, s->line, w, sizeof w);
+        where(c, c->is_args ? 0 : s->line, w, sizeof w);
         rc = gp_error_set(err, GP_ERR_INVALID, "%s: [%s]: %s", w, s->name, e.msg);
         goto end;
       }
@@ -277,12 +279,16 @@ static gp_rc expand(jf_ctx *c, gp_joblist *out, gp_error *err) {
       }
       gp_free(pick);
       if (gp_params_resolve(&js.p, &e) != GP_OK) {
-        where(c, s->line, w, sizeof w);
-        rc = gp_error_set(err, GP_ERR_INVALID, "%s: [%s]%s%s: %s", w, s->name,
-                          clen ? " job" : "", combo, e.msg);
+        where(c, c->is_args ? 0 : s->line, w, sizeof w);
+        if (c->is_args)
+          rc = gp_error_set(err, GP_ERR_INVALID, "%s:%s%s %s", w, clen ? " job" : "", combo,
+                            e.msg);
+        else
+          rc = gp_error_set(err, GP_ERR_INVALID, "%s: [%s]%s%s: %s", w, s->name,
+                            clen ? " job" : "", combo, e.msg);
         goto end;
       }
-      where(c, s->line, w, sizeof w);
+      where(c, c->is_args ? 0 : s->line, w, sizeof w);
       snprintf(js.origin, sizeof js.origin, "%.200s [%.40s]", w, s->name);
       joblist_push(&tmp, &js);
     }

@@ -1,0 +1,30 @@
+# Runner tests.  The C programs (test_*.c, added by tests/CMakeLists.txt)
+# also need the runner library; the shell tests drive the real grainpress
+# binary end to end (bash + the sqlite3 command-line tool).
+foreach(t runner_test_jobfile runner_test_schema runner_test_queue)
+  if(TARGET ${t})
+    target_link_libraries(${t} PRIVATE grainpress_runner)
+    target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/runner)
+  endif()
+endforeach()
+if(TARGET runner_test_schema)
+  target_compile_definitions(runner_test_schema PRIVATE
+    GP_TEST_DATA="${CMAKE_CURRENT_LIST_DIR}/data")
+endif()
+
+find_program(GP_BASH bash)
+find_program(GP_SQLITE3 sqlite3)
+if(GP_BASH AND GP_SQLITE3)
+  foreach(name enqueue_cli workers kill resume_signal)
+    if(NOT EXISTS ${CMAKE_CURRENT_LIST_DIR}/${name}.sh)
+      continue()
+    endif()
+    add_test(NAME runner_${name}
+             COMMAND ${GP_BASH} ${CMAKE_CURRENT_LIST_DIR}/${name}.sh $<TARGET_FILE:grainpress>
+                     ${CMAKE_SOURCE_DIR})
+    set_tests_properties(runner_${name} PROPERTIES LABELS runner TIMEOUT 300
+                         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  endforeach()
+else()
+  message(WARNING "bash or sqlite3 not found: the runner's end-to-end tests are skipped")
+endif()
