@@ -222,8 +222,9 @@ gp_rc gp_params_resolve(gp_params *p, gp_error *err) {
   if (q.dt == 0) q.dt = 0.8 * bound;
   if (q.dt > bound)
     return gp_error_set(err, GP_ERR_INVALID,
-                        "dt = %g: above the stability bound %.4g of the lightest contact "
-                        "(2 m_eff / gamma_n with d_min = %g); use dt <= %.4g",
+                        "dt = %g: above the stability bound %.4g of velocity Verlet for the "
+                        "lightest contact (d_min = %g, k_n, gamma_n; docs/physics.md); use "
+                        "dt <= %.4g",
                         q.dt, bound, q.d_min, bound);
   if (q.L_stop == 0 && q.s_max == 0) q.L_stop = 10.0 * q.D;
   double ratio = q.phi0 / (1.0 - q.phi0); /* L/s without slip (SPEC) */

@@ -1,0 +1,61 @@
+/* Repeatability: the same parameters and seed give a bitwise identical
+ * trajectory (1 thread twice, 2 threads twice); 1 and 2 threads agree to
+ * 1e-9 relative after 300 steps (the sums are added in another order). */
+#include <math.h>
+#include <string.h>
+
+#include "gp_test.h"
+#include "testsim.h"
+
+static gp_sim *run(int threads, int64_t steps) {
+  gp_params p;
+  gp_params_defaults(&p);
+  p.D = 3;
+  p.W = 4;
+  p.phi0 = 0.4;
+  p.I = 0.1;
+  p.s_max = 2;
+  p.t_settle = 0.05; /* the piston starts moving within the run */
+  gp_error e;
+  gp_sim *s = NULL;
+  CHECK_OK(gp_sim_create(&p, &s, &e), &e);
+  if (!s) exit(1);
+  gp_sim_set_threads(s, threads);
+  CHECK_OK(gp_sim_step(s, steps, &e), &e);
+  return s;
+}
+
+static int same(const gp_sim *a, const gp_sim *b) {
+  return a->n == b->n && !memcmp(a->x, b->x, a->n * sizeof *a->x) &&
+         !memcmp(a->v, b->v, a->n * sizeof *a->v) && !memcmp(a->w, b->w, a->n * sizeof *a->w) &&
+         !memcmp(a->id, b->id, a->n * sizeof *a->id) &&
+         !memcmp(a->wall, b->wall, a->n * sizeof *a->wall) && a->nl.npairs == b->nl.npairs &&
+         !memcmp(a->nl.hist, b->nl.hist, a->nl.npairs * sizeof *a->nl.hist);
+}
+
+int main(void) {
+  const int64_t steps = 3000;
+  gp_sim *a = run(1, steps), *b = run(1, steps);
+  CHECK(gp_sim_rebuilds(a) > 1);
+  CHECK(gp_sim_piston_x(a) > 0);
+  CHECK(same(a, b));
+  gp_sim *c = run(2, steps), *d = run(2, steps);
+  CHECK(same(c, d));
+  gp_sim_destroy(a);
+  gp_sim_destroy(b);
+  gp_sim_destroy(c);
+  gp_sim_destroy(d);
+  gp_sim *s1 = run(1, 300), *s2 = run(2, 300);
+  double dx = 0, dv = 0, vmax = 0;
+  for (size_t i = 0; i < s1->n; i++) /* grains are in the same order: same rebuild steps */
+    for (int k = 0; k < 3; k++) {
+      dx = fmax(dx, fabs(s1->x[i][k] - s2->x[i][k]));
+      dv = fmax(dv, fabs(s1->v[i][k] - s2->v[i][k]));
+      vmax = fmax(vmax, fabs(s1->v[i][k]));
+    }
+  CHECK(dx <= 1e-9);
+  CHECK(dv <= 1e-9 * fmax(vmax, 1e-3));
+  gp_sim_destroy(s1);
+  gp_sim_destroy(s2);
+  TEST_END();
+}

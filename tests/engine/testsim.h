@@ -1,0 +1,63 @@
+/* testsim.h: hand-built states for the engine's physics tests.  A cell of
+ * the given size with the grains placed where the test says, no fill. */
+#ifndef GP_TESTSIM_H
+#define GP_TESTSIM_H
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "grainpress/sim.h"
+#include "sim_impl.h"
+
+/* Params of a cell D x W x X with the piston practically still, s_max 1. */
+static inline void ts_params(gp_params *p, double D, double W, double X) {
+  gp_params_defaults(p);
+  p->D = D;
+  p->W = W;
+  p->X = X;
+  p->I = 1e-9;
+  p->s_max = 1;
+  p->sample_ds = 1;
+  p->phi0 = 0.1;
+}
+
+/* The step at which t = 0 (full gravity) for params p. */
+static inline int64_t gp_sim_settle_steps_for(const gp_params *p) {
+  gp_sim *probe = NULL;
+  gp_error e;
+  if (gp_sim_create_empty(p, &probe, &e)) {
+    fprintf(stderr, "gp_sim_settle_steps_for: %s\n", e.msg);
+    exit(2);
+  }
+  int64_t s0 = gp_sim_settle_steps(probe);
+  gp_sim_destroy(probe);
+  return s0;
+}
+
+/* A sim with n grains of diameters d at positions x (velocities v, may be
+ * NULL), at step `step` (step >= settle_steps means full gravity). */
+static inline gp_sim *ts_make(const gp_params *p, size_t n, const double (*x)[3],
+                              const double *d, const double (*v)[3], int64_t step) {
+  gp_sim *s = NULL;
+  gp_error e;
+  if (gp_sim_create_empty(p, &s, &e)) {
+    fprintf(stderr, "ts_make: %s\n", e.msg);
+    exit(2);
+  }
+  gp_sim_alloc_grains(s, n);
+  for (size_t i = 0; i < n; i++) {
+    s->id[i] = (uint32_t)i;
+    memcpy(s->x[i], x[i], sizeof s->x[i]);
+    if (v) memcpy(s->v[i], v[i], sizeof s->v[i]);
+    s->r[i] = 0.5 * d[i];
+    s->m[i] = d[i] * d[i] * d[i];
+    s->inv_m[i] = 1.0 / s->m[i];
+    s->inv_I[i] = 1.0 / (0.1 * s->m[i] * d[i] * d[i]);
+  }
+  s->step = step;
+  gp_nlist_rebuild(s);
+  gp_forces_compute(s);
+  return s;
+}
+
+#endif
