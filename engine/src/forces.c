@@ -214,7 +214,7 @@ void gp_forces_in_region(gp_sim *s) {
           s->caprec = 2 * (s->nrec + q->nrec);
           s->rec = gp_realloc(s->rec, s->caprec * sizeof *s->rec, "contacts");
         }
-        memcpy(s->rec + s->nrec, q->rec, q->nrec * sizeof *q->rec);
+        if (q->nrec) memcpy(s->rec + s->nrec, q->rec, q->nrec * sizeof *q->rec);
         s->nrec += q->nrec;
       }
     }
