@@ -277,6 +277,11 @@ static gp_rc write_file(const gp_run *r, const char *fname, const char *label,
                       strerror(errno));
     goto end;
   }
+  {
+    char point[640];
+    snprintf(point, sizeof point, "create %s", fname);
+    if ((rc = gp_h5_fault(err, point))) goto end;
+  }
   if ((rc = gp_h5_put_h5md(&h))) goto end;
   if ((rc = put_particles(&h, s))) goto end;
   if ((gp = gp_h5_group_create(&h, h.file, "grainpress")) < 0) goto fail;
@@ -354,6 +359,11 @@ gp_rc gp_checkpoint_save(const gp_run *r, const char *path, const gp_provenance 
   }
   if ((rc = write_file(r, tmp, label, prov, err))) goto end;
   if ((rc = gp_fsync_path(tmp, 0, err))) goto end;
+  if (gp_h5_fault_hook) {
+    char point[640];
+    snprintf(point, sizeof point, "fsynced %s", tmp);
+    if ((rc = gp_h5_fault(err, point))) goto end;
+  }
   {
     double t = gp_sim_time(r->sim);
     gp_xdmf_desc d = {base_name(path), r->sim->n, 1, &t};

@@ -32,6 +32,14 @@
  * one chunk (one checksum, one I/O), small enough for any chunk cache. */
 #define GP_H5_CHUNK_BYTES (4u << 20)
 
+int (*gp_h5_fault_hook)(const char *point) = NULL;
+
+gp_rc gp_h5_fault(gp_error *err, const char *point) {
+  if (gp_h5_fault_hook && gp_h5_fault_hook(point))
+    return gp_error_set(err, GP_ERR_IO, "injected failure at %s", point);
+  return GP_OK;
+}
+
 void gp_h5_quiet(void) { H5Eset_auto2(H5E_DEFAULT, NULL, NULL); }
 
 typedef struct stack_acc {
@@ -172,6 +180,11 @@ gp_rc gp_h5_write_ext(gp_h5 *h, hid_t loc, const char *name, hid_t memtype, int 
     gp_h5_stack_text(hs, sizeof hs);
     rc = gp_error_set(h->err, GP_ERR_IO, "%s: cannot write dataset %s: %s", h->path, full, hs);
     goto end;
+  }
+  if (gp_h5_fault_hook) {
+    char point[640];
+    snprintf(point, sizeof point, "dataset %s", full);
+    rc = gp_h5_fault(h->err, point);
   }
 end:
   if (dset >= 0 && H5Dclose(dset) < 0 && rc == GP_OK) {
@@ -635,14 +648,16 @@ gp_rc gp_h5_open_checked(gp_h5 *h, const char *path, const char *kind, int rdwr,
   }
   fapl = gp_h5_fapl();
   h->file = H5Fopen(path, rdwr ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl);
-  H5Pclose(fapl);
   if (h->file < 0) {
+    /* before any other HDF5 call: each one clears the error stack */
     int ck = gp_h5_stack_text(hs, sizeof hs);
+    H5Pclose(fapl);
     return gp_error_set(h->err, GP_ERR_CORRUPT, "%s: %s (%lld bytes): %s", h->path,
                         ck ? "checksum mismatch in the file's metadata"
                            : "truncated or damaged HDF5 file",
                         (long long)st.st_size, hs);
   }
+  H5Pclose(fapl);
   htri_t ex = H5Lexists(h->file, "grainpress", H5P_DEFAULT);
   if (ex <= 0) {
     int ck = gp_h5_stack_text(hs, sizeof hs);
@@ -772,15 +787,24 @@ gp_rc gp_file_replace(const char *tmp, const char *path, const char *prev, gp_er
   if (prev && stat(path, &st) == 0) {
     /* Keep the file path holds now as prev: a hard link keeps path itself
      * in place, so at every instant path or prev is a complete file. */
+    gp_rc rc;
     if (unlink(prev) != 0 && errno != ENOENT)
       return gp_error_set(err, GP_ERR_IO, "cannot remove old %s: %s", prev, strerror(errno));
+    if ((rc = gp_h5_fault(err, "removed prev"))) return rc;
     if (link(path, prev) != 0 && rename(path, prev) != 0)
       return gp_error_set(err, GP_ERR_IO, "cannot keep %s as %s: %s", path, prev,
                           strerror(errno));
+    if ((rc = gp_h5_fault(err, "linked prev"))) return rc;
   }
   if (rename(tmp, path) != 0)
     return gp_error_set(err, GP_ERR_IO, "cannot rename %s to %s: %s", tmp, path,
                         strerror(errno));
+  if (gp_h5_fault_hook) {
+    char point[1100];
+    snprintf(point, sizeof point, "renamed %s", path);
+    gp_rc rc = gp_h5_fault(err, point);
+    if (rc) return rc;
+  }
   return gp_fsync_parent(path, err);
 }
 

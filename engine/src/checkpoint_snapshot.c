@@ -134,13 +134,14 @@ gp_rc gp_snapshot_append(const gp_run *r, const char *path, gp_error *err) {
   if (stat(path, &st) != 0) {
     hid_t fapl = gp_h5_fapl();
     h.file = H5Fcreate(path, H5F_ACC_EXCL, H5P_DEFAULT, fapl);
-    H5Pclose(fapl);
     if (h.file < 0) {
       char hs[256];
-      gp_h5_stack_text(hs, sizeof hs);
+      gp_h5_stack_text(hs, sizeof hs); /* before H5Pclose clears the stack */
+      H5Pclose(fapl);
       rc = gp_error_set(err, GP_ERR_IO, "%s: cannot create: %s", label, hs);
       goto end;
     }
+    H5Pclose(fapl);
     if ((rc = snap_create(&h, s, rad, mass))) goto end;
   } else {
     hsize_t dims[1];
