@@ -10,7 +10,9 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -217,4 +219,56 @@ end:
   gp_free(times);
   gp_free(xmf);
   return rc;
+}
+
+gp_rc gp_snapshot_list_parse(const char *text, double s_max, double *s, size_t max,
+                             size_t *n, gp_error *err) {
+  size_t k = 0;
+  const char *p = text ? text : "";
+  *n = 0;
+  while (*p == ' ' || *p == '\t') p++;
+  if (!*p) return GP_OK;
+  for (;;) {
+    char *end;
+    errno = 0;
+    double v = strtod(p, &end);
+    const char *e = end;
+    while (*e == ' ' || *e == '\t') e++;
+    if (end == p || errno == ERANGE || (*e && *e != ',') || !isfinite(v)) {
+      size_t len = strcspn(p, ",");
+      return gp_error_set(err, GP_ERR_INVALID,
+                          "snapshot displacements \"%s\": \"%.*s\" is not a number (a comma "
+                          "list such as 5, 10, 20)",
+                          text, (int)len, p);
+    }
+    if (!(v > 0 && v <= s_max))
+      return gp_error_set(err, GP_ERR_INVALID,
+                          "snapshot displacements \"%s\": %g is outside (0, s_max = %g]", text, v,
+                          s_max);
+    if (k > 0 && !(v > s[k - 1]))
+      return gp_error_set(err, GP_ERR_INVALID,
+                          "snapshot displacements \"%s\": %g after %g, they must increase", text,
+                          v, s[k - 1]);
+    if (k == max)
+      return gp_error_set(err, GP_ERR_INVALID,
+                          "snapshot displacements \"%s\": more than %zu entries", text, max);
+    s[k++] = v;
+    if (!*e) break;
+    p = e + 1;
+    while (*p == ' ' || *p == '\t') p++;
+  }
+  *n = k;
+  return GP_OK;
+}
+
+int64_t gp_snapshot_step(const gp_run *r, double s) {
+  const gp_sim *sim = r->sim;
+  int64_t k0 = sim->settle_steps;
+  if (!(s > 0)) return k0;
+  if (!isfinite(s)) return INT64_MAX;
+  /* the estimate, then the exact first step by the piston's own formula */
+  int64_t k = k0 + (int64_t)ceil(s / (sim->u * sim->dt));
+  while (k > k0 && gp_sim_piston_at(sim, k - 1) >= s) k--;
+  while (gp_sim_piston_at(sim, k) < s) k++;
+  return k;
 }
