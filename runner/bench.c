@@ -220,7 +220,7 @@ static gp_rc bench_params(const bench_opts *o, gp_params *out, gp_error *err) {
   if (o->settle_time > 0.0) p.t_settle = o->settle_time;
   p.s_max = BENCH_S_MAX;
   snprintf(p.sweep, sizeof p.sweep, "bench");
-  double phi_max = gp_params_phi0_max(&p);
+  double phi_max = gp_params_phi0_lattice_max(&p);
   gp_rc rc = GP_ERR_INVALID;
   /* exact maximum first, then slightly below (floating-point slack) */
   const double shrink[3] = {1.0, 1.0 - 1e-9, 1.0 - 1e-6};

@@ -1,12 +1,15 @@
 /* fill.c: the initial state.  Grains with diameters uniform in [d_min, 1]
  * (GSL mt19937 seeded with the job's seed) on a hexagonal close-packed
- * lattice of spacing 1 (diameter-1 grains would touch), in whichever of two
+ * lattice of spacing a (1 when that holds the requested volume: diameter-1
+ * grains would touch; smaller for dense fills, the grains then grow to
+ * their diameters during the first 30% of the settling, see sim_impl.h
+ * gp_sim_radius_cap_at), in whichever of two
  * orientations holds more sites in the cell: close-packed layers parallel
  * to the plates (best for a gap of one or two diameters), or close-packed
  * planes upright, parallel to x-z and stacked across the width (best for
  * wider gaps).  Sites are filled level by level from the bottom until the
  * grains' volume reaches phi0 * nu_ref * W D X; the last level is thinned
- * at random: its sites are shuffled and filled in that order
+ * evenly along x (spread_along_x)
  * (docs/physics.md "Fill"). */
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
@@ -20,6 +23,7 @@
 typedef struct site {
   double x[3];
   size_t order;
+  double key; /* thinning order within a level */
 } site;
 
 /* Even count of lattice lines across a periodic width W with spacing >= a. */
@@ -67,9 +71,33 @@ static size_t lattice(double X, double W, double D, int upright, site *out) {
   return n;
 }
 
-size_t gp_fill_capacity(double X, double W, double D) {
-  size_t a = lattice(X, W, D, 0, NULL), b = lattice(X, W, D, 1, NULL);
-  return a > b ? a : b;
+/* Sites of spacing a: the unit lattice of the cell scaled by 1/a. */
+static size_t lattice_a(double X, double W, double D, double a, int upright, site *out) {
+  size_t n = lattice(X / a, W / a, D / a, upright, out);
+  if (out)
+    for (size_t k = 0; k < n; k++)
+      for (int c = 0; c < 3; c++) out[k].x[c] *= a;
+  return n;
+}
+
+size_t gp_fill_capacity(double X, double W, double D, double a) {
+  size_t p = lattice_a(X, W, D, a, 0, NULL), q = lattice_a(X, W, D, a, 1, NULL);
+  return p > q ? p : q;
+}
+
+double gp_fill_mean_volume(double d_min) {
+  /* E[d^3] for d uniform in [d_min, 1] */
+  double e3 = d_min >= 1.0 ? 1.0 : (1.0 - pow(d_min, 4)) / (4.0 * (1.0 - d_min));
+  return GP_PI / 6.0 * e3;
+}
+
+double gp_fill_spacing(const gp_params *q) {
+  double need = GP_FILL_MARGIN * q->phi0 * q->nu_ref * q->W * q->D * q->X / gp_fill_mean_volume(q->d_min);
+  for (int k = 100; k >= (int)lround(100 * GP_FILL_A_MIN); k--) {
+    double a = k / 100.0;
+    if ((double)gp_fill_capacity(q->X, q->W, q->D, a) >= need) return a;
+  }
+  return GP_FILL_A_MIN;
 }
 
 static int by_level(const void *pa, const void *pb) {
@@ -79,13 +107,43 @@ static int by_level(const void *pa, const void *pb) {
   return a->order < b->order ? -1 : (a->order > b->order);
 }
 
+static int by_x(const void *pa, const void *pb) {
+  const site *a = pa, *b = pb;
+  if (a->x[0] != b->x[0]) return a->x[0] < b->x[0] ? -1 : 1;
+  if (a->x[1] != b->x[1]) return a->x[1] < b->x[1] ? -1 : 1;
+  return 0;
+}
+
+static int by_key(const void *pa, const void *pb) {
+  const site *a = pa, *b = pb;
+  if (a->key != b->key) return a->key < b->key ? -1 : 1;
+  return a->order < b->order ? -1 : (a->order > b->order);
+}
+
+/* Order the sites of one level so that any leading part of them is spread
+ * evenly along x: rank them by x, then take ranks in the order of the
+ * golden-ratio sequence frac(u0 + k / phi) (a low-discrepancy sequence).  A
+ * thinned level then has the same density everywhere along the cell, which a
+ * random shuffle does not give in a narrow cell. */
+static void spread_along_x(site *lv, size_t m, double u0) {
+  qsort(lv, m, sizeof *lv, by_x);
+  const double ig = 0.6180339887498949;
+  for (size_t k = 0; k < m; k++) {
+    double f = u0 + (double)k * ig;
+    lv[k].key = f - floor(f);
+    lv[k].order = k;
+  }
+  qsort(lv, m, sizeof *lv, by_key);
+}
+
 gp_rc gp_fill(gp_sim *s, gp_error *err) {
   const gp_params *p = &s->p;
   const double X = s->box[0], W = s->box[1], D = s->box[2];
-  int upright = lattice(X, W, D, 1, NULL) > lattice(X, W, D, 0, NULL);
-  size_t ns = lattice(X, W, D, upright, NULL);
+  const double la = s->fill_a;
+  int upright = lattice_a(X, W, D, la, 1, NULL) > lattice_a(X, W, D, la, 0, NULL);
+  size_t ns = lattice_a(X, W, D, la, upright, NULL);
   site *sites = gp_malloc((ns ? ns : 1) * sizeof *sites, "fill sites");
-  lattice(X, W, D, upright, sites);
+  lattice_a(X, W, D, la, upright, sites);
   qsort(sites, ns, sizeof *sites, by_level);
   double *diam = gp_malloc((ns ? ns : 1) * sizeof *diam, "fill diameters");
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
@@ -97,7 +155,7 @@ gp_rc gp_fill(gp_sim *s, gp_error *err) {
   for (size_t a = 0; a < ns && !full;) {
     size_t b = a;
     while (b < ns && fabs(sites[b].x[2] - sites[a].x[2]) < 1e-9) b++;
-    gsl_ran_shuffle(rng, sites + a, b - a, sizeof *sites); /* thin the level at random */
+    spread_along_x(sites + a, b - a, gsl_rng_uniform(rng)); /* thin the level evenly */
     for (size_t k = a; k < b; k++) {
       double d = p->d_min + (1.0 - p->d_min) * gsl_rng_uniform(rng);
       double v = GP_PI / 6.0 * d * d * d;

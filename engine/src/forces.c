@@ -61,7 +61,7 @@ static inline void wall_contact(const gp_sim *s, const gp_law *law, size_t i, in
                                 double f[3], double t[3], gp_tbuf *tb) {
   gp_hist *hist = &s->wall[i][kind - 1];
   unsigned char *touch = &s->wall_touch[i][kind - 1];
-  double r = s->r[i];
+  double r = fmin(s->r[i], gp_sim_radius_cap_at(s, s->step));
   if (h >= r) {
     if (*touch) {
       *touch = 0;
@@ -115,6 +115,7 @@ void gp_forces_in_region(gp_sim *s) {
 
   const double (*restrict x)[3] = (const double (*)[3])s->x;
   const double *restrict r = s->r;
+  const double rcap = gp_sim_radius_cap_at(s, s->step); /* growth phase of the fill */
   gp_nlist *nl = &s->nl;
   size_t np = nl->npairs;
   size_t lo = np * (size_t)tid / (size_t)nth, hi = np * (size_t)(tid + 1) / (size_t)nth;
@@ -124,7 +125,7 @@ void gp_forces_in_region(gp_sim *s) {
     if (d[1] > halfW) d[1] -= W;
     else if (d[1] < -halfW) d[1] += W;
     const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    const double rs = r[i] + r[j];
+    const double ri = fmin(r[i], rcap), rj = fmin(r[j], rcap), rs = ri + rj;
     if (r2 >= rs * rs) {
       if (nl->touching[k]) {
         nl->touching[k] = 0;
@@ -134,8 +135,8 @@ void gp_forces_in_region(gp_sim *s) {
     }
     const double dist = sqrt(r2), delta = rs - dist, inv = 1.0 / dist;
     const double nv[3] = {d[0] * inv, d[1] * inv, d[2] * inv};
-    const double aP = r[i] - 0.5 * delta, aI = r[j] - 0.5 * delta;
-    const double reff = r[i] * r[j] / rs;
+    const double aP = ri - 0.5 * delta, aI = rj - 0.5 * delta;
+    const double reff = ri * rj / rs;
     double F[3], tP[3], tI[3];
     nl->touching[k] = 1;
     gp_contact_force(&law, nv, delta, dist, aP, aI, s->v[i], s->w[i], s->v[j], s->w[j], reff,
@@ -146,7 +147,7 @@ void gp_forces_in_region(gp_sim *s) {
       tt[i][a] += tP[a];
       tt[j][a] += tI[a];
     }
-    const double ov = delta / (2.0 * (r[i] < r[j] ? r[i] : r[j]));
+    const double ov = delta / (2.0 * (ri < rj ? ri : rj));
     if (ov > tb->max_overlap) {
       tb->max_overlap = ov;
       tb->ov_i = i;

@@ -10,7 +10,7 @@
 
 static void ref_wall(const gp_sim *s, const gp_law *law, size_t i, int kind, const double nw[3],
                      double h, const double vw[3], double f[3], double t[3]) {
-  double r = s->r[i];
+  double r = fmin(s->r[i], gp_sim_radius_cap_at(s, s->step));
   if (h >= r) return;
   static const double zero[3] = {0, 0, 0};
   gp_hist hist = s->wall_touch[i][kind - 1] ? s->wall[i][kind - 1] : (gp_hist){{0}, {0}};
@@ -28,6 +28,7 @@ void gp_sim_forces_reference(const gp_sim *s, double (*f)[3], double (*tq)[3]) {
   const double W = s->box[1];
   gp_law law = {s->p.k_n, s->p.gamma_n, s->p.k_t, s->p.gamma_t, s->p.mu_t, s->p.k_r,
                 s->p.gamma_r};
+  const double rcap = gp_sim_radius_cap_at(s, s->step);
   memset(f, 0, n * sizeof *f);
   memset(tq, 0, n * sizeof *tq);
   for (size_t a = 0; a < n; a++)
@@ -37,14 +38,15 @@ void gp_sim_forces_reference(const gp_sim *s, double (*f)[3], double (*tq)[3]) {
       for (int k = 0; k < 3; k++) d[k] = s->x[i][k] - s->x[j][k];
       d[1] -= W * round(d[1] / W);
       double dist = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-      double delta = s->r[i] + s->r[j] - dist;
+      double ri = fmin(s->r[i], rcap), rj = fmin(s->r[j], rcap);
+      double delta = ri + rj - dist;
       if (delta <= 0) continue;
       double nv[3] = {d[0] / dist, d[1] / dist, d[2] / dist};
       const gp_hist *old = gp_nlist_find_hist(s, s->id[i], s->id[j]);
       gp_hist hist = old ? *old : (gp_hist){{0}, {0}};
       double F[3], tP[3], tI[3];
-      double reff = s->r[i] * s->r[j] / (s->r[i] + s->r[j]);
-      gp_contact_force(&law, nv, delta, dist, s->r[i] - 0.5 * delta, s->r[j] - 0.5 * delta,
+      double reff = ri * rj / (ri + rj);
+      gp_contact_force(&law, nv, delta, dist, ri - 0.5 * delta, rj - 0.5 * delta,
                        s->v[i], s->w[i], s->v[j], s->w[j], reff, s->p.mu_r, s->dt, &hist, F,
                        tP, tI);
       for (int k = 0; k < 3; k++) {

@@ -186,19 +186,25 @@ double gp_params_dt_bound(const gp_params *p) {
   return bound;
 }
 
-static double mean_volume(double d_min) {
-  /* E[d^3] for d uniform in [d_min, 1] */
-  double e3 = (1.0 - pow(d_min, 4)) / (4.0 * (1.0 - d_min));
-  if (d_min >= 1.0) e3 = 1.0;
-  return GP_PI / 6.0 * e3;
-}
+/* Solid fraction of the cell's whole cross section above which a fill would
+ * not settle into a loose bed: random loose packing of frictional spheres. */
+#define GP_NU_SETTLED_MAX 0.55
 
-double gp_params_phi0_max(const gp_params *p) {
+/* Solid fraction of the fill lattice of spacing a, less gp_fill_spacing's margin. */
+static double lattice_nu(const gp_params *p, double a) {
   double W = p->W > 0 ? p->W : 100.0 / p->D;
   double X = p->X > 0 ? p->X : 100.0;
-  double sites_per_volume = (double)gp_fill_capacity(X, W, p->D) / (W * p->D * X);
-  /* 0.98: the diameters are random, a full lattice holds 2% less volume at times */
-  return 0.98 * sites_per_volume * mean_volume(p->d_min) / p->nu_ref;
+  double sites_per_volume = (double)gp_fill_capacity(X, W, p->D, a) / (W * p->D * X);
+  return sites_per_volume * gp_fill_mean_volume(p->d_min) / GP_FILL_MARGIN;
+}
+
+double gp_params_phi0_lattice_max(const gp_params *p) { return lattice_nu(p, 1.0) / p->nu_ref; }
+
+double gp_params_phi0_max(const gp_params *p) {
+  double nu_lattice = lattice_nu(p, GP_FILL_A_MIN);
+  /* a bed settled under gravity is no denser than random loose packing */
+  double nu = nu_lattice < GP_NU_SETTLED_MAX ? nu_lattice : GP_NU_SETTLED_MAX;
+  return nu / p->nu_ref;
 }
 
 gp_rc gp_params_resolve(gp_params *p, gp_error *err) {

@@ -10,6 +10,7 @@
 #ifndef GP_SIM_IMPL_H
 #define GP_SIM_IMPL_H
 
+#include <math.h>
 #include <stdint.h>
 
 #include "grainpress/sim.h"
@@ -60,6 +61,12 @@ struct gp_sim {
   int64_t settle_steps;
   double u;            /* piston speed */
   double box[3];       /* X, W, D */
+  /* Radius growth of the fill (docs/physics.md "Fill"): the lattice has
+   * spacing fill_a <= 1; during the first grow_steps steps every contact
+   * sees the radius min(r, cap(step)), cap rising linearly from fill_a / 2 to
+   * 1/2.  A pure function of the step, so nothing of it is saved. */
+  double fill_a;
+  int64_t grow_steps;
 
   size_t n;
   uint32_t *id;
@@ -129,8 +136,23 @@ gp_rc gp_sim_create_empty(const gp_params *p, gp_sim **out, gp_error *err);
 /* Fill the cell (fill.c). */
 gp_rc gp_fill(gp_sim *s, gp_error *err);
 
-/* Sites of the densest hexagonal fill lattice in an X by W by D cell (fill.c). */
-size_t gp_fill_capacity(double X, double W, double D);
+/* Sites of the hexagonal fill lattice of spacing a in an X by W by D cell (fill.c). */
+size_t gp_fill_capacity(double X, double W, double D, double a);
+/* The fill's lattice spacing for resolved params q: 1 when that lattice holds
+ * the requested volume with 5% to spare, else the largest spacing down to
+ * GP_FILL_A_MIN that does (fill.c). */
+double gp_fill_spacing(const gp_params *q);
+#define GP_FILL_A_MIN 0.75
+/* Volume margin of gp_fill_spacing: the lattice must hold 5% more than asked. */
+#define GP_FILL_MARGIN 1.05
+/* Expected grain volume for diameters uniform in [d_min, 1]. */
+double gp_fill_mean_volume(double d_min);
+
+/* The radius cap of the growth phase at step k (INFINITY when none). */
+static inline double gp_sim_radius_cap_at(const gp_sim *s, int64_t k) {
+  if (k >= s->grow_steps) return INFINITY;
+  return 0.5 * s->fill_a + 0.5 * (1.0 - s->fill_a) * (double)k / (double)s->grow_steps;
+}
 
 /* Look up the pair history of grains with ids a, b (a < b); NULL when none. */
 const gp_hist *gp_nlist_find_hist(const gp_sim *s, uint32_t ida, uint32_t idb);

@@ -13,7 +13,7 @@ static gp_sim *run(int threads, int64_t steps) {
   p.D = 3;
   p.W = 4;
   p.phi0 = 0.4;
-  p.I = 0.1;
+  p.I = 0.5; /* the piston reaches the grains within the run: rebuilds */
   p.s_max = 2;
   p.t_settle = 0.05; /* the piston starts moving within the run */
   gp_error e;

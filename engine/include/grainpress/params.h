@@ -87,10 +87,16 @@ double gp_params_get(const gp_params *p, const gp_param_info *info);
 
 /* Derived quantities. */
 double gp_params_piston_speed(const gp_params *p); /* u = I D^1.5 */
-/* Explicit stability bound of the over-damped dashpot for the lightest pair:
- * dt < 2 m_eff / gamma_n with m_eff = m_min / 2 (docs/physics.md). */
+/* Explicit stability bound of velocity Verlet for the lightest pair
+ * (m_eff = m_min / 2) with its spring and over-damped dashpot, and for its
+ * sliding and rolling springs: the smallest of them (docs/physics.md). */
 double gp_params_dt_bound(const gp_params *p);
-/* Densest phi0 the hexagonal fill reaches for this D, d_min and nu_ref. */
+/* Densest phi0 the fill reaches for this D, W, d_min and nu_ref: the lattice
+ * of the smallest spacing, or a settled cross-section solid fraction of 0.55,
+ * whichever is less. */
 double gp_params_phi0_max(const gp_params *p);
+/* Densest phi0 the lattice of spacing 1 holds (no growth phase): every
+ * layer that fits, less the fill's 5% margin for random diameters. */
+double gp_params_phi0_lattice_max(const gp_params *p);
 
 #endif

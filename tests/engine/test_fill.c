@@ -1,0 +1,77 @@
+/* The fill reaches the requested initial packing (issue 2): for phi0 from
+ * 0.1 to the densest the lattice allows, fill, settle under the gravity ramp
+ * (a short one, t_settle = 3) and measure nu over 5D <= x <= 10D with the
+ * coarse graining at t = 0 (SPEC "Observables").  The fill aims at
+ * nu = phi0 nu_ref, so nu / nu_ref must come within 0.02 of phi0.  The
+ * paper's phi0 = 0.66 at D = 1 is reached with a monolayer reference
+ * nu_ref = 0.43 (docs/physics.md "Fill").  phi0 = 0.6 at D = 3 needs a
+ * lattice finer than the largest diameter: the grains start shrunk and grow
+ * during the settling.  A request above what the fill can reach is refused
+ * with a message naming the maximum. */
+#include <math.h>
+#include <string.h>
+
+#include "gp_test.h"
+#include "grainpress/observe.h"
+#include "grainpress/sim.h"
+
+static double settled_phi0(double D, double W, double phi0, double nu_ref, double t_settle) {
+  gp_params p;
+  gp_params_defaults(&p);
+  p.D = D;
+  p.W = W;
+  p.phi0 = phi0;
+  p.nu_ref = nu_ref;
+  p.t_settle = t_settle;
+  p.s_max = 1;
+  gp_error e;
+  gp_sim *s = NULL;
+  if (gp_sim_create(&p, &s, &e) != GP_OK) {
+    fprintf(stderr, "phi0 = %g D = %g: %s\n", phi0, D, e.msg);
+    return NAN;
+  }
+  gp_sim_set_threads(s, 2);
+  gp_sim_record_contacts(s, 1);
+  if (gp_sim_step(s, gp_sim_settle_steps(s) - gp_sim_step_count(s), &e) != GP_OK) {
+    fprintf(stderr, "settle: %s\n", e.msg);
+    gp_sim_destroy(s);
+    return NAN;
+  }
+  gp_profile pr = {0};
+  double sum = 0;
+  int k = 0;
+  if (gp_cg_compute(s, &pr, &e) == GP_OK) {
+    for (size_t b = 0; b < pr.nbins; b++) {
+      double x = (b + 0.5) * pr.dx;
+      if (x >= 5 * D && x <= 10 * D) {
+        sum += gp_profile_at(&pr, b, GP_F_NU);
+        k++;
+      }
+    }
+  }
+  gp_profile_free(&pr);
+  gp_sim_destroy(s);
+  double got = k ? sum / k / nu_ref : NAN;
+  fprintf(stderr, "D = %g W = %g phi0 = %g nu_ref = %g: settled nu / nu_ref = %.4f\n", D, W,
+          phi0, nu_ref, got);
+  return got;
+}
+
+int main(void) {
+  const double req[] = {0.1, 0.45, 0.6}; /* 0.6: a lattice of spacing < 1, grown */
+  for (size_t i = 0; i < sizeof req / sizeof req[0]; i++)
+    CHECK_NEAR(settled_phi0(3, 6, req[i], 0.57, 3), req[i], 0.02);
+  CHECK_NEAR(settled_phi0(1, 20, 0.66, 0.43, 3), 0.66, 0.02);
+
+  gp_params p;
+  gp_params_defaults(&p);
+  p.D = 1; /* one layer of the smallest lattice holds nu <= 0.48 */
+  p.W = 20;
+  p.phi0 = 0.69;
+  p.nu_ref = 0.74;
+  gp_error e;
+  CHECK(gp_params_resolve(&p, &e) == GP_ERR_INVALID);
+  CHECK(strstr(e.msg, "phi0 = 0.69") && strstr(e.msg, "at most phi0 ="));
+  fprintf(stderr, "refused: %s\n", e.msg);
+  TEST_END();
+}
