@@ -111,6 +111,10 @@ static void one_split(const char *self, const gp_params *p, int threads, const g
   gp_run_destroy(c);
   unlink(mid);
   unlink(out);
+  snprintf(mid, sizeof mid, "resume_t%d_mid.xmf", threads);
+  snprintf(out, sizeof out, "resume_t%d_out.xmf", threads);
+  unlink(mid);
+  unlink(out);
 }
 
 int main(int argc, char **argv) {
