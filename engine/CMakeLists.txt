@@ -9,3 +9,12 @@ target_compile_definitions(grainpress_engine PRIVATE
   GP_BUILD_TYPE="${CMAKE_BUILD_TYPE}" ${HDF5_DEFINITIONS})
 target_include_directories(grainpress_engine PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(grainpress_engine PUBLIC GSL::gsl OpenMP::OpenMP_C ${HDF5_C_LIBRARIES} m)
+
+# The force loop's block kernel (contact.h gp_contact_block) vectorises only
+# when sqrt need not set errno and the cap's select may be if-converted.
+# Neither changes a result: sqrt never sees a negative here, and no code
+# reads FP exception flags (docs/performance.md).
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/forces.c PROPERTIES
+    COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+endif()

@@ -5,13 +5,28 @@
  *
  * A pure function of the two bodies' kinematics and one contact's history,
  * used for grain pairs and (with the wall's velocity, zero angular velocity
- * and dist = 0) for plates and piston.  No allocation, no globals. */
+ * and dist = 0) for plates and piston.  No allocation, no globals.
+ *
+ * This is the hot loop of the engine (docs/performance.md): it is always
+ * inlined, so that the wall calls (constant normal, w_I = 0, no rotation)
+ * fold their constants, and it is written to use few operations: the two
+ * cross products of v_rel are one, (aP w_P + aI w_I) x n; the torques of the
+ * sliding and rolling forces are one cross product each grain; the spring
+ * reset at the cap scales the spring instead of dividing by k when the
+ * dashpot is off (gamma = 0, the defaults), and the caller may pass 1/dist
+ * (gp_contact_law) where it has it. */
 #ifndef GP_CONTACT_H
 #define GP_CONTACT_H
 
 #include <math.h>
 
 #include "sim_impl.h"
+
+#if defined(__GNUC__)
+#define GP_HOT_INLINE static inline __attribute__((always_inline))
+#else
+#define GP_HOT_INLINE static inline
+#endif
 
 typedef struct gp_law {
   double k_n, gamma_n;
@@ -29,6 +44,104 @@ static inline double gp_dot(const double a[3], const double b[3]) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
+/* The law with 1/|x_P - x_I| given (inv_dist = 0 for a wall: no spring
+ * rotation).  Otherwise as gp_contact_force. */
+GP_HOT_INLINE double gp_contact_law(const gp_law *law, const double n[3], double delta,
+                                    double inv_dist, double aP, double aI,
+                                    const double vP[3], const double wP[3],
+                                    const double vI[3], const double wI[3], double r_eff,
+                                    double mu_r, double dt, gp_hist *h, double F[3],
+                                    double tP[3], double tI[3]) {
+  const double dv[3] = {vP[0] - vI[0], vP[1] - vI[1], vP[2] - vI[2]};
+  /* v_rel = [vP + wP x (c - xP)] - [vI + wI x (c - xI)], c - xP = -aP n, c - xI = aI n,
+   * i.e. dv - (aP wP + aI wI) x n */
+  const double ws[3] = {aP * wP[0] + aI * wI[0], aP * wP[1] + aI * wI[1],
+                        aP * wP[2] + aI * wI[2]};
+  double wsn[3];
+  gp_cross(ws, n, wsn);
+  const double vr[3] = {dv[0] - wsn[0], dv[1] - wsn[1], dv[2] - wsn[2]};
+  const double vn = gp_dot(vr, n);
+  const double vt[3] = {vr[0] - vn * n[0], vr[1] - vn * n[1], vr[2] - vn * n[2]};
+
+  /* normal: f_n = k delta - gamma v_n, not clamped */
+  const double fn = law->k_n * delta - law->gamma_n * vn;
+  const double afn = fabs(fn);
+
+  /* sliding spring: xi' = v_t - [xi . (vP - vI) / dist] n  (pairs), v_t (walls) */
+  double Ft[3] = {0, 0, 0};
+  if (law->k_t > 0) {
+    const double cap_t = law->mu_t * afn;
+    const double rot = gp_dot(h->t, dv) * inv_dist;
+    double F2 = 0;
+    for (int a = 0; a < 3; a++) {
+      h->t[a] += dt * (vt[a] - rot * n[a]);
+      Ft[a] = -law->k_t * h->t[a] - law->gamma_t * vt[a];
+      F2 += Ft[a] * Ft[a];
+    }
+    if (F2 > cap_t * cap_t) { /* slip: F_t at the cap, spring reset to -(F_t + gamma_t v_t)/k_t */
+      const double sc = cap_t / sqrt(F2);
+      for (int a = 0; a < 3; a++) Ft[a] *= sc;
+      if (law->gamma_t == 0) {
+        for (int a = 0; a < 3; a++) h->t[a] *= sc;
+      } else {
+        for (int a = 0; a < 3; a++) h->t[a] = -(Ft[a] + law->gamma_t * vt[a]) / law->k_t;
+      }
+    }
+  } else if (law->gamma_t > 0) {
+    const double cap_t = law->mu_t * afn;
+    double F2 = 0;
+    for (int a = 0; a < 3; a++) {
+      Ft[a] = -law->gamma_t * vt[a];
+      F2 += Ft[a] * Ft[a];
+    }
+    if (F2 > cap_t * cap_t) {
+      const double sc = cap_t / sqrt(F2);
+      for (int a = 0; a < 3; a++) Ft[a] *= sc;
+    }
+  }
+  for (int a = 0; a < 3; a++) F[a] = fn * n[a] + Ft[a];
+
+  /* rolling: v_r = -d n x (wP - wI), d = 2 R_eff; force F_r with the sliding spring's rules */
+  double Fr[3] = {0, 0, 0};
+  const double d = 2.0 * r_eff;
+  if (law->k_r > 0 || law->gamma_r > 0) {
+    const double dw[3] = {wP[0] - wI[0], wP[1] - wI[1], wP[2] - wI[2]};
+    double ndw[3];
+    gp_cross(n, dw, ndw);
+    const double vrol[3] = {-d * ndw[0], -d * ndw[1], -d * ndw[2]};
+    const double cap_r = mu_r * afn;
+    if (law->k_r > 0) {
+      const double rot = gp_dot(h->r, dv) * inv_dist;
+      for (int a = 0; a < 3; a++) h->r[a] += dt * (vrol[a] - rot * n[a]);
+    }
+    double F2 = 0;
+    for (int a = 0; a < 3; a++) {
+      Fr[a] = -law->k_r * h->r[a] - law->gamma_r * vrol[a];
+      F2 += Fr[a] * Fr[a];
+    }
+    if (F2 > cap_r * cap_r) {
+      const double sc = cap_r / sqrt(F2);
+      for (int a = 0; a < 3; a++) Fr[a] *= sc;
+      if (law->k_r > 0) {
+        if (law->gamma_r == 0) {
+          for (int a = 0; a < 3; a++) h->r[a] *= sc;
+        } else {
+          for (int a = 0; a < 3; a++) h->r[a] = -(Fr[a] + law->gamma_r * vrol[a]) / law->k_r;
+        }
+      }
+    }
+  }
+
+  /* torques: the contact force F = f_n n + F_t at c gives (c - xP) x F = -aP n x F_t on P and
+   * (c - xI) x (-F) = -aI n x F_t on I; the rolling force d n x F_r on P, the opposite on I */
+  const double qP[3] = {d * Fr[0] - aP * Ft[0], d * Fr[1] - aP * Ft[1], d * Fr[2] - aP * Ft[2]};
+  const double qI[3] = {-aI * Ft[0] - d * Fr[0], -aI * Ft[1] - d * Fr[1],
+                        -aI * Ft[2] - d * Fr[2]};
+  gp_cross(n, qP, tP);
+  gp_cross(n, qI, tI);
+  return fn;
+}
+
 /* One contact between P and I.
  *   n      unit normal from I to P
  *   delta  overlap (> 0)
@@ -39,97 +152,139 @@ static inline double gp_dot(const double a[3], const double b[3]) {
  *   h      the contact's history, advanced by dt
  * Out: F the force on P (I feels -F), tP and tI the torques on P and I.
  * Returns f_n (for the friction caps' |f_n| and diagnostics). */
-static inline double gp_contact_force(const gp_law *law, const double n[3], double delta,
+GP_HOT_INLINE double gp_contact_force(const gp_law *law, const double n[3], double delta,
                                       double dist, double aP, double aI, const double vP[3],
                                       const double wP[3], const double vI[3],
                                       const double wI[3], double r_eff, double mu_r,
                                       double dt, gp_hist *h, double F[3], double tP[3],
                                       double tI[3]) {
-  double dv[3] = {vP[0] - vI[0], vP[1] - vI[1], vP[2] - vI[2]};
-  double wPn[3], wIn[3];
-  gp_cross(wP, n, wPn);
-  gp_cross(wI, n, wIn);
-  /* v_rel = [vP + wP x (c - xP)] - [vI + wI x (c - xI)], c - xP = -aP n, c - xI = aI n */
-  double vr[3];
-  for (int a = 0; a < 3; a++) vr[a] = dv[a] - aP * wPn[a] - aI * wIn[a];
-  double vn = gp_dot(vr, n);
-  double vt[3] = {vr[0] - vn * n[0], vr[1] - vn * n[1], vr[2] - vn * n[2]};
+  return gp_contact_law(law, n, delta, dist > 0 ? 1.0 / dist : 0.0, aP, aI, vP, wP, vI, wI,
+                        r_eff, mu_r, dt, h, F, tP, tI);
+}
 
-  /* normal: f_n = k delta - gamma v_n, not clamped */
-  double fn = law->k_n * delta - law->gamma_n * vn;
-  double cap_t = law->mu_t * fabs(fn);
+/* ---- the same law for a block of grain pairs, structure of arrays ----
+ *
+ * The force loop gathers up to GP_BLOCK touching pairs, runs this kernel,
+ * then scatters forces and histories back in pair order (so the per-grain
+ * sums are added in the same order as one pair at a time).  The kernel is
+ * gp_contact_law operation for operation, with the cap's branch replaced by
+ * a scale of 1 (x * 1.0 == x), so it gives the same bits; written as one
+ * loop over the block so that the compiler vectorises it across pairs.  It
+ * covers the SPEC.md defaults (k_t, k_r > 0, gamma_t = gamma_r = 0, see
+ * gp_law_blockable); other laws take gp_contact_law pair by pair. */
+#define GP_BLOCK 32
 
-  /* sliding spring: xi' = v_t - [xi . (vP - vI) / dist] n  (pairs), v_t (walls) */
-  double Ft[3] = {0, 0, 0};
-  if (law->k_t > 0) {
-    double rot = dist > 0 ? gp_dot(h->t, dv) / dist : 0.0;
-    for (int a = 0; a < 3; a++) h->t[a] += dt * (vt[a] - rot * n[a]);
-    double F2 = 0;
-    for (int a = 0; a < 3; a++) {
-      Ft[a] = -law->k_t * h->t[a] - law->gamma_t * vt[a];
-      F2 += Ft[a] * Ft[a];
-    }
-    if (F2 > cap_t * cap_t) {
-      double sc = cap_t / sqrt(F2);
-      for (int a = 0; a < 3; a++) {
-        Ft[a] *= sc;
-        h->t[a] = -(Ft[a] + law->gamma_t * vt[a]) / law->k_t;
-      }
-    }
-  } else if (law->gamma_t > 0) {
-    double F2 = 0;
-    for (int a = 0; a < 3; a++) {
-      Ft[a] = -law->gamma_t * vt[a];
-      F2 += Ft[a] * Ft[a];
-    }
-    if (F2 > cap_t * cap_t) {
-      double sc = cap_t / sqrt(F2);
-      for (int a = 0; a < 3; a++) Ft[a] *= sc;
-    }
+typedef struct gp_pair_block {
+  /* in: branch d = x_P - x_I (minimum image), radii, dv = v_P - v_I, spins */
+  double dx[GP_BLOCK], dy[GP_BLOCK], dz[GP_BLOCK], ri[GP_BLOCK], rj[GP_BLOCK];
+  double dvx[GP_BLOCK], dvy[GP_BLOCK], dvz[GP_BLOCK];
+  double wPx[GP_BLOCK], wPy[GP_BLOCK], wPz[GP_BLOCK];
+  double wIx[GP_BLOCK], wIy[GP_BLOCK], wIz[GP_BLOCK];
+  /* in and out: the sliding and rolling springs */
+  double htx[GP_BLOCK], hty[GP_BLOCK], htz[GP_BLOCK];
+  double hrx[GP_BLOCK], hry[GP_BLOCK], hrz[GP_BLOCK];
+  /* out: force on P, torques on P and I, overlap, normal, lever arm of P */
+  double Fx[GP_BLOCK], Fy[GP_BLOCK], Fz[GP_BLOCK];
+  double tPx[GP_BLOCK], tPy[GP_BLOCK], tPz[GP_BLOCK];
+  double tIx[GP_BLOCK], tIy[GP_BLOCK], tIz[GP_BLOCK];
+  double delta[GP_BLOCK], nx[GP_BLOCK], ny[GP_BLOCK], nz[GP_BLOCK], aP[GP_BLOCK];
+} gp_pair_block;
+
+/* Whether gp_contact_block applies to this law. */
+static inline int gp_law_blockable(const gp_law *law) {
+  return law->k_t > 0 && law->k_r > 0 && law->gamma_t == 0 && law->gamma_r == 0;
+}
+
+/* Pairs 0..nb-1 of b, all touching (|d| < ri + rj); mu_r the rolling cap. */
+GP_HOT_INLINE void gp_contact_block(const gp_law *law, double mu_r, double dt, int nb,
+                                    gp_pair_block *restrict b) {
+  const double k_n = law->k_n, gamma_n = law->gamma_n, k_t = law->k_t, mu_t = law->mu_t;
+  const double k_r = law->k_r, gamma_t = law->gamma_t, gamma_r = law->gamma_r;
+  for (int e = 0; e < nb; e++) {
+    const double dx = b->dx[e], dy = b->dy[e], dz = b->dz[e];
+    const double r2 = dx * dx + dy * dy + dz * dz;
+    const double ri = b->ri[e], rj = b->rj[e], rs = ri + rj;
+    const double dist = sqrt(r2), delta = rs - dist, inv = 1.0 / dist;
+    const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+    const double aP = ri - 0.5 * delta, aI = rj - 0.5 * delta;
+    const double reff = ri * rj / rs;
+    const double dvx = b->dvx[e], dvy = b->dvy[e], dvz = b->dvz[e];
+    const double wPx = b->wPx[e], wPy = b->wPy[e], wPz = b->wPz[e];
+    const double wIx = b->wIx[e], wIy = b->wIy[e], wIz = b->wIz[e];
+    /* v_rel = dv - (aP wP + aI wI) x n */
+    const double wsx = aP * wPx + aI * wIx, wsy = aP * wPy + aI * wIy,
+                 wsz = aP * wPz + aI * wIz;
+    const double vrx = dvx - (wsy * nz - wsz * ny), vry = dvy - (wsz * nx - wsx * nz),
+                 vrz = dvz - (wsx * ny - wsy * nx);
+    const double vn = vrx * nx + vry * ny + vrz * nz;
+    const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
+    const double fn = k_n * delta - gamma_n * vn;
+    const double afn = fabs(fn);
+    /* sliding */
+    const double cap_t = mu_t * afn;
+    double htx = b->htx[e], hty = b->hty[e], htz = b->htz[e];
+    const double rot = (htx * dvx + hty * dvy + htz * dvz) * inv;
+    htx += dt * (vtx - rot * nx);
+    hty += dt * (vty - rot * ny);
+    htz += dt * (vtz - rot * nz);
+    double Ftx = -k_t * htx - gamma_t * vtx, Fty = -k_t * hty - gamma_t * vty,
+           Ftz = -k_t * htz - gamma_t * vtz;
+    const double F2 = Ftx * Ftx + Fty * Fty + Ftz * Ftz;
+    const int slip = F2 > cap_t * cap_t;
+    const double sq = sqrt(slip ? F2 : 1.0), sct = cap_t / sq, sc = slip ? sct : 1.0;
+    Ftx *= sc;
+    Fty *= sc;
+    Ftz *= sc;
+    htx *= sc;
+    hty *= sc;
+    htz *= sc;
+    b->Fx[e] = fn * nx + Ftx;
+    b->Fy[e] = fn * ny + Fty;
+    b->Fz[e] = fn * nz + Ftz;
+    /* rolling */
+    const double d = 2.0 * reff;
+    const double dwx = wPx - wIx, dwy = wPy - wIy, dwz = wPz - wIz;
+    const double vrolx = -d * (ny * dwz - nz * dwy), vroly = -d * (nz * dwx - nx * dwz),
+                 vrolz = -d * (nx * dwy - ny * dwx);
+    const double cap_r = mu_r * afn;
+    double hrx = b->hrx[e], hry = b->hry[e], hrz = b->hrz[e];
+    const double rotr = (hrx * dvx + hry * dvy + hrz * dvz) * inv;
+    hrx += dt * (vrolx - rotr * nx);
+    hry += dt * (vroly - rotr * ny);
+    hrz += dt * (vrolz - rotr * nz);
+    double Frx = -k_r * hrx - gamma_r * vrolx, Fry = -k_r * hry - gamma_r * vroly,
+           Frz = -k_r * hrz - gamma_r * vrolz;
+    const double R2 = Frx * Frx + Fry * Fry + Frz * Frz;
+    const int roll = R2 > cap_r * cap_r;
+    const double sqr = sqrt(roll ? R2 : 1.0), scr0 = cap_r / sqr, scr = roll ? scr0 : 1.0;
+    Frx *= scr;
+    Fry *= scr;
+    Frz *= scr;
+    hrx *= scr;
+    hry *= scr;
+    hrz *= scr;
+    /* torques, as gp_contact_law */
+    const double qPx = d * Frx - aP * Ftx, qPy = d * Fry - aP * Fty, qPz = d * Frz - aP * Ftz;
+    const double qIx = -aI * Ftx - d * Frx, qIy = -aI * Fty - d * Fry,
+                 qIz = -aI * Ftz - d * Frz;
+    b->tPx[e] = ny * qPz - nz * qPy;
+    b->tPy[e] = nz * qPx - nx * qPz;
+    b->tPz[e] = nx * qPy - ny * qPx;
+    b->tIx[e] = ny * qIz - nz * qIy;
+    b->tIy[e] = nz * qIx - nx * qIz;
+    b->tIz[e] = nx * qIy - ny * qIx;
+    b->htx[e] = htx;
+    b->hty[e] = hty;
+    b->htz[e] = htz;
+    b->hrx[e] = hrx;
+    b->hry[e] = hry;
+    b->hrz[e] = hrz;
+    b->delta[e] = delta;
+    b->nx[e] = nx;
+    b->ny[e] = ny;
+    b->nz[e] = nz;
+    b->aP[e] = aP;
   }
-  for (int a = 0; a < 3; a++) F[a] = fn * n[a] + Ft[a];
-
-  /* torques of the contact force: (c - xP) x F = -aP n x Ft; (c - xI) x (-F) = -aI n x Ft */
-  double nFt[3];
-  gp_cross(n, Ft, nFt);
-  for (int a = 0; a < 3; a++) {
-    tP[a] = -aP * nFt[a];
-    tI[a] = -aI * nFt[a];
-  }
-
-  /* rolling: v_r = -d n x (wP - wI), d = 2 R_eff; torque d n x F_r on P, opposite on I */
-  if (law->k_r > 0 || law->gamma_r > 0) {
-    double d = 2.0 * r_eff;
-    double dw[3] = {wP[0] - wI[0], wP[1] - wI[1], wP[2] - wI[2]};
-    double ndw[3];
-    gp_cross(n, dw, ndw);
-    double vrol[3] = {-d * ndw[0], -d * ndw[1], -d * ndw[2]};
-    double cap_r = mu_r * fabs(fn);
-    double Fr[3];
-    double F2 = 0;
-    if (law->k_r > 0) {
-      double rot = dist > 0 ? gp_dot(h->r, dv) / dist : 0.0;
-      for (int a = 0; a < 3; a++) h->r[a] += dt * (vrol[a] - rot * n[a]);
-    }
-    for (int a = 0; a < 3; a++) {
-      Fr[a] = -law->k_r * h->r[a] - law->gamma_r * vrol[a];
-      F2 += Fr[a] * Fr[a];
-    }
-    if (F2 > cap_r * cap_r) {
-      double sc = cap_r / sqrt(F2);
-      for (int a = 0; a < 3; a++) {
-        Fr[a] *= sc;
-        if (law->k_r > 0) h->r[a] = -(Fr[a] + law->gamma_r * vrol[a]) / law->k_r;
-      }
-    }
-    double nFr[3];
-    gp_cross(n, Fr, nFr);
-    for (int a = 0; a < 3; a++) {
-      tP[a] += d * nFr[a];
-      tI[a] -= d * nFr[a];
-    }
-  }
-  return fn;
 }
 
 #endif

@@ -37,6 +37,16 @@ static void push_record(gp_tbuf *tb, uint32_t i, uint32_t j, int kind, double ov
   memcpy(r->c, c, sizeof r->c);
 }
 
+/* The block kernel, compiled for the baseline and for AVX2 and AVX-512
+ * machines, chosen at load time (GCC target_clones).  Every version gives
+ * the same bits: the operations are IEEE ones lane by lane, in the same
+ * order, with no contraction into FMA (ISO C mode: -ffp-contract=off). */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
+    __GNUC__ >= 11
+#define GP_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define GP_CLONES
+#endif
 void gp_sim_prepare_threads(gp_sim *s) {
   if (s->ntb == s->threads && s->tb && s->tb_n == s->n) return;
   for (int t = 0; t < s->ntb; t++) {
@@ -54,14 +64,18 @@ void gp_sim_prepare_threads(gp_sim *s) {
   }
 }
 
-/* One wall contact of grain i: plane with unit normal nw (into the cell),
- * signed distance h of the centre from the plane, wall velocity vw. */
-static inline void wall_contact(const gp_sim *s, const gp_law *law, size_t i, int kind,
-                                const double nw[3], double h, const double vw[3],
-                                double f[3], double t[3], gp_tbuf *tb) {
+/* One wall contact of grain i, called when the grain reaches the wall
+ * (h < r) or was touching it: plane with unit normal nw (into the cell),
+ * signed distance h of the centre from the plane, wall velocity vw, r the
+ * grain's radius as contacts see it.  Out of line: few grains touch a wall,
+ * and the per-grain pass stays small. */
+static __attribute__((noinline)) void wall_contact(const gp_sim *s, const gp_law *law,
+                                                  size_t i, double r, int kind,
+                                                  const double nw[3], double h,
+                                                  const double vw[3], double f[3],
+                                                  double t[3], gp_tbuf *tb) {
   gp_hist *hist = &s->wall[i][kind - 1];
   unsigned char *touch = &s->wall_touch[i][kind - 1];
-  double r = fmin(s->r[i], gp_sim_radius_cap_at(s, s->step));
   if (h >= r) {
     if (*touch) {
       *touch = 0;
@@ -72,8 +86,8 @@ static inline void wall_contact(const gp_sim *s, const gp_law *law, size_t i, in
   static const double zero[3] = {0, 0, 0};
   double delta = r - h, F[3], tP[3], tI[3];
   *touch = 1;
-  gp_contact_force(law, nw, delta, 0.0, r - 0.5 * delta, 0.0, s->v[i], s->w[i], vw, zero, r,
-                   s->p.mu_r_wall, s->dt, hist, F, tP, tI);
+  gp_contact_law(law, nw, delta, 0.0, r - 0.5 * delta, 0.0, s->v[i], s->w[i], vw, zero, r,
+                 s->p.mu_r_wall, s->dt, hist, F, tP, tI);
   for (int a = 0; a < 3; a++) {
     f[a] += F[a];
     t[a] += tP[a];
@@ -97,7 +111,7 @@ static inline void wall_contact(const gp_sim *s, const gp_law *law, size_t i, in
   }
 }
 
-void gp_forces_in_region(gp_sim *s) {
+GP_CLONES void gp_forces_in_region(gp_sim *s) {
   const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
   gp_tbuf *tb = &s->tb[tid];
   const size_t n = s->n;
@@ -119,48 +133,157 @@ void gp_forces_in_region(gp_sim *s) {
   gp_nlist *nl = &s->nl;
   size_t np = nl->npairs;
   size_t lo = np * (size_t)tid / (size_t)nth, hi = np * (size_t)(tid + 1) / (size_t)nth;
-  for (size_t k = lo; k < hi; k++) {
-    const uint32_t i = nl->pair[k][0], j = nl->pair[k][1];
-    double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
-    if (d[1] > halfW) d[1] -= W;
-    else if (d[1] < -halfW) d[1] += W;
-    const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    const double ri = fmin(r[i], rcap), rj = fmin(r[j], rcap), rs = ri + rj;
-    if (r2 >= rs * rs) {
-      if (nl->touching[k]) {
-        nl->touching[k] = 0;
-        memset(&nl->hist[k], 0, sizeof nl->hist[k]);
+  /* the thread's running results in locals: the force stores below may alias *tb */
+  double max_ov = 0;
+  uint32_t ov_i = 0, ov_j = 0;
+  size_t ncontacts = 0;
+  const int record = s->record;
+  const uint32_t (*restrict pair)[2] = (const uint32_t (*)[2])nl->pair;
+  unsigned char *restrict touching = nl->touching;
+  gp_hist *restrict hist = nl->hist;
+  const double (*restrict v)[3] = (const double (*)[3])s->v;
+  const double (*restrict w)[3] = (const double (*)[3])s->w;
+  if (gp_law_blockable(&law)) {
+    /* gather touching pairs into a block, run the law on the block, scatter in pair order */
+    gp_pair_block B;
+    size_t bk[GP_BLOCK];
+    uint32_t bi[GP_BLOCK], bj[GP_BLOCK];
+    int nb = 0;
+    for (size_t k = lo; k <= hi; k++) {
+      if (k < hi) {
+        const uint32_t i = pair[k][0], j = pair[k][1];
+        double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
+        if (d[1] > halfW) d[1] -= W;
+        else if (d[1] < -halfW) d[1] += W;
+        const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        const double ri = r[i] < rcap ? r[i] : rcap, rj = r[j] < rcap ? r[j] : rcap;
+        const double rs = ri + rj;
+        if (r2 >= rs * rs) {
+          if (touching[k]) {
+            touching[k] = 0;
+            memset(&hist[k], 0, sizeof hist[k]);
+          }
+          continue;
+        }
+        touching[k] = 1;
+        B.dx[nb] = d[0];
+        B.dy[nb] = d[1];
+        B.dz[nb] = d[2];
+        B.ri[nb] = ri;
+        B.rj[nb] = rj;
+        B.dvx[nb] = v[i][0] - v[j][0];
+        B.dvy[nb] = v[i][1] - v[j][1];
+        B.dvz[nb] = v[i][2] - v[j][2];
+        B.wPx[nb] = w[i][0];
+        B.wPy[nb] = w[i][1];
+        B.wPz[nb] = w[i][2];
+        B.wIx[nb] = w[j][0];
+        B.wIy[nb] = w[j][1];
+        B.wIz[nb] = w[j][2];
+        const gp_hist *h = &hist[k];
+        B.htx[nb] = h->t[0];
+        B.hty[nb] = h->t[1];
+        B.htz[nb] = h->t[2];
+        B.hrx[nb] = h->r[0];
+        B.hry[nb] = h->r[1];
+        B.hrz[nb] = h->r[2];
+        bk[nb] = k;
+        bi[nb] = i;
+        bj[nb] = j;
+        if (++nb < GP_BLOCK) continue;
       }
-      continue;
+      if (nb == 0) continue;
+      gp_contact_block(&law, mu_r, dt, nb, &B);
+      for (int e = 0; e < nb; e++) {
+        const uint32_t i = bi[e], j = bj[e];
+        gp_hist *h = &hist[bk[e]];
+        h->t[0] = B.htx[e];
+        h->t[1] = B.hty[e];
+        h->t[2] = B.htz[e];
+        h->r[0] = B.hrx[e];
+        h->r[1] = B.hry[e];
+        h->r[2] = B.hrz[e];
+        const double F[3] = {B.Fx[e], B.Fy[e], B.Fz[e]};
+        tf[i][0] += F[0];
+        tf[i][1] += F[1];
+        tf[i][2] += F[2];
+        tf[j][0] -= F[0];
+        tf[j][1] -= F[1];
+        tf[j][2] -= F[2];
+        tt[i][0] += B.tPx[e];
+        tt[i][1] += B.tPy[e];
+        tt[i][2] += B.tPz[e];
+        tt[j][0] += B.tIx[e];
+        tt[j][1] += B.tIy[e];
+        tt[j][2] += B.tIz[e];
+        const double ri = B.ri[e], rj = B.rj[e], delta = B.delta[e];
+        const double ov = delta / (2.0 * (ri < rj ? ri : rj));
+        if (ov > max_ov) {
+          max_ov = ov;
+          ov_i = i;
+          ov_j = j;
+        }
+        if (record) {
+          const double d[3] = {B.dx[e], B.dy[e], B.dz[e]};
+          const double c[3] = {x[i][0] - B.aP[e] * B.nx[e], x[i][1] - B.aP[e] * B.ny[e],
+                               x[i][2] - B.aP[e] * B.nz[e]};
+          push_record(tb, i, j, GP_CONTACT_PAIR, delta, F, d, c);
+        }
+      }
+      ncontacts += (size_t)nb;
+      nb = 0;
     }
-    const double dist = sqrt(r2), delta = rs - dist, inv = 1.0 / dist;
-    const double nv[3] = {d[0] * inv, d[1] * inv, d[2] * inv};
-    const double aP = ri - 0.5 * delta, aI = rj - 0.5 * delta;
-    const double reff = ri * rj / rs;
-    double F[3], tP[3], tI[3];
-    nl->touching[k] = 1;
-    gp_contact_force(&law, nv, delta, dist, aP, aI, s->v[i], s->w[i], s->v[j], s->w[j], reff,
-                     mu_r, dt, &nl->hist[k], F, tP, tI);
-    for (int a = 0; a < 3; a++) {
-      tf[i][a] += F[a];
-      tf[j][a] -= F[a];
-      tt[i][a] += tP[a];
-      tt[j][a] += tI[a];
-    }
-    const double ov = delta / (2.0 * (ri < rj ? ri : rj));
-    if (ov > tb->max_overlap) {
-      tb->max_overlap = ov;
-      tb->ov_i = i;
-      tb->ov_j = j;
-      tb->ov_kind = GP_CONTACT_PAIR;
-    }
-    tb->ncontacts++;
-    if (s->record) {
-      double c[3];
-      for (int a = 0; a < 3; a++) c[a] = x[i][a] - aP * nv[a];
-      push_record(tb, i, j, GP_CONTACT_PAIR, delta, F, d, c);
+  } else {
+    for (size_t k = lo; k < hi; k++) {
+      const uint32_t i = pair[k][0], j = pair[k][1];
+      double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
+      if (d[1] > halfW) d[1] -= W;
+      else if (d[1] < -halfW) d[1] += W;
+      const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      /* min(r, rcap) as a compare, not a libm fmin call: radii are never NaN */
+      const double ri = r[i] < rcap ? r[i] : rcap, rj = r[j] < rcap ? r[j] : rcap, rs = ri + rj;
+      if (r2 >= rs * rs) {
+        if (touching[k]) {
+          touching[k] = 0;
+          memset(&hist[k], 0, sizeof hist[k]);
+        }
+        continue;
+      }
+      const double dist = sqrt(r2), delta = rs - dist, inv = 1.0 / dist;
+      const double nv[3] = {d[0] * inv, d[1] * inv, d[2] * inv};
+      const double aP = ri - 0.5 * delta, aI = rj - 0.5 * delta;
+      const double reff = ri * rj / rs;
+      double F[3], tP[3], tI[3];
+      touching[k] = 1;
+      gp_contact_law(&law, nv, delta, inv, aP, aI, v[i], w[i], v[j], w[j], reff, mu_r, dt,
+                     &hist[k], F, tP, tI);
+      for (int a = 0; a < 3; a++) {
+        tf[i][a] += F[a];
+        tf[j][a] -= F[a];
+        tt[i][a] += tP[a];
+        tt[j][a] += tI[a];
+      }
+      const double ov = delta / (2.0 * (ri < rj ? ri : rj));
+      if (ov > max_ov) {
+        max_ov = ov;
+        ov_i = i;
+        ov_j = j;
+      }
+      ncontacts++;
+      if (record) {
+        double c[3];
+        for (int a = 0; a < 3; a++) c[a] = x[i][a] - aP * nv[a];
+        push_record(tb, i, j, GP_CONTACT_PAIR, delta, F, d, c);
+      }
     }
   }
+  if (max_ov > 0) {
+    tb->max_overlap = max_ov;
+    tb->ov_i = ov_i;
+    tb->ov_j = ov_j;
+    tb->ov_kind = GP_CONTACT_PAIR;
+  }
+  tb->ncontacts = ncontacts;
 #pragma omp barrier
 
   const double g = gp_sim_gravity_at(s, s->step);
@@ -179,10 +302,18 @@ void gp_forces_in_region(gp_sim *s) {
         t[a] += s->tb[b].tq[i][a];
       }
     }
-    wall_contact(s, &law, i, GP_CONTACT_BOTTOM, n_bot, x[i][2], still, f, t, tb);
-    wall_contact(s, &law, i, GP_CONTACT_TOP, n_top, D - x[i][2], still, f, t, tb);
-    wall_contact(s, &law, i, GP_CONTACT_PISTON, n_pis, x[i][0] - xp, vpist, f, t, tb);
-    wall_contact(s, &law, i, GP_CONTACT_FAR, n_far, X - x[i][0], still, f, t, tb);
+    /* the radius min(r, rcap) of the growth phase (r itself once it is over) */
+    const double ri = r[i] < rcap ? r[i] : rcap;
+    const unsigned char *wt = s->wall_touch[i];
+    const double hb = x[i][2], htop = D - x[i][2], hp = x[i][0] - xp, hf = X - x[i][0];
+    if (hb < ri || wt[GP_CONTACT_BOTTOM - 1])
+      wall_contact(s, &law, i, ri, GP_CONTACT_BOTTOM, n_bot, hb, still, f, t, tb);
+    if (htop < ri || wt[GP_CONTACT_TOP - 1])
+      wall_contact(s, &law, i, ri, GP_CONTACT_TOP, n_top, htop, still, f, t, tb);
+    if (hp < ri || wt[GP_CONTACT_PISTON - 1])
+      wall_contact(s, &law, i, ri, GP_CONTACT_PISTON, n_pis, hp, vpist, f, t, tb);
+    if (hf < ri || wt[GP_CONTACT_FAR - 1])
+      wall_contact(s, &law, i, ri, GP_CONTACT_FAR, n_far, hf, still, f, t, tb);
     f[2] -= s->m[i] * g;
     memcpy(s->f[i], f, sizeof f);
     memcpy(s->tq[i], t, sizeof t);
