@@ -279,7 +279,15 @@ static gp_rc expand(jf_ctx *c, gp_joblist *out, gp_error *err) {
       }
       gp_free(pick);
       if (gp_params_resolve(&js.p, &e) != GP_OK) {
-        where(c, c->is_args ? 0 : s->line, w, sizeof w);
+        /* The engine's message starts "NAME = VALUE:" when one parameter is
+         * at fault (dt above the bound, phi0 out of reach): point at its line. */
+        int line = s->line;
+        for (size_t k = 0; k < s->nkeys; k++) {
+          size_t kl = strlen(s->keys[k].name);
+          if (!strncmp(e.msg, s->keys[k].name, kl) && !strncmp(e.msg + kl, " = ", 3))
+            line = s->keys[k].line;
+        }
+        where(c, c->is_args ? 0 : line, w, sizeof w);
         if (c->is_args)
           rc = gp_error_set(err, GP_ERR_INVALID, "%s:%s%s %s", w, clen ? " job" : "", combo,
                             e.msg);

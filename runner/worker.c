@@ -218,9 +218,18 @@ static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
   gp_particles parts;
   gp_sim_particles(sim, &parts);
   int64_t last_step = gp_run_last_step(run);
+  /* Chunks of about `target` seconds, so heartbeats (every lease/3, at most 5 s) and
+   * signals are seen in time.  The chunk at most doubles from one to the
+   * next: the free fall of the settling costs far less per step than the
+   * packed bed does, and a rate measured there would overshoot.  t_hb = 0
+   * renews the lease after the first chunk: the fill or the load may have
+   * taken a good part of the lease the claim started. */
   int64_t chunk = 50;
-  double target = fmin(0.5, o->lease_s / 6.0);
-  double t_hb = gp_now(), t_ckpt = gp_now(), t_line = 0, rate = NAN;
+  double target = fmin(0.25, o->lease_s / 20.0);
+  double t_hb = 0, t_ckpt = gp_now(), t_line = 0, rate = NAN;
+  /* Heartbeat (lease, progress and the new sample rows) every third of the
+   * lease, and at least every 5 s so that status and queries stay current. */
+  double hb_every = fmin(o->lease_s / 3.0, 5.0);
   int done = gp_run_done(run);
   while (!done) {
     int64_t s0 = gp_sim_step_count(sim);
@@ -236,11 +245,12 @@ static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
       double sps = (double)steps / (t1 - t0);
       rate = (double)parts.n * sps;
       int64_t want = (int64_t)(sps * target);
+      if (want > 2 * chunk) want = 2 * chunk;
       chunk = want < 10 ? 10 : want > 1000000 ? 1000000 : want;
     }
     int stop = gp_worker_stop != 0;
     int ckpt_due = !done && (stop || t1 - t_ckpt >= o->checkpoint_every);
-    if (stop || ckpt_due || done || t1 - t_hb >= o->lease_s / 3.0) {
+    if (stop || ckpt_due || done || t1 - t_hb >= hb_every) {
       gp_progress pr = {gp_sim_step_count(sim), gp_sim_piston_x(sim), cb.last_L, NAN, rate};
       size_t ns = gp_observer_count(gp_run_observer(run));
       if (ns) pr.sigma_p = gp_observer_get(gp_run_observer(run), ns - 1)->sigma_p;

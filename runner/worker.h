@@ -13,7 +13,7 @@
 #include "grainpress/error.h"
 
 typedef struct gp_worker_opts {
-  double lease_s;          /* lease length; heartbeat every lease/3 (default 60) */
+  double lease_s;          /* lease length; heartbeat every min(lease/3, 5 s) (60) */
   double checkpoint_every; /* wall seconds between checkpoints; 0: after every chunk (300) */
   int threads;             /* force-loop threads per job (1) */
   int max_jobs;            /* stop after this many jobs; 0: no limit */

@@ -128,8 +128,11 @@ int main(void) {
                GP_ERR_INVALID, "line 8", "appears twice");
   expect_error("listinjob", "[job]\nD = 3, 4\n", GP_ERR_INVALID, "line 2", "[sweep]");
   /* combination errors (the fill cannot reach phi0 at this D) name the section and job */
-  expect_error("unreachable", "[sweep s]\nD = 3, 4\nphi0 = 0.69\n", GP_ERR_INVALID, "[sweep s]",
-               "phi0");
+  expect_error("unreachable", "[sweep s]\nW = 3\nD = 1.2, 3\nphi0 = 0.69\n", GP_ERR_INVALID,
+               "line 4: [sweep s] job D=1.2: phi0", "reaches at most");
+  /* dt above the stability bound: the line of dt, and the bound */
+  expect_error("dtbound", "[job]\nD = 3\nphi0 = 0.3\ndt = 0.01\n", GP_ERR_INVALID, "line 4",
+               "stability bound");
   /* a good section before a bad one: still nothing */
   expect_error("partial", "[job a]\nD = 3\nphi0 = 0.3\n[job b]\nD = 0\n", GP_ERR_INVALID,
                "line 5", NULL);

@@ -1,0 +1,48 @@
+# workers.sh: several workers on one database finish a sweep with every job
+# done exactly once: none claimed twice, none lost, none taken over, each
+# finished by the worker that claimed it.  Two workers come from
+# `work --jobs 2` (forked), a third is a separate process started beside it.
+source "$(dirname "$0")/lib.sh" "$1" "$2" runner_workers
+N=7
+"$G" enqueue --db w.db "${SMALL[@]}" --set s_max=2 --set seed=1,2,3,4,5,6,7 >ids.txt 2>enq.log
+check_eq "sweep enqueued" "$(wc -l <ids.txt)" $N
+
+"$G" work --db w.db --until-empty --max-jobs 1 2>one.log
+check_eq "--max-jobs 1: one job done, the rest queued" \
+  "$(q w.db "SELECT sum(state = 'done') || ' ' || sum(state = 'queued') FROM jobs")" "1 $((N - 1))"
+
+"$G" work --db w.db --jobs 2 --until-empty --lease 5 2>fork.log &
+a=$!
+"$G" work --db w.db --until-empty --lease 5 2>solo.log &
+b=$!
+wait $a
+check_eq "work --jobs 2 exit status" "$?" 0
+wait $b
+check_eq "third worker exit status" "$?" 0
+
+check_eq "every job done" "$(q w.db "SELECT group_concat(DISTINCT state) FROM jobs")" done
+check_eq "each job claimed once, finished once, never taken over" \
+  "$(q w.db "SELECT count(*) FROM jobs j WHERE
+       (SELECT count(*) FROM events e WHERE e.job_id = j.id AND event = 'claimed') = 1 AND
+       (SELECT count(*) FROM events e WHERE e.job_id = j.id AND event = 'finished') = 1 AND
+       (SELECT count(*) FROM events e WHERE e.job_id = j.id AND event = 'taken_over') = 0")" $N
+check_eq "each job finished by the worker that claimed it" \
+  "$(q w.db "SELECT count(*) FROM events c JOIN events f ON f.job_id = c.job_id
+              WHERE c.event = 'claimed' AND f.event = 'finished' AND f.worker = c.worker")" $N
+check_eq "attempts: one each" "$(q w.db "SELECT group_concat(DISTINCT attempts) FROM jobs")" 1
+nw=$(q w.db "SELECT count(DISTINCT worker) FROM events WHERE event = 'claimed'")
+check "$nw workers shared the sweep (at least 3: one, then two forked and one beside them)" \
+  test "$nw" -ge 3
+# A worker runs one job at a time: its claims and finishes alternate.
+check_eq "no worker held two jobs at once" \
+  "$(q w.db "SELECT count(*) FROM events a JOIN events b ON a.worker = b.worker AND b.id > a.id
+              AND b.event = 'claimed' AND a.event = 'claimed'
+              WHERE NOT EXISTS (SELECT 1 FROM events f WHERE f.worker = a.worker
+                                AND f.event = 'finished' AND f.id > a.id AND f.id < b.id)")" 0
+check_eq "summaries: one per job" "$(q w.db "SELECT count(*) FROM summary")" $N
+bad=0
+for id in $(q w.db "SELECT id FROM jobs"); do samples_complete w.db "$id" || bad=$((bad + 1)); done
+check_eq "jobs with duplicate or missing sample rows" $bad 0
+check_eq "every seed the same number of samples" \
+  "$(q w.db "SELECT count(DISTINCT n) FROM (SELECT count(*) n FROM sample_data GROUP BY job_id)")" 1
+finish
