@@ -22,8 +22,10 @@ if(GP_WERROR)
   add_compile_options(-Werror)
 endif()
 if(GP_SANITIZE)
+  # -O1: the physics tests take minutes at -O0 under ASan; -O1 keeps the
+  # reports exact (the sanitizers' own recommendation)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer)
+                      -fno-omit-frame-pointer -O1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(GP_DEBUG_CHECKS)

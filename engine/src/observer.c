@@ -104,10 +104,17 @@ void gp_observer_provisional(const gp_observer *o, gp_front *out) {
   if (!o || o->n == 0) return;
   const gp_sample *s = &o->smp[o->n - 1];
   int spans;
-  double nu_m = gp_nu_m_estimate(&o->pr[o->n - 1], &o->p, &spans);
+  const gp_profile *pr = &o->pr[o->n - 1];
+  double nu_m = gp_nu_m_estimate(pr, &o->p, &spans);
+  /* No plug yet while the densest part of the bed is hardly denser than the
+   * undisturbed bed near the far wall (phi0 < 0.7 there): a front fitted to a
+   * uniform loose bed would call the whole cell a plug and stop the run. */
+  double cut = 3.0 * o->p.cg_width, len = (double)pr->nbins * pr->dx;
+  double far = gp_profile_mean(pr, GP_F_NU, len - cut - o->p.D, len - cut);
+  if (!(far < 0.8 * nu_m)) return;
   double phi0 = gp_observer_phi0(o, nu_m);
   if (!isfinite(phi0)) phi0 = o->p.phi0;
-  gp_front_fit(&o->pr[o->n - 1], &o->p, nu_m, phi0, s->top_contact_x, out);
+  gp_front_fit(pr, &o->p, nu_m, phi0, s->top_contact_x, out);
 }
 
 gp_rc gp_observer_sample(gp_observer *o, gp_sim *s, gp_error *err) {

@@ -30,7 +30,6 @@ static double settled_phi0(double D, double W, double phi0, double nu_ref, doubl
     fprintf(stderr, "phi0 = %g D = %g: %s\n", phi0, D, e.msg);
     return NAN;
   }
-  gp_sim_set_threads(s, 2);
   gp_sim_record_contacts(s, 1);
   if (gp_sim_step(s, gp_sim_settle_steps(s) - gp_sim_step_count(s), &e) != GP_OK) {
     fprintf(stderr, "settle: %s\n", e.msg);
