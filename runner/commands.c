@@ -418,6 +418,126 @@ end:
   return code;
 }
 
+/* ---- demo -------------------------------------------------------------- */
+
+#ifndef GP_SOURCE_DIR
+#define GP_SOURCE_DIR "."
+#endif
+#define DEMO_DB "grainpress-demo.db"
+#define DEMO_FILE GP_SOURCE_DIR "/jobs/demo.ini"
+
+static const char DEMO_HELP[] =
+    "usage: grainpress demo [--db PATH] [--jobs N] [--threads T] [FILE]\n"
+    "The whole path in one command: enqueue the jobs of FILE (default the source\n"
+    "tree's jobs/demo.ini: three gap spacings, a few minutes on 2 cores), run N\n"
+    "worker processes (default 2) until the queue is empty, then print the summary\n"
+    "table of those jobs from SQL (and the query that made it).  The database\n"
+    "defaults to ./" DEMO_DB ", its run directories to ./runs/; running the\n"
+    "demo again resumes or reuses what is there.  SIGINT/SIGTERM: the workers\n"
+    "checkpoint and stop; run the demo again to go on.\n"
+    "Exit status: 0, 1 when a job failed, 2 bad input, 3 database error.\n";
+
+static gp_rc run_query(const char *db, const char *sql, int csv, gp_error *err);
+
+int gp_cmd_demo(int argc, char **argv) {
+  const char *db = DEMO_DB, *file = NULL;
+  gp_worker_opts o;
+  gp_worker_opts_default(&o);
+  long long njobs = 2;
+  int code = GP_EXIT_OK;
+  gp_joblist l;
+  gp_joblist_init(&l);
+  gp_queue *q = NULL;
+  int64_t *ids = NULL;
+  int *added = NULL;
+  char(*states)[16] = NULL;
+  char *sql = NULL;
+  gp_error e;
+  for (int i = 1; i < argc; i++) {
+    const char *v = NULL;
+    int missing = 0, r;
+    if (is_help(argv[i])) {
+      fputs(DEMO_HELP, stdout);
+      goto end;
+    }
+    if ((r = worker_option("demo", argc, argv, &i, &o, &db)) >= 0) {
+      if (r) { code = r; goto end; }
+    } else if (opt_value(argc, argv, &i, "--jobs", &v, &missing)) {
+      if (missing || parse_int(v, &njobs) || njobs < 1 || njobs > 1024) {
+        code = usage_error("demo", "--jobs %s: must be an integer in 1..1024", v ? v : "");
+        goto end;
+      }
+    } else if (argv[i][0] == '-' && argv[i][1]) {
+      code = usage_error("demo", "unknown option %s", argv[i]);
+      goto end;
+    } else if (!file) {
+      file = argv[i];
+    } else {
+      code = usage_error("demo", "one job file only (extra: %s)", argv[i]);
+      goto end;
+    }
+  }
+  if (!file) file = DEMO_FILE;
+  if (gp_jobfile_parse(file, &l, &e) != GP_OK) {
+    fprintf(stderr, "grainpress demo: %s\nnothing was enqueued\n", e.msg);
+    code = GP_EXIT_USAGE;
+    goto end;
+  }
+  if (gp_queue_open(db, 0, &q, &e) != GP_OK) { code = report(&e); goto end; }
+  ids = gp_calloc(l.n + 1, sizeof *ids, "ids");
+  added = gp_calloc(l.n + 1, sizeof *added, "added");
+  states = gp_calloc(l.n + 1, sizeof *states, "states");
+  if (enqueue_all(q, &l, ids, added, states, &e) != GP_OK) { code = report(&e); goto end; }
+  gp_queue_close(q);
+  q = NULL;
+  fprintf(stderr, "grainpress demo: %zu job(s) from %s in %s:", l.n, file, db);
+  for (size_t i = 0; i < l.n; i++)
+    fprintf(stderr, " %lld (%s)", (long long)ids[i], added[i] ? "new" : states[i]);
+  fprintf(stderr, "\ngrainpress demo: %lld worker(s) until the queue is empty "
+          "(progress: grainpress status --db %s)\n", njobs, db);
+  o.until_empty = 1;
+  o.progress = 0;
+  gp_worker_signals_install();
+  int child = 0;
+  int wc = work_fork(db, &o, (int)njobs, &child);
+  if (child) {
+    code = wc;
+    goto end;
+  }
+  if (gp_worker_stop) {
+    fprintf(stderr, "grainpress demo: stopped by a signal; the jobs are checkpointed, run "
+            "the demo again to go on\n");
+    code = GP_EXIT_OK;
+    goto end;
+  }
+  /* The summary of these jobs, by SQL, as a user would ask for it. */
+  size_t cap = 600 + 24 * l.n, len;
+  sql = gp_malloc(cap, "demo query");
+  len = (size_t)snprintf(sql, cap,
+                         "SELECT job_id, D, W, phi0, I, nu_m, phi0_measured, theta_deg, "
+                         "Ls_slope, Ls_predicted, Ky, Kz, Kz_fit, Kz_fit_err, sigmaT, "
+                         "sigmaT_pred, alpha, Z, max_overlap, n_samples "
+                         "FROM summary WHERE job_id IN (");
+  for (size_t i = 0; i < l.n; i++)
+    len += (size_t)snprintf(sql + len, cap - len, "%s%lld", i ? ", " : "", (long long)ids[i]);
+  snprintf(sql + len, cap - len, ") ORDER BY D, job_id");
+  printf("\n$ grainpress query --db %s \"%s\"\n\n", db, sql);
+  fflush(stdout);
+  if (run_query(db, sql, 0, &e) != GP_OK) { code = report(&e); goto end; }
+  if (wc != GP_EXIT_OK) {
+    fprintf(stderr, "grainpress demo: a job failed (grainpress status --db %s)\n", db);
+    code = wc;
+  }
+end:
+  gp_queue_close(q);
+  gp_joblist_free(&l);
+  gp_free(ids);
+  gp_free(added);
+  gp_free(states);
+  gp_free(sql);
+  return code;
+}
+
 /* ---- query and table output -------------------------------------------- */
 
 /* A cell as text: shortest %.Ng that reads back exactly (csv) or %.6g. */

@@ -20,6 +20,8 @@ static const char HELP[] =
     "  cancel ID / retry ID                    cancel a job / re-queue a failed one\n"
     "  query [--csv] \"SQL\"                     read-only SQL (views summary, samples,\n"
     "                                          profiles, fig5_gap, fig6_phi0, fig7_inertial)\n"
+    "  demo [--jobs N] [FILE]                  enqueue jobs/demo.ini, run 2 workers,\n"
+    "                                          print the summary table\n"
     "  bench                                   the standard benchmark problem\n"
     "\n"
     "Exit status: 0 ok, 1 a job failed or other error, 2 usage or invalid input\n"
@@ -34,6 +36,7 @@ static const cmd CMDS[] = {
     {"enqueue", gp_cmd_enqueue}, {"work", gp_cmd_work},     {"run", gp_cmd_run},
     {"status", gp_cmd_status},   {"show", gp_cmd_show},     {"cancel", gp_cmd_cancel},
     {"retry", gp_cmd_retry},     {"query", gp_cmd_query},   {"bench", gp_cmd_bench},
+    {"demo", gp_cmd_demo},
 };
 
 int main(int argc, char **argv) {

@@ -15,7 +15,7 @@ endif()
 find_program(GP_BASH bash)
 find_program(GP_SQLITE3 sqlite3)
 if(GP_BASH AND GP_SQLITE3)
-  foreach(name enqueue_cli workers kill resume_signal)
+  foreach(name enqueue_cli workers kill resume_signal smoke)
     if(NOT EXISTS ${CMAKE_CURRENT_LIST_DIR}/${name}.sh)
       continue()
     endif()
@@ -25,6 +25,12 @@ if(GP_BASH AND GP_SQLITE3)
     set_tests_properties(runner_${name} PROPERTIES LABELS runner TIMEOUT 300
                          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   endforeach()
+  # The smoke sweep is real physics (about a minute of CPU per job in a
+  # release build, several under ASan): the sanitizer preset leaves it out;
+  # the other shell tests run the same code paths on smaller jobs there.
+  if(TEST runner_smoke)
+    set_tests_properties(runner_smoke PROPERTIES LABELS "runner;noasan")
+  endif()
 else()
   message(WARNING "bash or sqlite3 not found: the runner's end-to-end tests are skipped")
 endif()
