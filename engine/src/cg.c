@@ -169,7 +169,7 @@ gp_rc gp_cg_compute_arrays(const gp_cg_input *in, gp_profile *out, gp_error *err
   int *zc = gp_calloc(in->n ? in->n : 1, sizeof(int), "cg contacts per grain");
 
   /* Pair contacts per grain, for Z (wall contacts are not counted: Z is the
-   * grain-grain coordination, docs/observables.md). */
+   * grain-grain coordination, docs/physics.md). */
   for (size_t c = 0; c < in->ncontacts; c++) {
     const gp_contact *ct = &in->contacts[c];
     if (ct->kind != GP_CONTACT_PAIR) continue;

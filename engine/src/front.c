@@ -78,7 +78,7 @@ void gp_front_fit(const gp_profile *pr, const gp_params *p, double nu_m, double 
   const double x_len = pr->nbins * pr->dx;
   /* The kernel is cut by the piston and the far wall within 3 w of them: nu
    * drops there for no physical reason, so those bins take no part in the
-   * front (docs/observables.md). */
+   * front (docs/physics.md). */
   const double x_lo = cut, x_hi = x_len - cut;
   out->L_direct = gp_front_direct(pr, nu_m, x_hi);
 

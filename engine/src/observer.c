@@ -212,7 +212,7 @@ gp_rc gp_observer_analyse(gp_observer *o, gp_summary *out, gp_error *err) {
     memcpy(prev, in, o->n);
   }
   if (n_nu == 0) {
-    /* Fallback (docs/observables.md): the plug never spanned 5D..10D. */
+    /* Fallback (docs/physics.md): the plug never spanned 5D..10D. */
     nu_m = nu_last;
     fallback = 1;
     n_nu = isfinite(nu_m) ? 1 : 0;
