@@ -31,6 +31,7 @@
 #include "grainpress/checkpoint.h"
 #include "grainpress/error.h"
 #include "grainpress/params.h"
+#include "grainpress/observe.h"
 #include "grainpress/run.h"
 #include "grainpress/sim.h"
 
@@ -57,6 +58,7 @@ typedef struct bench_opts {
   char cache_dir[BENCH_PATH_MAX]; /* empty: the default directory */
   const char *write_lammps;       /* data file of the state at t = 0, or NULL */
   uint64_t seed;
+  int64_t samples;     /* sampled steps timed after the plain ones (0: none) */
 } bench_opts;
 
 static void bench_usage(FILE *out) {
@@ -82,6 +84,9 @@ static void bench_usage(FILE *out) {
           "  --seed S           fill seed (default 1)\n"
           "  --write-lammps F   write the state at t = 0 as a LIGGGHTS data file\n"
           "                     (bench/liggghts/in.bench reads it)\n"
+          "  --samples K        after the timed steps, time K sampled steps (contacts\n"
+          "                     recorded, coarse graining, front, observer) and report\n"
+          "                     sampling's share of a run that samples every sample_ds\n"
           "\n"
           "Output: one 'key: value' line each; the last is particle_steps_per_s.\n"
           "Exit status: 0 done, 1 the simulation or a file failed, 2 bad usage.\n",
@@ -147,7 +152,7 @@ static int bench_parse(int argc, char **argv, bench_opts *o) {
     /* options with a value: "--opt value" or "--opt=value" */
     static const char *const with_value[] = {"--threads", "--steps",  "--dt",
                                              "--settle-time", "--cache", "--seed",
-                                             "--write-lammps"};
+                                             "--write-lammps", "--samples"};
     const char *name = NULL, *val = NULL;
     char namebuf[32];
     for (size_t k = 0; k < sizeof with_value / sizeof with_value[0]; k++) {
@@ -184,6 +189,9 @@ static int bench_parse(int argc, char **argv, bench_opts *o) {
       if (!bench_parse_pos(namebuf, val, &o->dt)) return 2;
     } else if (strcmp(name, "--settle-time") == 0) {
       if (!bench_parse_pos(namebuf, val, &o->settle_time)) return 2;
+    } else if (strcmp(name, "--samples") == 0) {
+      if (!bench_parse_i64(namebuf, val, 1, 1000, &iv)) return 2;
+      o->samples = iv;
     } else if (strcmp(name, "--seed") == 0) {
       if (!bench_parse_i64(namebuf, val, 0, INT64_MAX, &iv)) return 2;
       o->seed = (uint64_t)iv;
@@ -461,6 +469,33 @@ int gp_cmd_bench(int argc, char **argv) {
     fprintf(stderr, "grainpress bench: timed steps failed: %s\n", err.msg);
     goto end;
   }
+  /* Sampling cost (issue 3): a sampled step is a step with the contacts
+   * recorded plus gp_observer_sample; its extra time over a plain step, per
+   * sample, against the steps between two samples of a run (sample_ds of
+   * piston travel). */
+  double sample_extra = 0.0, sample_share = 0.0;
+  int64_t sample_every = 0;
+  if (o.samples > 0) {
+    double plain = secs / (double)o.steps;
+    gp_observer *obs = gp_run_observer(run);
+    double ts = bench_now();
+    for (int64_t k = 0; k < o.samples && rc == GP_OK; k++) {
+      gp_sim_record_contacts(s, 1);
+      rc = gp_sim_step(s, 1, &err);
+      gp_sim_record_contacts(s, 0);
+      if (rc == GP_OK) rc = gp_observer_sample(obs, s, &err);
+    }
+    double per = (bench_now() - ts) / (double)o.samples;
+    if (rc != GP_OK) {
+      fprintf(stderr, "grainpress bench: sampled steps failed: %s\n", err.msg);
+      goto end;
+    }
+    sample_every = (int64_t)llround(gp_sim_params(s)->sample_ds /
+                                    (gp_params_piston_speed(&p) * gp_sim_dt(s)));
+    if (sample_every < 1) sample_every = 1;
+    sample_extra = per - plain;
+    sample_share = sample_extra / (sample_extra + (double)sample_every * plain);
+  }
   printf("problem: D=%g W=%g X=%g I=%g phi0=%.6g seed=%" PRIu64 " t_settle=%g\n", p.D, p.W,
          p.X, p.I, p.phi0, p.seed, p.t_settle);
   printf("settle: %s\n", how);
@@ -474,6 +509,12 @@ int gp_cmd_bench(int argc, char **argv) {
   printf("threads: %d\n", gp_sim_threads(s));
   printf("dt: %.6g\n", gp_sim_dt(s));
   printf("seconds: %.6f\n", secs);
+  if (o.samples > 0) {
+    printf("samples: %" PRId64 "\n", o.samples);
+    printf("sample_seconds: %.6g\n", sample_extra);
+    printf("sample_every_steps: %" PRId64 "\n", sample_every);
+    printf("sample_share: %.6g\n", sample_share);
+  }
   printf("particle_steps_per_s: %.6g\n", secs > 0 ? (double)P.n * (double)o.steps / secs : 0.0);
   fflush(stdout);
   status = 0;
