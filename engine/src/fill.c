@@ -91,6 +91,13 @@ double gp_fill_mean_volume(double d_min) {
   return GP_PI / 6.0 * e3;
 }
 
+int64_t gp_fill_grow_steps(const gp_params *q, double a) {
+  if (a >= 1.0) return 0;
+  double t = fmax(0.3 * q->t_settle, 0.5 * (1.0 - a) / GP_GROW_RATE);
+  int64_t k = (int64_t)llround(t / q->dt);
+  return k < 1 ? 1 : k;
+}
+
 double gp_fill_spacing(const gp_params *q) {
   double need = GP_FILL_MARGIN * q->phi0 * q->nu_ref * q->W * q->D * q->X / gp_fill_mean_volume(q->d_min);
   for (int k = 100; k >= (int)lround(100 * GP_FILL_A_MIN); k--) {

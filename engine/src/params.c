@@ -259,6 +259,14 @@ gp_rc gp_params_resolve(gp_params *p, gp_error *err) {
                         "phi0 = %g: the hexagonal fill reaches at most phi0 = %.3f for D = %g, "
                         "W = %g (nu_ref = %g, d_min = %g)",
                         q.phi0, phi_max, q.D, q.W, q.nu_ref, q.d_min);
+  double a = gp_fill_spacing(&q);
+  double t_grow = (double)gp_fill_grow_steps(&q, a) * q.dt;
+  if (t_grow > 0.9 * q.t_settle)
+    return gp_error_set(err, GP_ERR_INVALID,
+                        "t_settle = %g: too short for phi0 = %g, whose fill starts on a lattice "
+                        "of spacing %.2f and must grow the grains over t = %.3g; use t_settle >= "
+                        "%.3g",
+                        q.t_settle, q.phi0, a, t_grow, t_grow / 0.9);
   if (q.sample_ds > q.s_max)
     return gp_error_set(err, GP_ERR_INVALID, "sample_ds = %g: larger than s_max = %g",
                         q.sample_ds, q.s_max);

@@ -60,8 +60,7 @@ gp_rc gp_sim_create_empty(const gp_params *p, gp_sim **out, gp_error *err) {
   s->settle_steps = (int64_t)llround(q.t_settle / q.dt);
   if (s->settle_steps < 1) s->settle_steps = 1; /* the t = 0 sample follows a step */
   s->fill_a = gp_fill_spacing(&q);
-  s->grow_steps = s->fill_a < 1.0 ? (int64_t)llround(0.3 * (double)s->settle_steps) : 0;
-  if (s->fill_a < 1.0 && s->grow_steps < 1) s->grow_steps = 1;
+  s->grow_steps = gp_fill_grow_steps(&q, s->fill_a);
   s->box[0] = q.X;
   s->box[1] = q.W;
   s->box[2] = q.D;

@@ -145,6 +145,13 @@ double gp_fill_spacing(const gp_params *q);
 #define GP_FILL_A_MIN 0.75
 /* Volume margin of gp_fill_spacing: the lattice must hold 5% more than asked. */
 #define GP_FILL_MARGIN 1.05
+/* Fastest growth of the radius cap (per unit time): the over-damped contacts
+ * then overlap by about gamma_n rate / k_n = 1e-3 while grains make room. */
+#define GP_GROW_RATE 0.1
+/* Steps of the growth phase for resolved params q and spacing a: 30% of the
+ * settling, or longer when that would grow faster than GP_GROW_RATE; 0 when
+ * a = 1 (no growth). */
+int64_t gp_fill_grow_steps(const gp_params *q, double a);
 /* Expected grain volume for diameters uniform in [d_min, 1]. */
 double gp_fill_mean_volume(double d_min);
 
