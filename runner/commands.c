@@ -701,6 +701,11 @@ int gp_cmd_query(int argc, char **argv) {
   }
   if (!sql) return usage_error("query", "%s", "give an SQL statement");
   gp_error e;
+  struct stat sb;
+  if (stat(db, &sb) != 0) {
+    fprintf(stderr, "grainpress: database %s: %s (enqueue jobs first)\n", db, strerror(errno));
+    return GP_EXIT_DB;
+  }
   if (run_query(db, sql, csv, &e) != GP_OK) return report(&e);
   return GP_EXIT_OK;
 }

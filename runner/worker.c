@@ -288,9 +288,12 @@ static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
               sizeof eta);
       size_t ns = gp_observer_count(gp_run_observer(run));
       double sp = ns ? gp_observer_get(gp_run_observer(run), ns - 1)->sigma_p : NAN;
-      fprintf(stderr, "\r\033[Kjob %lld  s %.2f / %.2f  L %.2f  sigma_n^p %.4g  %.3g "
+      char Ls[32] = "-", sps[32] = "-";
+      if (isfinite(cb.last_L)) snprintf(Ls, sizeof Ls, "%.2f", cb.last_L);
+      if (isfinite(sp)) snprintf(sps, sizeof sps, "%.4g", sp);
+      fprintf(stderr, "\r\033[Kjob %lld  s %.2f / %.2f  L %s  sigma_n^p %s  %.3g "
               "particle-steps/s  ETA %s", (long long)job->id, gp_sim_piston_x(sim),
-              job->p.s_max, cb.last_L, sp, rate, eta);
+              job->p.s_max, Ls, sps, rate, eta);
       t_line = t1;
     }
   }

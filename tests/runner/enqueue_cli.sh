@@ -109,7 +109,7 @@ check_eq "samples view columns" "$(head -1 s.csv | cut -d, -f1-9)" \
 check_eq "profiles view columns" "$(head -1 s.csv | cut -d, -f1-14)" \
   "job_id,step,x,nu,phi,sxx,syy,szz,sxz,Z,Ky,Kz,mu,alpha"
 "$G" query --db nosuch.db "SELECT 1" >/dev/null 2>&1
-check_eq "query on a missing database: exit 3 or 4" "$(($? == 3 || $? == 4))" 1
+check_eq "query on a missing database: exit 3" "$?" 3
 check "query does not create a database" test ! -e nosuch.db
 
 # show, status, cancel, retry.
@@ -133,7 +133,7 @@ check_eq "retry of a queued job: exit 2" "$?" 2
 check_eq "retry of the cancelled job" "$(q e.db "SELECT state || ' ' || attempts FROM jobs WHERE id = 8")" "queued 0"
 
 # Every command has --help (exit 0) and refuses unknown options (exit 2).
-for c in enqueue work run status show cancel retry query; do
+for c in enqueue work run status show cancel retry query demo; do
   "$G" $c --help >h.txt 2>&1
   check_eq "$c --help: exit 0" "$?" 0
   check_match "$c --help: usage" h.txt "^usage: grainpress $c"

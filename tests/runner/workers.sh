@@ -7,7 +7,14 @@ N=7
 "$G" enqueue --db w.db "${SMALL[@]}" --set s_max=2 --set seed=1,2,3,4,5,6,7 >ids.txt 2>enq.log
 check_eq "sweep enqueued" "$(wc -l <ids.txt)" $N
 
-"$G" work --db w.db --until-empty --max-jobs 1 2>one.log
+# The first job on a terminal (script(1) gives it one): a live progress line.
+if command -v script >/dev/null; then
+  script -qec "'$G' work --db w.db --until-empty --max-jobs 1" /dev/null >tty.log
+  check_match "terminal: a progress line (job, s / s_max, L, sigma_n^p, rate, ETA)" tty.log \
+    $'\r\033\\[Kjob 1  s [0-9.]+ / 2.00  L [-0-9.]+  sigma_n\\^p [-0-9.e+]+  [0-9.e+]+ particle-steps/s  ETA [0-9]+:[0-9]{2}:[0-9]{2}'
+else
+  "$G" work --db w.db --until-empty --max-jobs 1 2>one.log
+fi
 check_eq "--max-jobs 1: one job done, the rest queued" \
   "$(q w.db "SELECT sum(state = 'done') || ' ' || sum(state = 'queued') FROM jobs")" "1 $((N - 1))"
 
@@ -19,6 +26,8 @@ wait $a
 check_eq "work --jobs 2 exit status" "$?" 0
 wait $b
 check_eq "third worker exit status" "$?" 0
+check "not a terminal: plain log lines, no progress line" \
+  test "$(cat fork.log solo.log | grep -c $'\r')" = 0 -a "$(grep -c ' job [0-9]*: claimed' solo.log)" -ge 1
 
 check_eq "every job done" "$(q w.db "SELECT group_concat(DISTINCT state) FROM jobs")" done
 check_eq "each job claimed once, finished once, never taken over" \
