@@ -6,6 +6,9 @@ source "$(dirname "$0")/lib.sh" "$1" "$2" runner_workers
 N=7
 "$G" enqueue --db w.db "${SMALL[@]}" --set s_max=2 --set seed=1,2,3,4,5,6,7 >ids.txt 2>enq.log
 check_eq "sweep enqueued" "$(wc -l <ids.txt)" $N
+# and a job that fails (its grains overlap the piston beyond overlap_max):
+# it is marked failed with its error and does not block the others.
+"$G" enqueue --db w.db "${SMALL[@]}" --set s_max=2 --set overlap_max=0.001 >/dev/null 2>&1
 
 # The first job on a terminal (script(1) gives it one): a live progress line.
 if command -v script >/dev/null; then
@@ -16,22 +19,27 @@ else
   "$G" work --db w.db --until-empty --max-jobs 1 2>one.log
 fi
 check_eq "--max-jobs 1: one job done, the rest queued" \
-  "$(q w.db "SELECT sum(state = 'done') || ' ' || sum(state = 'queued') FROM jobs")" "1 $((N - 1))"
+  "$(q w.db "SELECT sum(state = 'done') || ' ' || sum(state = 'queued') FROM jobs")" "1 $N"
 
 "$G" work --db w.db --jobs 2 --until-empty --lease 5 2>fork.log &
 a=$!
 "$G" work --db w.db --until-empty --lease 5 2>solo.log &
 b=$!
 wait $a
-check_eq "work --jobs 2 exit status" "$?" 0
+ra=$?
 wait $b
-check_eq "third worker exit status" "$?" 0
+rb=$?
+check_eq "exit status 1 from the worker that ran the failing job, 0 from the other" \
+  "$(echo $ra $rb | tr ' ' '\n' | sort | tr '\n' ' ')" "0 1 "
+check_eq "the failing job: failed, with the grain, the piston and the limit in its error" \
+  "$(q w.db "SELECT state, attempts, last_error LIKE '%grain % overlaps the piston%overlap_max = 0.001%'
+              FROM jobs WHERE id = $((N + 1))")" "failed|1|1"
 check "not a terminal: plain log lines, no progress line" \
   test "$(cat fork.log solo.log | grep -c $'\r')" = 0 -a "$(grep -c ' job [0-9]*: claimed' solo.log)" -ge 1
 
-check_eq "every job done" "$(q w.db "SELECT group_concat(DISTINCT state) FROM jobs")" done
+check_eq "every other job done" "$(q w.db "SELECT group_concat(DISTINCT state) FROM jobs WHERE id <= $N")" done
 check_eq "each job claimed once, finished once, never taken over" \
-  "$(q w.db "SELECT count(*) FROM jobs j WHERE
+  "$(q w.db "SELECT count(*) FROM jobs j WHERE id <= $N AND
        (SELECT count(*) FROM events e WHERE e.job_id = j.id AND event = 'claimed') = 1 AND
        (SELECT count(*) FROM events e WHERE e.job_id = j.id AND event = 'finished') = 1 AND
        (SELECT count(*) FROM events e WHERE e.job_id = j.id AND event = 'taken_over') = 0")" $N
@@ -39,6 +47,7 @@ check_eq "each job finished by the worker that claimed it" \
   "$(q w.db "SELECT count(*) FROM events c JOIN events f ON f.job_id = c.job_id
               WHERE c.event = 'claimed' AND f.event = 'finished' AND f.worker = c.worker")" $N
 check_eq "attempts: one each" "$(q w.db "SELECT group_concat(DISTINCT attempts) FROM jobs")" 1
+check_eq "the failure is an event" "$(q w.db "SELECT count(*) FROM events WHERE event = 'failed'")" 1
 nw=$(q w.db "SELECT count(DISTINCT worker) FROM events WHERE event = 'claimed'")
 check "$nw workers shared the sweep (at least 3: one, then two forked and one beside them)" \
   test "$nw" -ge 3
@@ -47,10 +56,10 @@ check_eq "no worker held two jobs at once" \
   "$(q w.db "SELECT count(*) FROM events a JOIN events b ON a.worker = b.worker AND b.id > a.id
               AND b.event = 'claimed' AND a.event = 'claimed'
               WHERE NOT EXISTS (SELECT 1 FROM events f WHERE f.worker = a.worker
-                                AND f.event = 'finished' AND f.id > a.id AND f.id < b.id)")" 0
+                                AND f.event IN ('finished', 'failed') AND f.id > a.id AND f.id < b.id)")" 0
 check_eq "summaries: one per job" "$(q w.db "SELECT count(*) FROM summary")" $N
 bad=0
-for id in $(q w.db "SELECT id FROM jobs"); do samples_complete w.db "$id" || bad=$((bad + 1)); done
+for id in $(q w.db "SELECT id FROM jobs WHERE id <= $N"); do samples_complete w.db "$id" || bad=$((bad + 1)); done
 check_eq "jobs with duplicate or missing sample rows" $bad 0
 check_eq "every seed the same number of samples" \
   "$(q w.db "SELECT count(DISTINCT n) FROM (SELECT count(*) n FROM sample_data GROUP BY job_id)")" 1
