@@ -63,4 +63,13 @@ for id in $(q w.db "SELECT id FROM jobs WHERE id <= $N"); do samples_complete w.
 check_eq "jobs with duplicate or missing sample rows" $bad 0
 check_eq "every seed the same number of samples" \
   "$(q w.db "SELECT count(DISTINCT n) FROM (SELECT count(*) n FROM sample_data GROUP BY job_id)")" 1
+
+# grainpress run: one job in the foreground, then found done, not run again.
+"$G" run --db r.db "${SMALL[@]}" --set s_max=2 >run1.out 2>run1.log
+check_eq "run: exit status" "$?" 0
+check_match "run: prints the job's summary" run1.out "^  n_samples +[0-9]+$"
+"$G" run --db r.db "${SMALL[@]}" --set s_max=2 >run2.out 2>run2.log
+check_eq "run again: exit status" "$?" 0
+check_match "run again: done already, not rerun" run2.log "job 1 has these parameters and is done already"
+check_eq "run again: one claim in all" "$(q r.db "SELECT count(*) FROM events WHERE event = 'claimed'")" 1
 finish
