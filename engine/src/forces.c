@@ -68,7 +68,8 @@ void gp_sim_prepare_threads(gp_sim *s) {
  * (h < r) or was touching it: plane with unit normal nw (into the cell),
  * signed distance h of the centre from the plane, wall velocity vw, r the
  * grain's radius as contacts see it.  Out of line: few grains touch a wall,
- * and the per-grain pass stays small. */
+ * and the per-grain pass stays small (a version per wall with its normal
+ * folded in measured no faster). */
 static __attribute__((noinline)) void wall_contact(const gp_sim *s, const gp_law *law,
                                                   size_t i, double r, int kind,
                                                   const double nw[3], double h,
@@ -151,21 +152,17 @@ GP_CLONES void gp_forces_in_region(gp_sim *s) {
     int nb = 0;
     for (size_t k = lo; k <= hi; k++) {
       if (k < hi) {
+        /* branch-free: every pair is written to slot nb, which only a touching pair keeps
+         * (about half the pairs touch, so a branch here is mispredicted half the time) */
         const uint32_t i = pair[k][0], j = pair[k][1];
         double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
-        if (d[1] > halfW) d[1] -= W;
-        else if (d[1] < -halfW) d[1] += W;
+        d[1] = d[1] > halfW ? d[1] - W : (d[1] < -halfW ? d[1] + W : d[1]);
         const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         const double ri = r[i] < rcap ? r[i] : rcap, rj = r[j] < rcap ? r[j] : rcap;
         const double rs = ri + rj;
-        if (r2 >= rs * rs) {
-          if (touching[k]) {
-            touching[k] = 0;
-            memset(&hist[k], 0, sizeof hist[k]);
-          }
-          continue;
-        }
-        touching[k] = 1;
+        const int touch = r2 < rs * rs;
+        if (touching[k] && !touch) memset(&hist[k], 0, sizeof hist[k]); /* the contact opened */
+        touching[k] = (unsigned char)touch;
         B.dx[nb] = d[0];
         B.dy[nb] = d[1];
         B.dz[nb] = d[2];
@@ -190,7 +187,8 @@ GP_CLONES void gp_forces_in_region(gp_sim *s) {
         bk[nb] = k;
         bi[nb] = i;
         bj[nb] = j;
-        if (++nb < GP_BLOCK) continue;
+        nb += touch;
+        if (nb < GP_BLOCK) continue;
       }
       if (nb == 0) continue;
       gp_contact_block(&law, mu_r, dt, nb, &B);
