@@ -62,7 +62,7 @@ bad=0
 for id in $(q w.db "SELECT id FROM jobs WHERE id <= $N"); do samples_complete w.db "$id" || bad=$((bad + 1)); done
 check_eq "jobs with duplicate or missing sample rows" $bad 0
 check_eq "every seed the same number of samples" \
-  "$(q w.db "SELECT count(DISTINCT n) FROM (SELECT count(*) n FROM sample_data GROUP BY job_id)")" 1
+  "$(q w.db "SELECT count(DISTINCT n) FROM (SELECT count(*) n FROM sample_data WHERE job_id <= $N GROUP BY job_id)")" 1
 
 # grainpress run: one job in the foreground, then found done, not run again.
 "$G" run --db r.db "${SMALL[@]}" --set s_max=2 >run1.out 2>run1.log
