@@ -112,7 +112,7 @@ static __attribute__((noinline)) void wall_contact(const gp_sim *s, const gp_law
   }
 }
 
-GP_CLONES void gp_forces_in_region(gp_sim *s) {
+GP_CLONES void gp_forces_in_region(gp_sim *s, int step_end) {
   const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
   gp_tbuf *tb = &s->tb[tid];
   const size_t n = s->n;
@@ -315,6 +315,13 @@ GP_CLONES void gp_forces_in_region(gp_sim *s) {
     f[2] -= s->m[i] * g;
     memcpy(s->f[i], f, sizeof f);
     memcpy(s->tq[i], t, sizeof t);
+    if (step_end) { /* the closing half kick of velocity Verlet (sim.c), here to save a pass */
+      const double hdt = 0.5 * s->dt, im = s->inv_m[i], iI = s->inv_I[i];
+      for (int a = 0; a < 3; a++) {
+        s->v[i][a] += hdt * f[a] * im;
+        s->w[i][a] += hdt * t[a] * iI;
+      }
+    }
     int ok = isfinite(x[i][0]) && isfinite(x[i][1]) && isfinite(x[i][2]) && isfinite(f[0]) &&
              isfinite(f[1]) && isfinite(f[2]) && x[i][2] > 0 && x[i][2] < D && x[i][0] > xp &&
              x[i][0] < X;
@@ -348,11 +355,15 @@ GP_CLONES void gp_forces_in_region(gp_sim *s) {
         s->nrec += q->nrec;
       }
     }
+    if (step_end) {
+      s->pf_sum += s->piston_fx;
+      s->pf_count++;
+    }
   }
 }
 
 void gp_forces_compute(gp_sim *s) {
   gp_sim_prepare_threads(s);
 #pragma omp parallel num_threads(s->threads)
-  gp_forces_in_region(s);
+  gp_forces_in_region(s, 0);
 }

@@ -219,11 +219,12 @@ gp_rc gp_sim_step(gp_sim *s, int64_t nsteps, gp_error *err) {
   const double lim = 0.25 * s->p.skin * s->p.skin; /* (skin / 2)^2 */
   const size_t n = s->n;
   double maxd2 = 0;
-  int stop = 0;
+  /* Five barriers a step: the drift loop, the rebuild check, and three in
+   * the force evaluation (which also does the closing half kick).  maxd2 is
+   * reset in the rebuild check's single, so the drift's reduction starts
+   * from 0 without a barrier of its own. */
 #pragma omp parallel num_threads(s->threads)
   for (int64_t k = 0; k < nsteps; k++) {
-#pragma omp single
-    maxd2 = 0;
 #pragma omp for schedule(static) reduction(max : maxd2)
     for (size_t i = 0; i < n; i++) {
       double *x = s->x[i], *v = s->v[i], *w = s->w[i];
@@ -245,24 +246,13 @@ gp_rc gp_sim_step(gp_sim *s, int64_t nsteps, gp_error *err) {
     {
       s->step++;
       if (maxd2 > lim) gp_nlist_rebuild(s);
+      maxd2 = 0;
     }
-    gp_forces_in_region(s);
-#pragma omp for schedule(static)
-    for (size_t i = 0; i < n; i++) {
-      const double im = s->inv_m[i], iI = s->inv_I[i];
-      for (int a = 0; a < 3; a++) {
-        s->v[i][a] += hdt * s->f[i][a] * im;
-        s->w[i][a] += hdt * s->tq[i][a] * iI;
-      }
-    }
-#pragma omp single
-    {
-      s->pf_sum += s->piston_fx;
-      s->pf_count++;
-      if (s->bad >= 0 || s->max_overlap > s->p.overlap_max) stop = 1;
-    }
-    if (stop) break;
+    gp_forces_in_region(s, 1);
+    /* s->bad and s->max_overlap were set in the force evaluation's last single,
+     * behind its barrier: every thread reads the same values */
+    if (s->bad >= 0 || s->max_overlap > s->p.overlap_max) break;
   }
-  if (stop) return health(s, err);
+  if (s->bad >= 0 || s->max_overlap > s->p.overlap_max) return health(s, err);
   return GP_OK;
 }

@@ -119,8 +119,10 @@ void gp_nlist_build(gp_sim *s);
 /* Forces and torques at the current state, updating histories (forces.c). */
 void gp_forces_compute(gp_sim *s);
 /* The same, called by every thread inside an enclosing parallel region of
- * s->threads threads; ends with the per-thread results combined. */
-void gp_forces_in_region(gp_sim *s);
+ * s->threads threads; ends with the per-thread results combined.  step_end:
+ * also the closing half kick of the step and the piston-force running sum
+ * (gp_sim_step), saving the step loop a pass and two barriers. */
+void gp_forces_in_region(gp_sim *s, int step_end);
 /* Gravity ramp g(t) and piston position / velocity at step k. */
 double gp_sim_gravity_at(const gp_sim *s, int64_t k);
 double gp_sim_piston_at(const gp_sim *s, int64_t k);
