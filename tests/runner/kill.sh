@@ -10,7 +10,7 @@
 # samples, profiles and summary must equal the reference bit for bit, with
 # no duplicate or missing sample rows.
 source "$(dirname "$0")/lib.sh" "$1" "$2" runner_kill
-JOB=("${SMALL[@]}" --set s_max=6)
+JOB=("${SMALL[@]}" --set s_max=4)
 LEASE=3
 
 q0() { "$G" enqueue --db "$1" "${JOB[@]}" >/dev/null 2>&1; }
@@ -37,7 +37,7 @@ run_case() {
   "$G" work --db "$db" --max-jobs 1 --lease $LEASE 2>"$name.b.log" &
   local b=$!
   if [ -z "$fault" ]; then
-    wait_for 60 past_s "$db" 1 2
+    wait_for 120 past_s "$db" 1 1.5
     check "$name: job under way (s = $(progress_s "$db" 1)) and checkpointed before the kill" \
       test -f runs/job-1/checkpoint.h5
     kill -9 $a

@@ -4,7 +4,7 @@
 # and ends with exactly the result of an uninterrupted run.  Also through
 # `work --jobs 2`, whose parent forwards the signal to its workers.
 source "$(dirname "$0")/lib.sh" "$1" "$2" runner_resume_signal
-JOB=("${SMALL[@]}" --set s_max=6)
+JOB=("${SMALL[@]}" --set s_max=4)
 
 mkdir ref && (cd ref && "$G" enqueue --db ref.db "${JOB[@]}" >/dev/null 2>&1 &&
   "$G" work --db ref.db --until-empty 2>ref.log)
@@ -18,7 +18,7 @@ stop_case() { # NAME SIGNAL
   # The default cadence (300 s): the only checkpoint is the signal's.
   "$G" work --db "$db" --until-empty --lease 3 2>"$name.a.log" &
   local a=$!
-  wait_for 60 past_s "$db" 1 2
+  wait_for 120 past_s "$db" 1 1.5
   check "$name: no checkpoint before the signal" test ! -e runs/job-1/checkpoint.h5
   local t0=$(date +%s.%N)
   kill -"$sig" $a

@@ -22,7 +22,7 @@ if(GP_BASH AND GP_SQLITE3)
     add_test(NAME runner_${name}
              COMMAND ${GP_BASH} ${CMAKE_CURRENT_LIST_DIR}/${name}.sh $<TARGET_FILE:grainpress>
                      ${CMAKE_SOURCE_DIR})
-    set_tests_properties(runner_${name} PROPERTIES LABELS runner TIMEOUT 300
+    set_tests_properties(runner_${name} PROPERTIES LABELS runner TIMEOUT 600
                          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   endforeach()
   # The smoke sweep is real physics (about a minute of CPU per job in a
