@@ -45,6 +45,7 @@ skin=$(awk -F': ' '$1 == "skin" {print $2}' "$tmp/prep.out")
 dt=$(awk -F': ' '$1 == "dt" {print $2}' "$tmp/prep.out")
 n=$(awk -F': ' '$1 == "particles" {print $2}' "$tmp/prep.out")
 
+load0=$(cut -d' ' -f1-3 /proc/loadavg)
 : > "$tmp/rates"
 i=1
 while [ "$i" -le "$repeats" ]; do
@@ -54,6 +55,13 @@ while [ "$i" -le "$repeats" ]; do
     r=$(tail -n 1 "$tmp/gp$t.out" | awk '{print $2}')
     echo "grainpress $t $r" >> "$tmp/rates"
   done
+  # 2 threads again with idle threads sleeping at barriers instead of spinning:
+  # on a machine shared with other work a spinning thread steals the core the
+  # thread it waits for needs (docs/performance.md)
+  # shellcheck disable=SC2086
+  OMP_NUM_THREADS=2 OMP_WAIT_POLICY=passive "$gp" bench --threads 2 --steps "$steps" $cacheopt > "$tmp/gp2p.out"
+  r=$(tail -n 1 "$tmp/gp2p.out" | awk '{print $2}')
+  echo "grainpress-passive 2 $r" >> "$tmp/rates"
   (cd "$here/liggghts" && OMP_NUM_THREADS=1 liggghts -in in.bench -log none -nocite \
       -var data "$tmp/bench.data" -var steps "$steps" -var settle_steps 0 \
       -var dt "$dt" -var u "$u" -var skin "$skin") > "$tmp/lig.out" 2>&1 ||
@@ -67,6 +75,8 @@ done
 
 cpu=$(grep -m1 "model name" /proc/cpuinfo | sed 's/.*: //')
 echo "machine: $(uname -n), nproc $(nproc), CPU: $cpu; $(date -u '+%Y-%m-%d %H:%M UTC')"
+echo "load average: at start $load0; at end $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "grainpress: $("$gp" --version 2>/dev/null | head -n 1) $(git -C "$root" describe --always --dirty 2>/dev/null)"
 echo "problem: $n grains, D=5 W=10 X=60, I=0.01 (u=$u), dt=$dt, skin=$skin, $steps timed steps, $repeats runs each (median)"
 echo "LIGGGHTS: $(liggghts -h < /dev/null 2>&1 | head -n 1 | sed 's/ *(/ (/')"
 awk -v steps="$steps" '
@@ -84,7 +94,8 @@ awk -v steps="$steps" '
       split(order[k], p, " "); m = median(order[k])
       printf "%-12s %7d %22.4g %10.2f   %s\n", p[1], p[2], m, m / lig, runs(order[k])
     }
-    printf "speed-up grainpress 1 -> 2 threads: %.2f\n", g2 / g1
+    g2p = median("grainpress-passive 2")
+    printf "speed-up grainpress 1 -> 2 threads: %.2f (OMP_WAIT_POLICY=passive: %.2f)\n", g2 / g1, g2p / g1
     printf "targets: >= 2.00 vs LIGGGHTS on one core (%s), >= 1.80 from 1 to 2 threads (%s)\n",
            (g1 / lig >= 2) ? "met" : "NOT met", (g2 / g1 >= 1.8) ? "met" : "NOT met"
   }' "$tmp/rates"
