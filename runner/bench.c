@@ -352,7 +352,7 @@ static gp_rc bench_settled(const bench_opts *o, const gp_params *p, gp_run **out
                            char *how, size_t hown, gp_error *err) {
   gp_rc rc = GP_OK;
   gp_run *run = NULL;
-  char dir[BENCH_PATH_MAX] = "", path[BENCH_PATH_MAX] = "";
+  char dir[BENCH_PATH_MAX] = "", path[BENCH_PATH_MAX + 64] = ""; /* room for the file name */
   *out = NULL;
   if (o->use_cache) {
     if (o->cache_dir[0])
