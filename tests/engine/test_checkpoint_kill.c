@@ -55,34 +55,12 @@ static int exists(const char *p) {
   return stat(p, &st) == 0;
 }
 
-/* Copy src to dst (first `keep` bytes when keep >= 0). */
-static int copy_file(const char *src, const char *dst, long keep) {
-  FILE *in = fopen(src, "rb"), *out = fopen(dst, "wb");
-  int ok = in && out;
-  char buf[65536];
-  long total = 0;
-  size_t got;
-  while (ok && (got = fread(buf, 1, sizeof buf, in)) > 0) {
-    if (keep >= 0 && total + (long)got > keep) got = (size_t)(keep - total);
-    if (got && fwrite(buf, 1, got, out) != got) ok = 0;
-    total += (long)got;
-    if (keep >= 0 && total >= keep) break;
-  }
-  if (in) fclose(in);
-  if (out && fclose(out) != 0) ok = 0;
-  return ok;
-}
-
-static long file_size(const char *p) {
-  struct stat st;
-  return stat(p, &st) == 0 ? (long)st.st_size : -1;
-}
 
 /* PATH = A, PATH.prev = A0, no tmp. */
 static void reset_files(void) {
   unlink(TMP);
-  CHECK(copy_file("kill_a.h5", PATH, -1));
-  CHECK(copy_file("kill_a0.h5", PREV, -1));
+  CHECK(ck_copy_file("kill_a.h5", PATH, -1));
+  CHECK(ck_copy_file("kill_a0.h5", PREV, -1));
 }
 
 /* 0: failed to load, 1: equals a, 2: equals b, 3: loaded but equals neither. */
@@ -247,9 +225,9 @@ int main(void) {
   {
     char msg[1200];
     int used_prev = -1;
-    CHECK(copy_file("kill_a.h5", PREV, -1));
-    CHECK(copy_file("kill_a.h5", "kill_full.h5", -1));
-    CHECK(copy_file("kill_full.h5", PATH, file_size("kill_full.h5") / 2)); /* torn newest */
+    CHECK(ck_copy_file("kill_a.h5", PREV, -1));
+    CHECK(ck_copy_file("kill_a.h5", "kill_full.h5", -1));
+    CHECK(ck_copy_file("kill_full.h5", PATH, ck_file_size("kill_full.h5") / 2)); /* torn newest */
     CHECK(load_which(PATH, ra, NULL, &used_prev, msg, sizeof msg) == 1);
     CHECK(used_prev == 1);
     CHECK(strstr(msg, "truncated") != NULL);
@@ -263,8 +241,8 @@ int main(void) {
     CHECK(strstr(msg, "No such file") != NULL);
 
     /* both bad: nothing loaded, both reasons given */
-    CHECK(copy_file("kill_full.h5", PATH, file_size("kill_full.h5") / 2));
-    CHECK(copy_file("kill_full.h5", PREV, 100));
+    CHECK(ck_copy_file("kill_full.h5", PATH, ck_file_size("kill_full.h5") / 2));
+    CHECK(ck_copy_file("kill_full.h5", PREV, 100));
     gp_run *q = (gp_run *)&q;
     gp_error e = {0};
     CHECK(gp_checkpoint_load(PATH, 1, &q, &used_prev, &e) == GP_ERR_CORRUPT);

@@ -21,27 +21,6 @@
 #define GOOD "refuse_good.h5"
 #define BAD "refuse_bad.h5"
 
-static int copy_file(const char *src, const char *dst, long keep) {
-  FILE *in = fopen(src, "rb"), *out = fopen(dst, "wb");
-  int ok = in && out;
-  char buf[65536];
-  long total = 0;
-  size_t got;
-  while (ok && (got = fread(buf, 1, sizeof buf, in)) > 0) {
-    if (keep >= 0 && total + (long)got > keep) got = (size_t)(keep - total);
-    if (got && fwrite(buf, 1, got, out) != got) ok = 0;
-    total += (long)got;
-    if (keep >= 0 && total >= keep) break;
-  }
-  if (in) fclose(in);
-  if (out && fclose(out) != 0) ok = 0;
-  return ok;
-}
-
-static long file_size(const char *p) {
-  struct stat st;
-  return stat(p, &st) == 0 ? (long)st.st_size : -1;
-}
 
 /* The file offset and size of the first chunk of dataset name in path. */
 static int chunk_where(const char *path, const char *name, haddr_t *addr, hsize_t *size) {
@@ -71,13 +50,13 @@ static int flip_byte(const char *path, long at) {
 static int flip_in_dataset(const char *name) {
   haddr_t addr = 0;
   hsize_t size = 0;
-  if (!copy_file(GOOD, BAD, -1) || !chunk_where(BAD, name, &addr, &size)) return 0;
+  if (!ck_copy_file(GOOD, BAD, -1) || !chunk_where(BAD, name, &addr, &size)) return 0;
   return flip_byte(BAD, (long)(addr + size / 2));
 }
 
 /* Open a copy of GOOD read-write for a change made with plain HDF5. */
 static hid_t edit_copy(void) {
-  if (!copy_file(GOOD, BAD, -1)) return -1;
+  if (!ck_copy_file(GOOD, BAD, -1)) return -1;
   return H5Fopen(BAD, H5F_ACC_RDWR, H5P_DEFAULT);
 }
 
@@ -181,13 +160,13 @@ int main(void) {
   CHECK_OK(gp_checkpoint_save(r, GOOD, NULL, &err), &err);
   CHECK_OK(gp_checkpoint_verify(GOOD, &err), &err);
   /* the copy is good before any damage (the harness itself is sound) */
-  CHECK(copy_file(GOOD, BAD, -1));
+  CHECK(ck_copy_file(GOOD, BAD, -1));
   CHECK_OK(gp_checkpoint_verify(BAD, &err), &err);
 
   unlink(BAD);
   expect_refused("missing file", BAD, "checkpoint " BAD ": cannot open: No such file");
 
-  CHECK(copy_file(GOOD, BAD, 0));
+  CHECK(ck_copy_file(GOOD, BAD, 0));
   expect_refused("empty file", BAD, "empty file (0 bytes)");
 
   {
@@ -200,7 +179,7 @@ int main(void) {
   }
   expect_refused("not HDF5", BAD, "not an HDF5 file (no HDF5 signature");
 
-  CHECK(copy_file(GOOD, BAD, file_size(GOOD) * 2 / 3));
+  CHECK(ck_copy_file(GOOD, BAD, ck_file_size(GOOD) * 2 / 3));
   expect_refused("truncated", BAD, "truncated file: eof = ");
 
   CHECK(flip_in_dataset("/particles/grains/position/value"));

@@ -6,6 +6,7 @@
 
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "gp_test.h"
 #include "grainpress/checkpoint.h"
@@ -130,6 +131,30 @@ static inline size_t ck_open_wall_contacts(const gp_sim *s) {
   for (size_t i = 0; i < s->n; i++)
     for (int k = 0; k < GP_NWALLS; k++) c += s->wall_touch[i][k];
   return c;
+}
+
+/* Copy src to dst (the first `keep` bytes when keep >= 0); 1 on success. */
+static inline int ck_copy_file(const char *src, const char *dst, long keep) {
+  FILE *in = fopen(src, "rb"), *out = fopen(dst, "wb");
+  int ok = in && out;
+  char buf[65536];
+  long total = 0;
+  size_t got;
+  while (ok && (got = fread(buf, 1, sizeof buf, in)) > 0) {
+    if (keep >= 0 && total + (long)got > keep) got = (size_t)(keep - total);
+    if (got && fwrite(buf, 1, got, out) != got) ok = 0;
+    total += (long)got;
+    if (keep >= 0 && total >= keep) break;
+  }
+  if (in) fclose(in);
+  if (out && fclose(out) != 0) ok = 0;
+  return ok;
+}
+
+/* Size of file p in bytes, -1 when it cannot be read. */
+static inline long ck_file_size(const char *p) {
+  struct stat st;
+  return stat(p, &st) == 0 ? (long)st.st_size : -1;
 }
 
 #endif
