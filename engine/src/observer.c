@@ -105,7 +105,10 @@ void gp_observer_provisional(const gp_observer *o, gp_front *out) {
   const gp_sample *s = &o->smp[o->n - 1];
   int spans;
   const gp_profile *pr = &o->pr[o->n - 1];
-  double nu_m = gp_nu_m_estimate(pr, &o->p, &spans);
+  /* Never below 0.95 of the fill's nu_ref, the plug fraction the job expects:
+   * a bed compacted near the piston but not yet a plug (phi ~ 0.7) would
+   * otherwise be its own reference and read as a plug of its length. */
+  double nu_m = fmax(gp_nu_m_estimate(pr, &o->p, &spans), 0.95 * o->p.nu_ref);
   /* No plug yet while the densest part of the bed is hardly denser than the
    * undisturbed bed near the far wall (phi0 < 0.7 there): a front fitted to a
    * uniform loose bed would call the whole cell a plug and stop the run. */

@@ -128,8 +128,39 @@ static void stops_early(void) {
   gp_observer_destroy(NULL);
 }
 
+/* The provisional front (the L_stop criterion) of a bed compacted near the
+ * piston to phi = 0.7 over 3 <= x <= 12 but with no plug yet: not a plug of
+ * length 12 while the job's nu_ref says what a plug is; with no nu_ref (0) the
+ * profile's own densest part is the reference and it reads as one. */
+static void no_plug_yet(void) {
+  gp_params p = params();
+  p.nu_ref = NU_M;
+  gp_profile pr;
+  gp_sample smp;
+  memset(&smp, 0, sizeof smp);
+  smp.top_contact_x = NAN;
+  gp_profile_init(&pr, (size_t)(X / 0.5), 0.5);
+  for (size_t k = 0; k < pr.nbins; k++) {
+    double x = (k + 0.5) * 0.5;
+    pr.v[k * GP_NFIELDS + GP_F_NU] = NU_M * (x <= 12.0 ? 0.7 : PHI0);
+  }
+  gp_error err;
+  for (int with_ref = 1; with_ref >= 0; with_ref--) {
+    if (!with_ref) p.nu_ref = 0;
+    gp_observer *o = gp_observer_create(&p);
+    CHECK_OK(gp_observer_restore(o, &smp, &pr, &err), &err);
+    gp_front f;
+    gp_observer_provisional(o, &f);
+    if (with_ref) CHECK(!(f.L_direct >= 9.0));
+    else CHECK(f.L_direct >= 9.0); /* the failure the reference prevents */
+    gp_observer_destroy(o);
+  }
+  gp_profile_free(&pr);
+}
+
 int main(void) {
   full_run();
   stops_early();
+  no_plug_yet();
   TEST_END();
 }
