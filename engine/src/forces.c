@@ -112,7 +112,7 @@ static __attribute__((noinline)) void wall_contact(const gp_sim *s, const gp_law
   }
 }
 
-GP_CLONES void gp_forces_in_region(gp_sim *s, int step_end) {
+GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
   const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
   gp_tbuf *tb = &s->tb[tid];
   const size_t n = s->n;
@@ -130,7 +130,7 @@ GP_CLONES void gp_forces_in_region(gp_sim *s, int step_end) {
 
   const double (*restrict x)[3] = (const double (*)[3])s->x;
   const double *restrict r = s->r;
-  const double rcap = gp_sim_radius_cap_at(s, s->step); /* growth phase of the fill */
+  const double rcap = gp_sim_radius_cap_at(s, step); /* growth phase of the fill */
   gp_nlist *nl = &s->nl;
   size_t np = nl->npairs;
   size_t lo = np * (size_t)tid / (size_t)nth, hi = np * (size_t)(tid + 1) / (size_t)nth;
@@ -284,9 +284,9 @@ GP_CLONES void gp_forces_in_region(gp_sim *s, int step_end) {
   tb->ncontacts = ncontacts;
 #pragma omp barrier
 
-  const double g = gp_sim_gravity_at(s, s->step);
-  const double xp = gp_sim_piston_at(s, s->step);
-  const double vpist[3] = {gp_sim_piston_speed_at(s, s->step), 0, 0};
+  const double g = gp_sim_gravity_at(s, step);
+  const double xp = gp_sim_piston_at(s, step);
+  const double vpist[3] = {gp_sim_piston_speed_at(s, step), 0, 0};
   static const double still[3] = {0, 0, 0};
   static const double n_bot[3] = {0, 0, 1}, n_top[3] = {0, 0, -1};
   static const double n_pis[3] = {1, 0, 0}, n_far[3] = {-1, 0, 0};
@@ -327,17 +327,27 @@ GP_CLONES void gp_forces_in_region(gp_sim *s, int step_end) {
              x[i][0] < X;
     if (!ok && tb->bad < 0) tb->bad = (long)i;
   }
-  /* implicit barrier of the loop above */
-#pragma omp single
-  {
-    s->piston_fx = 0;
+  /* implicit barrier of the loop above.  Every thread combines the threads'
+   * scalars, in thread order, into the same values and returns the same
+   * verdict, so no barrier is needed after it; thread 0 alone stores them
+   * (and the contact list) in s.  The buffers it reads are rewritten only
+   * after the next step's first barrier, which thread 0 reaches last. */
+  double piston_fx = 0, max_overlap = 0;
+  long bad = -1;
+  for (int b = 0; b < s->ntb; b++) {
+    const gp_tbuf *q = &s->tb[b];
+    piston_fx += q->piston_fx;
+    if (q->max_overlap > max_overlap) max_overlap = q->max_overlap;
+    if (bad < 0 && q->bad >= 0) bad = q->bad;
+  }
+  if (tid == 0) {
+    s->piston_fx = piston_fx;
     s->max_overlap = 0;
     s->ncontacts = 0;
-    s->bad = -1;
+    s->bad = bad;
     s->nrec = 0;
     for (int b = 0; b < s->ntb; b++) {
       gp_tbuf *q = &s->tb[b];
-      s->piston_fx += q->piston_fx;
       s->ncontacts += q->ncontacts;
       if (q->max_overlap > s->max_overlap) {
         s->max_overlap = q->max_overlap;
@@ -345,7 +355,6 @@ GP_CLONES void gp_forces_in_region(gp_sim *s, int step_end) {
         s->ov_j = q->ov_j;
         s->ov_kind = q->ov_kind;
       }
-      if (s->bad < 0 && q->bad >= 0) s->bad = q->bad;
       if (s->record) {
         if (s->nrec + q->nrec > s->caprec) {
           s->caprec = 2 * (s->nrec + q->nrec);
@@ -360,10 +369,11 @@ GP_CLONES void gp_forces_in_region(gp_sim *s, int step_end) {
       s->pf_count++;
     }
   }
+  return bad >= 0 || max_overlap > s->p.overlap_max;
 }
 
 void gp_forces_compute(gp_sim *s) {
   gp_sim_prepare_threads(s);
 #pragma omp parallel num_threads(s->threads)
-  gp_forces_in_region(s, 0);
+  gp_forces_in_region(s, s->step, 0);
 }

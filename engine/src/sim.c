@@ -218,41 +218,57 @@ gp_rc gp_sim_step(gp_sim *s, int64_t nsteps, gp_error *err) {
   const double dt = s->dt, hdt = 0.5 * dt, W = s->box[1];
   const double lim = 0.25 * s->p.skin * s->p.skin; /* (skin / 2)^2 */
   const size_t n = s->n;
-  double maxd2 = 0;
-  /* Five barriers a step: the drift loop, the rebuild check, and three in
-   * the force evaluation (which also does the closing half kick).  maxd2 is
-   * reset in the rebuild check's single, so the drift's reduction starts
-   * from 0 without a barrier of its own. */
+  const int64_t step0 = s->step;
+  /* each thread's largest squared displacement of the step, read by all */
+  double *tmax = gp_calloc((size_t)s->threads, sizeof *tmax, "step displacements");
+  /* Three barriers a step (four when the list is rebuilt): after the drift,
+   * after the pair forces, after the per-grain pass (inside the force
+   * evaluation, which also does the closing half kick).  The drift of the
+   * next step needs only the grains' own forces, computed by the same thread
+   * (the same static schedule), so it follows without a barrier; the rebuild
+   * decision and the health verdict are computed alike by every thread. */
 #pragma omp parallel num_threads(s->threads)
-  for (int64_t k = 0; k < nsteps; k++) {
-#pragma omp for schedule(static) reduction(max : maxd2)
-    for (size_t i = 0; i < n; i++) {
-      double *x = s->x[i], *v = s->v[i], *w = s->w[i];
-      const double im = s->inv_m[i], iI = s->inv_I[i];
-      for (int a = 0; a < 3; a++) {
-        v[a] += hdt * s->f[i][a] * im;
-        w[a] += hdt * s->tq[i][a] * iI;
-        x[a] += dt * v[a];
+  {
+    const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
+    for (int64_t k = 0; k < nsteps; k++) {
+      double m = 0;
+#pragma omp for schedule(static) nowait
+      for (size_t i = 0; i < n; i++) {
+        double *x = s->x[i], *v = s->v[i], *w = s->w[i];
+        const double im = s->inv_m[i], iI = s->inv_I[i];
+        for (int a = 0; a < 3; a++) {
+          v[a] += hdt * s->f[i][a] * im;
+          w[a] += hdt * s->tq[i][a] * iI;
+          x[a] += dt * v[a];
+        }
+        if (x[1] < 0) x[1] += W;
+        else if (x[1] >= W) x[1] -= W;
+        double d[3] = {x[0] - s->nl.xref[i][0], x[1] - s->nl.xref[i][1],
+                       x[2] - s->nl.xref[i][2]};
+        if (d[1] > 0.5 * W) d[1] -= W;
+        else if (d[1] < -0.5 * W) d[1] += W;
+        double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        if (d2 > m) m = d2;
       }
-      if (x[1] < 0) x[1] += W;
-      else if (x[1] >= W) x[1] -= W;
-      double d[3] = {x[0] - s->nl.xref[i][0], x[1] - s->nl.xref[i][1], x[2] - s->nl.xref[i][2]};
-      if (d[1] > 0.5 * W) d[1] -= W;
-      else if (d[1] < -0.5 * W) d[1] += W;
-      double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-      if (d2 > maxd2) maxd2 = d2;
-    }
+      tmax[tid] = m;
+#pragma omp barrier
+      double maxd2 = 0;
+      for (int t = 0; t < nth; t++)
+        if (tmax[t] > maxd2) maxd2 = tmax[t];
+      const int64_t step = step0 + k + 1;
+      if (maxd2 > lim) {
 #pragma omp single
-    {
-      s->step++;
-      if (maxd2 > lim) gp_nlist_rebuild(s);
-      maxd2 = 0;
+        {
+          s->step = step; /* the rebuild records its step and piston position */
+          gp_nlist_rebuild(s);
+        }
+      }
+      int unhealthy = gp_forces_in_region(s, step, 1);
+      if (tid == 0) s->step = step;
+      if (unhealthy) break;
     }
-    gp_forces_in_region(s, 1);
-    /* s->bad and s->max_overlap were set in the force evaluation's last single,
-     * behind its barrier: every thread reads the same values */
-    if (s->bad >= 0 || s->max_overlap > s->p.overlap_max) break;
   }
+  gp_free(tmax);
   if (s->bad >= 0 || s->max_overlap > s->p.overlap_max) return health(s, err);
   return GP_OK;
 }

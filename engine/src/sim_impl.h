@@ -119,10 +119,15 @@ void gp_nlist_build(gp_sim *s);
 /* Forces and torques at the current state, updating histories (forces.c). */
 void gp_forces_compute(gp_sim *s);
 /* The same, called by every thread inside an enclosing parallel region of
- * s->threads threads; ends with the per-thread results combined.  step_end:
- * also the closing half kick of the step and the piston-force running sum
- * (gp_sim_step), saving the step loop a pass and two barriers. */
-void gp_forces_in_region(gp_sim *s, int step_end);
+ * s->threads threads, at step `step` (the piston, gravity and growth phase
+ * are taken at it; s->step is not read).  Ends with the per-thread results
+ * combined; returns, in every thread alike, 1 when the evaluation found an
+ * unhealthy grain or an overlap above overlap_max.  There is no barrier at
+ * the end: s's scalars and contact list, stored by thread 0, are complete
+ * for the other threads only after their next barrier (or after the
+ * region).  step_end: also the closing half kick of the step and the
+ * piston-force running sum (gp_sim_step), saving the step loop a pass. */
+int gp_forces_in_region(gp_sim *s, int64_t step, int step_end);
 /* Gravity ramp g(t) and piston position / velocity at step k. */
 double gp_sim_gravity_at(const gp_sim *s, int64_t k);
 double gp_sim_piston_at(const gp_sim *s, int64_t k);
