@@ -213,7 +213,7 @@ static void read_params(sqlite3_stmt *st, int first, gp_params *p) {
       memcpy(field, &v, sizeof v);
     } else {
       const unsigned char *s = sqlite3_column_text(st, k);
-      snprintf(field, GP_SWEEP_MAX, "%s", s ? (const char *)s : "");
+      snprintf(field, t[i].size, "%s", s ? (const char *)s : "");
     }
   }
 }
@@ -517,6 +517,22 @@ gp_rc gp_queue_set_checkpoint(gp_queue *q, int64_t id, const char *path, gp_erro
   sqlite3_bind_text(st, 1, path, -1, SQLITE_TRANSIENT);
   sqlite3_bind_int64(st, 2, id);
   if (sqlite3_step(st) != SQLITE_DONE) rc = gp_db_error(q->db, err, "set checkpoint");
+end:
+  sqlite3_finalize(st);
+  return rc;
+}
+
+gp_rc gp_queue_set_snapshots(gp_queue *q, int64_t id, const char *path, gp_error *err) {
+  gp_rc rc = GP_OK;
+  sqlite3_stmt *st = NULL;
+  if (sqlite3_prepare_v2(q->db, "UPDATE jobs SET snapshots = ? WHERE id = ?", -1, &st, NULL) !=
+      SQLITE_OK) {
+    rc = gp_db_error(q->db, err, "set snapshots");
+    goto end;
+  }
+  sqlite3_bind_text(st, 1, path, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_int64(st, 2, id);
+  if (sqlite3_step(st) != SQLITE_DONE) rc = gp_db_error(q->db, err, "set snapshots");
 end:
   sqlite3_finalize(st);
   return rc;

@@ -91,6 +91,8 @@ gp_rc gp_queue_fail(gp_queue *q, int64_t id, const char *worker, const char *msg
 
 /* Record the checkpoint path of job id. */
 gp_rc gp_queue_set_checkpoint(gp_queue *q, int64_t id, const char *path, gp_error *err);
+/* Record the path of job id's snapshot file (column snapshots). */
+gp_rc gp_queue_set_snapshots(gp_queue *q, int64_t id, const char *path, gp_error *err);
 
 /* cancel: queued/running/failed -> cancelled; retry: failed/cancelled ->
  * queued with attempts reset.  GP_ERR_INVALID naming the state otherwise,

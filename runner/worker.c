@@ -7,7 +7,9 @@
  * SIGKILL in the middle of writing the Nth checkpoint (a half-written
  * checkpoint.h5.tmp is left behind); GP_FAULT=ckpt-torn:N writes the Nth
  * checkpoint, tears checkpoint.h5 to half its size and dies, so the next
- * worker must fall back to checkpoint.h5.prev. */
+ * worker must fall back to checkpoint.h5.prev; GP_FAULT=snap-kill:N dies
+ * by SIGKILL right after appending the Nth particle snapshot, before any
+ * checkpoint at that step, so the next worker replays it. */
 #define _XOPEN_SOURCE 700
 #include "worker.h"
 
@@ -105,7 +107,7 @@ static void log_line(const gp_worker_opts *o, const char *worker, const char *fm
   fprintf(stderr, "%s%s [%s] %s\n", o->progress ? "\r\033[K" : "", ts, worker, msg);
 }
 
-/* Parse GP_FAULT ("ckpt-kill:N" / "ckpt-torn:N"). */
+/* Parse GP_FAULT ("ckpt-kill:N" / "ckpt-torn:N" / "snap-kill:N"). */
 static void fault_config(int *kind, int *nth) {
   const char *f = getenv("GP_FAULT");
   *kind = 0;
@@ -113,6 +115,7 @@ static void fault_config(int *kind, int *nth) {
   if (!f) return;
   if (strncmp(f, "ckpt-kill:", 10) == 0) *kind = 1, *nth = atoi(f + 10);
   else if (strncmp(f, "ckpt-torn:", 10) == 0) *kind = 2, *nth = atoi(f + 10);
+  else if (strncmp(f, "snap-kill:", 10) == 0) *kind = 3, *nth = atoi(f + 10);
 }
 
 static void truncate_copy(const char *from, const char *to, int inplace) {
@@ -166,6 +169,120 @@ static void fmt_eta(double s, char *buf, size_t n) {
   snprintf(buf, n, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
 }
 
+/* ---- particle snapshots (snapshot_s) ------------------------------------
+ * The run is advanced so that it stops exactly at the step of each
+ * displacement (gp_snapshot_step), the frame is appended to
+ * runs/job-<id>/snapshots.h5, and the run goes on; splitting an advance
+ * there changes nothing in the run.  A replay after a kill (a resume from a
+ * checkpoint older than frames already in the file) skips every
+ * displacement whose step the file already holds: the run is bitwise the
+ * same, so the frame there is the one it would write again.  The append
+ * itself is atomic (gp_snapshot_append), so the file never holds half a
+ * frame.  Formats and choices: docs/formats.md "Snapshots of a job". */
+typedef struct snap_plan {
+  size_t n, next;                  /* displacements, index of the next to take */
+  double s[GP_SNAPSHOT_MAX];       /* piston displacement of each */
+  int64_t step[GP_SNAPSHOT_MAX];   /* the first step at which the piston is there */
+  unsigned char have[GP_SNAPSHOT_MAX]; /* 1: the file holds a frame at that step */
+  size_t nframes;                  /* frames in the file */
+  int appended;                    /* frames this process appended (fault hook) */
+  char path[1100];
+} snap_plan;
+
+/* Skip the displacements the file holds already. */
+static void snap_skip(snap_plan *sp) {
+  while (sp->next < sp->n && sp->have[sp->next]) sp->next++;
+}
+
+/* Plan the snapshots of job for run, which is at its current step (new or
+ * resumed).  A snapshot file that cannot be read is moved aside to
+ * snapshots.h5.refused (kept for inspection) and a new one started; a
+ * displacement behind the current step that the file lacks is reported as
+ * missed.  Returns 0, or -1 with msg set when the plan cannot be made. */
+static int snap_plan_init(snap_plan *sp, gp_queue *q, const gp_job *job, const gp_run *run,
+                          const char *dir, const char *worker, const gp_worker_opts *o,
+                          char *msg, size_t nmsg) {
+  gp_error e;
+  memset(sp, 0, sizeof *sp);
+  snprintf(sp->path, sizeof sp->path, "%s/snapshots.h5", dir);
+  if (gp_snapshot_list_parse(job->p.snapshot_s, job->p.s_max, sp->s, GP_SNAPSHOT_MAX, &sp->n,
+                             &e) != GP_OK) {
+    snprintf(msg, nmsg, "snapshot_s: %s", e.msg);
+    return -1;
+  }
+  if (sp->n == 0) return 0;
+  for (size_t k = 0; k < sp->n; k++) sp->step[k] = gp_snapshot_step(run, sp->s[k]);
+  if (file_exists(sp->path)) {
+    int64_t steps[GP_SNAPSHOT_MAX];
+    size_t nf = 0;
+    if (gp_snapshot_frames(sp->path, steps, GP_SNAPSHOT_MAX, &nf, &e) != GP_OK) {
+      char aside[1200];
+      snprintf(aside, sizeof aside, "%s.refused", sp->path);
+      log_line(o, worker, "job %lld: %s; moved to %s, starting a new snapshot file",
+               (long long)job->id, e.msg, aside);
+      if (rename(sp->path, aside) != 0) {
+        snprintf(msg, nmsg, "snapshot file %s refused (%s) and cannot be moved aside: %s",
+                 sp->path, e.msg, strerror(errno));
+        return -1;
+      }
+      gp_queue_event(q, job->id, worker, "snapshots_refused", e.msg, NULL);
+      nf = 0;
+    }
+    sp->nframes = nf;
+    for (size_t k = 0; k < sp->n; k++)
+      for (size_t f = 0; f < nf; f++)
+        if (steps[f] == sp->step[k]) sp->have[k] = 1;
+  }
+  int64_t now = gp_sim_step_count(gp_run_sim(run));
+  while (sp->next < sp->n && (sp->have[sp->next] || sp->step[sp->next] < now)) {
+    if (!sp->have[sp->next]) {
+      char d[1400];
+      snprintf(d, sizeof d, "s = %g (step %lld): not in %s and the run resumed at step %lld",
+               sp->s[sp->next], (long long)sp->step[sp->next], sp->path, (long long)now);
+      log_line(o, worker, "job %lld: snapshot missed: %s", (long long)job->id, d);
+      gp_queue_event(q, job->id, worker, "snapshot_missed", d, NULL);
+    }
+    sp->next++;
+  }
+  return 0;
+}
+
+/* Steps the run may go before the next snapshot (INT64_MAX when none is left). */
+static int64_t snap_room(const snap_plan *sp, const gp_run *run) {
+  if (sp->next >= sp->n) return INT64_MAX;
+  return sp->step[sp->next] - gp_sim_step_count(gp_run_sim(run));
+}
+
+/* Take the snapshot due at the run's current step, if any.  Returns 0, or
+ * -1 with msg set when a frame cannot be written (the job then fails, and
+ * a retry resumes from the checkpoint before it and takes it again). */
+static int snap_take(snap_plan *sp, gp_queue *q, const gp_job *job, const gp_run *run,
+                     const char *worker, const gp_worker_opts *o, char *msg, size_t nmsg) {
+  gp_error e;
+  const gp_sim *sim = gp_run_sim(run);
+  while (sp->next < sp->n && sp->step[sp->next] == gp_sim_step_count(sim)) {
+    if (gp_snapshot_append(run, sp->path, &e) != GP_OK) {
+      snprintf(msg, nmsg, "snapshot at s = %g (step %lld): %s", sp->s[sp->next],
+               (long long)sp->step[sp->next], e.msg);
+      return -1;
+    }
+    sp->nframes++;
+    int kind, nth;
+    fault_config(&kind, &nth);
+    if (kind == 3 && ++sp->appended == nth) raise(SIGKILL);
+    char d[1300];
+    snprintf(d, sizeof d, "s = %g (step %lld, piston at %.6g): frame %zu of %s",
+             sp->s[sp->next], (long long)sp->step[sp->next], gp_sim_piston_x(sim), sp->nframes,
+             sp->path);
+    log_line(o, worker, "job %lld: snapshot %s", (long long)job->id, d);
+    gp_queue_event(q, job->id, worker, "snapshot", d, NULL);
+    sp->have[sp->next] = 1;
+    sp->next++;
+    snap_skip(sp);
+  }
+  return 0;
+}
+
 /* Run one claimed job to an outcome. */
 static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
                            const gp_worker_opts *o, gp_error *err, gp_rc *dbrc) {
@@ -175,6 +292,8 @@ static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
   cb_ctx cb = {NULL, 0, 0, NAN};
   char dir[1024], ckpt[1100], prev[1200], msg[4096];
   int nckpt = 0, mine = 1;
+  snap_plan snaps;
+  memset(&snaps, 0, sizeof snaps);
   *dbrc = GP_OK;
   gp_queue_job_dir(q, job->id, dir, sizeof dir);
   snprintf(ckpt, sizeof ckpt, "%s/checkpoint.h5", dir);
@@ -217,6 +336,9 @@ static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
   const gp_sim *sim = gp_run_sim(run);
   gp_particles parts;
   gp_sim_particles(sim, &parts);
+  if (snap_plan_init(&snaps, q, job, run, dir, worker, o, msg, sizeof msg) != 0) goto fail;
+  if (snaps.n && (*dbrc = gp_queue_set_snapshots(q, job->id, snaps.path, err)) != GP_OK) goto end;
+  if (snap_take(&snaps, q, job, run, worker, o, msg, sizeof msg) != 0) goto fail;
   int64_t last_step = gp_run_last_step(run);
   /* Chunks of about `target` seconds, so heartbeats (every lease/3, at most 5 s) and
    * signals are seen in time.  The chunk at most doubles from one to the
@@ -234,13 +356,16 @@ static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
   while (!done) {
     int64_t s0 = gp_sim_step_count(sim);
     double t0 = gp_now();
-    gp_rc rc = gp_run_advance(run, chunk, on_sample, &cb, &done, &e);
+    /* stop exactly at the next snapshot's step */
+    int64_t room = snap_room(&snaps, run);
+    gp_rc rc = gp_run_advance(run, room < chunk ? room : chunk, on_sample, &cb, &done, &e);
     double t1 = gp_now();
     int64_t steps = gp_sim_step_count(sim) - s0;
     if (rc != GP_OK) {
       snprintf(msg, sizeof msg, "step %lld: %s", (long long)gp_sim_step_count(sim), e.msg);
       goto fail;
     }
+    if (snap_take(&snaps, q, job, run, worker, o, msg, sizeof msg) != 0) goto fail;
     if (steps > 0 && t1 > t0) {
       double sps = (double)steps / (t1 - t0);
       rate = (double)parts.n * sps;
@@ -296,6 +421,14 @@ static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
               job->p.s_max, Ls, sps, rate, eta);
       t_line = t1;
     }
+  }
+  if (snaps.next < snaps.n) {
+    /* the stop criterion (L_stop) came before these displacements */
+    char d[300];
+    snprintf(d, sizeof d, "%zu of %zu not taken: the run stopped at s = %.6g, before s = %g",
+             snaps.n - snaps.next, snaps.n, gp_sim_piston_x(sim), snaps.s[snaps.next]);
+    log_line(o, worker, "job %lld: snapshots: %s", (long long)job->id, d);
+    gp_queue_event(q, job->id, worker, "snapshot_missed", d, NULL);
   }
   {
     gp_summary sum;

@@ -393,11 +393,7 @@ static gp_rc get_params(gp_h5 *h, hid_t loc, gp_params *p) {
     switch (tab[k].type) {
     case GP_PT_DOUBLE: rc = gp_h5_attr_get_f64(h, loc, tab[k].name, (double *)base, 1); break;
     case GP_PT_U64: rc = gp_h5_attr_get_u64(h, loc, tab[k].name, (uint64_t *)base, 1); break;
-    case GP_PT_STRING: {
-      /* The only string parameter is a char[GP_SWEEP_MAX] array. */
-      rc = gp_h5_attr_get_str(h, loc, tab[k].name, base, GP_SWEEP_MAX, 1);
-      break;
-    }
+    case GP_PT_STRING: rc = gp_h5_attr_get_str(h, loc, tab[k].name, base, tab[k].size, 1); break;
     }
   }
   return rc;

@@ -4,9 +4,12 @@
  * every frame.  Frames are stored in id order (row k is grain id k), so a
  * grain keeps its row across frames whatever the engine's re-sorting does.
  *
- * Snapshots are not checkpoints: they hold no contact history, and a
- * snapshot file is appended in place (flushed and fsynced after each frame),
- * never read back by the engine. */
+ * Snapshots are not checkpoints: they hold no contact history and the
+ * engine never resumes from one.  A frame is appended to a copy (PATH.tmp)
+ * that then replaces PATH, so PATH always holds every frame appended before
+ * (a process killed mid-append costs that frame only); gp_snapshot_frames
+ * lists the frames a file holds, for a runner that replays a stretch of a
+ * run and must not take a frame twice. */
 #define _POSIX_C_SOURCE 200809L
 
 #include <errno.h>
@@ -95,6 +98,36 @@ end:
   return rc;
 }
 
+/* Copy the file from to the file to (created or truncated), for the
+ * copy-append-rename of gp_snapshot_append.  Not fsynced here. */
+static gp_rc copy_file(const char *from, const char *to, const char *label, gp_error *err) {
+  gp_rc rc = GP_OK;
+  FILE *in = fopen(from, "rb"), *out = NULL;
+  char *buf = NULL;
+  if (!in) {
+    rc = gp_error_set(err, GP_ERR_IO, "%s: cannot read: %s", label, strerror(errno));
+    goto end;
+  }
+  if (!(out = fopen(to, "wb"))) {
+    rc = gp_error_set(err, GP_ERR_IO, "%s: cannot create %s: %s", label, to, strerror(errno));
+    goto end;
+  }
+  buf = gp_malloc(1 << 20, "snapshot copy buffer");
+  size_t got;
+  while ((got = fread(buf, 1, 1 << 20, in)) > 0)
+    if (fwrite(buf, 1, got, out) != got) {
+      rc = gp_error_set(err, GP_ERR_IO, "%s: cannot write %s: %s", label, to, strerror(errno));
+      goto end;
+    }
+  if (ferror(in)) rc = gp_error_set(err, GP_ERR_IO, "%s: read error", label);
+end:
+  if (in) fclose(in);
+  if (out && fclose(out) != 0 && rc == GP_OK)
+    rc = gp_error_set(err, GP_ERR_IO, "%s: cannot write %s: %s", label, to, strerror(errno));
+  gp_free(buf);
+  return rc;
+}
+
 gp_rc gp_snapshot_append(const gp_run *r, const char *path, gp_error *err) {
   gp_rc rc = GP_OK;
   char label[600];
@@ -102,7 +135,7 @@ gp_rc gp_snapshot_append(const gp_run *r, const char *path, gp_error *err) {
   hid_t gp = -1, gg = -1, el = -1;
   struct stat st;
   double (*x)[3] = NULL, (*v)[3] = NULL, *rad = NULL, *mass = NULL, *times = NULL;
-  char *xmf = gp_xdmf_path(path);
+  char *xmf = gp_xdmf_path(path), *tmp = gp_path_cat(path, ".tmp");
   gp_h5_quiet();
   snprintf(label, sizeof label, "snapshot file %s", path);
   if (!r || !r->sim) {
@@ -133,9 +166,11 @@ gp_rc gp_snapshot_append(const gp_run *r, const char *path, gp_error *err) {
   }
   gp_free(seen);
 
+  /* The frame goes into tmp, a copy of path (or a new file), which
+   * replaces path once complete: path never holds a half-written frame. */
   if (stat(path, &st) != 0) {
     hid_t fapl = gp_h5_fapl();
-    h.file = H5Fcreate(path, H5F_ACC_EXCL, H5P_DEFAULT, fapl);
+    h.file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
     if (h.file < 0) {
       char hs[256];
       gp_h5_stack_text(hs, sizeof hs); /* before H5Pclose clears the stack */
@@ -147,7 +182,13 @@ gp_rc gp_snapshot_append(const gp_run *r, const char *path, gp_error *err) {
     if ((rc = snap_create(&h, s, rad, mass))) goto end;
   } else {
     hsize_t dims[1];
-    if ((rc = gp_h5_open_checked(&h, path, "snapshots", 1, &gp))) goto end;
+    if ((rc = gp_h5_open_checked(&h, path, "snapshots", 0, &gp))) goto end; /* refuse first */
+    H5Gclose(gp);
+    gp = -1;
+    H5Fclose(h.file);
+    h.file = -1;
+    if ((rc = copy_file(path, tmp, label, err))) goto end;
+    if ((rc = gp_h5_open_checked(&h, tmp, "snapshots", 1, &gp))) goto end;
     H5Gclose(gp);
     gp = -1;
     if ((rc = gp_h5_shape(&h, h.file, "particles/grains/id", 1, dims))) goto end;
@@ -198,12 +239,16 @@ gp_rc gp_snapshot_append(const gp_run *r, const char *path, gp_error *err) {
     goto end;
   }
   h.file = -1;
-  if ((rc = gp_fsync_path(path, 0, err))) goto end;
+  if ((rc = gp_fsync_path(tmp, 0, err))) goto end;
   {
+    /* The XDMF first: killed between the two renames, the .xmf lists one
+     * frame the .h5 lacks, and a runner replaying the stretch appends that
+     * frame again (the other order would leave the .xmf a frame short). */
     const char *b = strrchr(path, '/');
     gp_xdmf_desc d = {b ? b + 1 : path, n, (size_t)nf, times};
-    rc = gp_xdmf_write(xmf, &d, err);
+    if ((rc = gp_xdmf_write(xmf, &d, err))) goto end;
   }
+  rc = gp_file_replace(tmp, path, NULL, err);
   goto end;
 fail:
   rc = err ? err->rc : GP_ERR_IO;
@@ -212,6 +257,8 @@ end:
   if (gg >= 0) H5Gclose(gg);
   if (gp >= 0) H5Gclose(gp);
   if (h.file >= 0) H5Fclose(h.file);
+  if (rc != GP_OK) unlink(tmp);
+  gp_free(tmp);
   gp_free(x);
   gp_free(v);
   gp_free(rad);
@@ -271,4 +318,53 @@ int64_t gp_snapshot_step(const gp_run *r, double s) {
   while (k > k0 && gp_sim_piston_at(sim, k - 1) >= s) k--;
   while (gp_sim_piston_at(sim, k) < s) k++;
   return k;
+}
+
+gp_rc gp_snapshot_frames(const char *path, int64_t *steps, size_t max, size_t *n,
+                         gp_error *err) {
+  gp_rc rc = GP_OK;
+  char label[600];
+  gp_h5 h = {-1, label, GP_H5_FNV_OFFSET, err};
+  hid_t gp = -1;
+  hsize_t nf = 0, dims[3];
+  *n = 0;
+  gp_h5_quiet();
+  snprintf(label, sizeof label, "snapshot file %s", path);
+  if ((rc = gp_h5_open_checked(&h, path, "snapshots", 0, &gp))) goto end;
+  if ((rc = gp_h5_shape(&h, h.file, "particles/grains/position/step", 1, &nf))) goto end;
+  /* every element holds the same frames (one append writes them all) */
+  static const char *const same[] = {
+      "particles/grains/position/time",     "particles/grains/velocity/step",
+      "particles/grains/velocity/time",     "observables/piston_position/step",
+      "observables/piston_position/time",   "observables/piston_position/value"};
+  for (size_t k = 0; k < sizeof same / sizeof same[0]; k++) {
+    if ((rc = gp_h5_shape(&h, h.file, same[k], 1, dims))) goto end;
+    if (dims[0] != nf) {
+      rc = gp_error_set(err, GP_ERR_CORRUPT, "%s: /%s holds %llu frames, position/step %llu",
+                        label, same[k], (unsigned long long)dims[0], (unsigned long long)nf);
+      goto end;
+    }
+  }
+  for (int k = 0; k < 2; k++) {
+    const char *v = k ? "particles/grains/velocity/value" : "particles/grains/position/value";
+    if ((rc = gp_h5_shape(&h, h.file, v, 3, dims))) goto end;
+    if (dims[0] != nf) {
+      rc = gp_error_set(err, GP_ERR_CORRUPT, "%s: /%s holds %llu frames, position/step %llu",
+                        label, v, (unsigned long long)dims[0], (unsigned long long)nf);
+      goto end;
+    }
+  }
+  if (nf > max) {
+    rc = gp_error_set(err, GP_ERR_INVALID, "%s: holds %llu frames, more than the %zu expected",
+                      label, (unsigned long long)nf, max);
+    goto end;
+  }
+  if (nf && (rc = gp_h5_read(&h, h.file, "particles/grains/position/step", H5T_NATIVE_INT64, 1,
+                             &nf, steps)))
+    goto end;
+  *n = (size_t)nf;
+end:
+  if (gp >= 0) H5Gclose(gp);
+  if (h.file >= 0) H5Fclose(h.file);
+  return rc;
 }

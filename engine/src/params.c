@@ -2,6 +2,7 @@
  * canonical form.  The rules for derived values are written in
  * docs/physics.md ("Parameters"). */
 #include "grainpress/params.h"
+#include "grainpress/checkpoint.h"
 #include "sim_impl.h"
 
 #include <errno.h>
@@ -11,10 +12,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define OFF(f) offsetof(gp_params, f)
+/* offset and size of a field, the two columns of the table that locate it */
+#define OFF(f) offsetof(gp_params, f), sizeof(((gp_params *)0)->f)
 #define INF HUGE_VAL
 
-/* name, type, offset, min, max, zero_is_auto, min_exclusive, in_hash, help */
+/* name, type, offset and size, min, max, zero_is_auto, min_exclusive, in_hash, help */
 static const gp_param_info table[] = {
     {"D", GP_PT_DOUBLE, OFF(D), 1, 100, 0, 0, 1, "plate gap (largest diameter = 1)"},
     {"W", GP_PT_DOUBLE, OFF(W), 3, 1e4, 1, 0, 1, "periodic width; 0 = 100/D"},
@@ -45,6 +47,8 @@ static const gp_param_info table[] = {
     {"overlap_max", GP_PT_DOUBLE, OFF(overlap_max), 0.001, 0.5, 0, 0, 1,
      "health limit: overlap / smaller diameter"},
     {"sweep", GP_PT_STRING, OFF(sweep), 0, 0, 0, 0, 0, "label grouping jobs (not hashed)"},
+    {"snapshot_s", GP_PT_STRING, OFF(snapshot_s), 0, 0, 0, 0, 0,
+     "piston displacements of particle snapshots, e.g. \"5, 10\" (not hashed)"},
 };
 
 const gp_param_info *gp_params_table(size_t *n) {
@@ -117,9 +121,9 @@ gp_rc gp_params_set(gp_params *p, const char *name, const char *value, gp_error 
   range_text(in, range, sizeof range);
   if (in->type == GP_PT_STRING) {
     size_t len = strlen(value);
-    if (len >= GP_SWEEP_MAX)
-      return gp_error_set(err, GP_ERR_INVALID, "%s = '%s': longer than %d characters", name,
-                          value, GP_SWEEP_MAX - 1);
+    if (len >= in->size)
+      return gp_error_set(err, GP_ERR_INVALID, "%s = '%.80s...': longer than %zu characters",
+                          name, value, in->size - 1);
     for (size_t i = 0; i < len; i++) {
       unsigned char c = (unsigned char)value[i];
       if (c < 0x20 || c == 0x7f)
@@ -278,6 +282,21 @@ gp_rc gp_params_resolve(gp_params *p, gp_error *err) {
   if (q.cg_dx > q.X / 4)
     return gp_error_set(err, GP_ERR_INVALID, "cg_dx = %g: must be <= X/4 = %g", q.cg_dx,
                         q.X / 4);
+  {
+    /* snapshot_s against the resolved s_max; the message starts "snapshot_s = "
+     * like every one-parameter error (the job file reader points at its line) */
+    double snap[GP_SNAPSHOT_MAX];
+    size_t nsnap;
+    gp_error e;
+    if (gp_snapshot_list_parse(q.snapshot_s, q.s_max, snap, GP_SNAPSHOT_MAX, &nsnap, &e) !=
+        GP_OK) {
+      char pre[GP_SNAPSHOT_TEXT_MAX + 40];
+      snprintf(pre, sizeof pre, "snapshot displacements \"%s\": ", q.snapshot_s);
+      size_t lp = strlen(pre);
+      const char *why = strncmp(e.msg, pre, lp) == 0 ? e.msg + lp : e.msg;
+      return gp_error_set(err, GP_ERR_INVALID, "snapshot_s = \"%s\": %s", q.snapshot_s, why);
+    }
+  }
   *p = q;
   return GP_OK;
 }

@@ -1,7 +1,9 @@
 /* test_schema.c: the database schema against the engine's tables (one
  * jobs column per parameter, one profile column per field, names and
- * types), and the migrations on open from a version-1 database file
- * (data/v1.sql) and the refusal of a database newer than the program. */
+ * types), and the migrations on open from version-1 and version-2
+ * database files (data/v1.sql, data/v2.sql: the jobs keep their parameters
+ * and hashes and get snapshot_s = "") and the refusal of a database newer
+ * than the program. */
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -17,7 +19,7 @@ static const char *const JOB_META[] = {
     "id", "hash", "canonical", "state", "priority", "attempts", "max_attempts", "worker",
     "lease_expires", "heartbeat_at", "checkpoint", "created_at", "started_at", "finished_at",
     "last_error", "progress_step", "progress_s", "progress_L", "progress_sigma_p",
-    "progress_rate", NULL};
+    "progress_rate", "snapshots", NULL};
 
 static int in_list(const char *const *l, const char *s) {
   for (; *l; l++)
@@ -65,7 +67,7 @@ static void check_columns(sqlite3 *db) {
     ncols++;
   }
   sqlite3_finalize(st);
-  CHECK(ncols == (int)np + 20);
+  CHECK(ncols == (int)np + 21);
   /* every profile field has a column */
   for (int f = 0; f < GP_NFIELDS; f++) {
     column_type(db, "profile_data", gp_field_name((gp_field)f), type, sizeof type);
@@ -99,12 +101,36 @@ static char *slurp(const char *path) {
   return buf;
 }
 
+/* Load data/NAME.sql into a new database file db (user_version v). */
+static void load_fixture(const char *name, const char *db_path, int v) {
+  sqlite3 *db;
+  char path[1024];
+  snprintf(path, sizeof path, "%s/%s.sql", GP_TEST_DATA, name);
+  char *sql = slurp(path);
+  CHECK(sql != NULL);
+  sqlite3_open(db_path, &db);
+  CHECK(sql && sqlite3_exec(db, sql, NULL, NULL, NULL) == SQLITE_OK);
+  CHECK(count(db, "PRAGMA user_version") == v);
+  sqlite3_close(db);
+}
+
+/* The job's hash as stored equals the hash of its parameters read back. */
+static int hash_kept(const gp_job *job) {
+  char hex[17];
+  gp_params_hash(&job->p, hex);
+  if (strcmp(hex, job->hash)) fprintf(stderr, "job %lld: stored hash %s, parameters hash to %s\n",
+                                      (long long)job->id, job->hash, hex);
+  return strcmp(hex, job->hash) == 0;
+}
+
 int main(void) {
   gp_error e;
   gp_queue *q = NULL;
   const char *fresh = "schema_fresh.db", *old = "schema_v1.db", *newer = "schema_new.db";
+  const char *old2 = "schema_v2.db";
   unlink(fresh);
   unlink(old);
+  unlink(old2);
   unlink(newer);
 
   /* A fresh database: every migration, WAL, columns match the engine. */
@@ -135,17 +161,7 @@ int main(void) {
   q = NULL;
 
   /* A version-1 file migrates on open and keeps its job. */
-  {
-    sqlite3 *db;
-    char path[1024];
-    snprintf(path, sizeof path, "%s/v1.sql", GP_TEST_DATA);
-    char *sql = slurp(path);
-    CHECK(sql != NULL);
-    sqlite3_open(old, &db);
-    CHECK(sql && sqlite3_exec(db, sql, NULL, NULL, NULL) == SQLITE_OK);
-    CHECK(count(db, "PRAGMA user_version") == 1);
-    sqlite3_close(db);
-  }
+  load_fixture("v1", old, 1);
   CHECK_OK(gp_queue_open(old, 0, &q, &e), &e);
   if (q) {
     sqlite3 *db = gp_queue_db(q);
@@ -158,9 +174,46 @@ int main(void) {
     CHECK_NEAR(job.p.D, 5, 0);
     CHECK(job.p.seed == 7);
     CHECK(!strcmp(job.p.sweep, "old"));
+    CHECK(!strcmp(job.p.snapshot_s, ""));
     CHECK(!strcmp(job.state, "queued"));
     CHECK(count(db, "SELECT count(*) FROM jobs WHERE progress_s IS NULL") == 1);
+    CHECK(count(db, "SELECT count(*) FROM jobs WHERE snapshots IS NULL") == 1);
     CHECK(count(db, "SELECT count(*) FROM summary") == 0);
+    gp_queue_close(q);
+    q = NULL;
+  }
+  /* A version-2 file (before snapshot_s) migrates to 3: the job keeps its
+   * parameters and its hash, has no snapshots, and enqueuing the same job
+   * with snapshots added finds it instead of adding a new one. */
+  load_fixture("v2", old2, 2);
+  CHECK_OK(gp_queue_open(old2, 0, &q, &e), &e);
+  if (q) {
+    sqlite3 *db = gp_queue_db(q);
+    CHECK(count(db, "PRAGMA user_version") == gp_schema_count);
+    check_columns(db);
+    gp_job job;
+    int found = 0, added = 1;
+    CHECK_OK(gp_queue_get(q, 1, &job, &found, &e), &e);
+    CHECK(found);
+    CHECK_NEAR(job.p.D, 4, 0);
+    CHECK(job.p.seed == 9);
+    CHECK(!strcmp(job.p.sweep, "older"));
+    CHECK(!strcmp(job.p.snapshot_s, ""));
+    CHECK(hash_kept(&job));
+    gp_params p = job.p;
+    snprintf(p.snapshot_s, sizeof p.snapshot_s, "5, 10");
+    CHECK_OK(gp_params_resolve(&p, &e), &e);
+    int64_t id = 0;
+    char state[16] = "";
+    CHECK_OK(gp_queue_enqueue(q, &p, &id, &added, state, &e), &e);
+    CHECK(id == 1 && added == 0 && !strcmp(state, "queued"));
+    CHECK(count(db, "SELECT count(*) FROM jobs") == 1);
+    /* a new job keeps its snapshot list through the table */
+    p.seed = 10;
+    CHECK_OK(gp_queue_enqueue(q, &p, &id, &added, state, &e), &e);
+    CHECK(added == 1);
+    CHECK_OK(gp_queue_get(q, id, &job, &found, &e), &e);
+    CHECK(found && !strcmp(job.p.snapshot_s, "5, 10"));
     gp_queue_close(q);
     q = NULL;
   }

@@ -12,8 +12,9 @@
 #include "grainpress/error.h"
 #include "grainpress/run.h"
 
-/* Format version written to /grainpress@format_version; the loader refuses others. */
-#define GP_CHECKPOINT_FORMAT 1
+/* Format version written to /grainpress@format_version; the loader refuses
+ * others.  2: the parameter snapshot_s (a second string attribute). */
+#define GP_CHECKPOINT_FORMAT 2
 
 /* Provenance written with every file. */
 typedef struct gp_provenance {
@@ -37,8 +38,18 @@ gp_rc gp_checkpoint_verify(const char *path, gp_error *err);
 
 /* Append a snapshot (positions, radii, velocities, ids, time, piston x) of
  * r's sim to the H5MD snapshot file path (created when missing), and
- * rewrite path's XDMF companion (path with .xmf) to list every snapshot. */
+ * rewrite path's XDMF companion (path with .xmf) to list every snapshot.
+ * The frame is appended to a copy, path.tmp, which then replaces path
+ * (fsynced, renamed, directory fsynced): killed at any point, path holds
+ * all its earlier frames, complete.  A refused path is left as it is. */
 gp_rc gp_snapshot_append(const gp_run *r, const char *path, gp_error *err);
+
+/* The step of each frame of the snapshot file path, in file order, into
+ * steps[0..*n-1] (at most max frames).  Refuses (with the reason, *n = 0)
+ * a file that is not a complete grainpress snapshot file of this format
+ * version or whose elements disagree on the number of frames. */
+gp_rc gp_snapshot_frames(const char *path, int64_t *steps, size_t max, size_t *n,
+                         gp_error *err);
 
 /* Snapshots at chosen piston displacements (the paper's Figures 1 and 4).
  * Parse a list such as "5, 10, 20" into s[0..*n-1] (at most max entries):

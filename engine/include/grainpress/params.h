@@ -13,6 +13,9 @@
 #include "grainpress/error.h"
 
 #define GP_SWEEP_MAX 64
+/* snapshot_s: its text (with the NUL) and the number of displacements it may list */
+#define GP_SNAPSHOT_TEXT_MAX 512
+#define GP_SNAPSHOT_MAX 100
 #define GP_PI 3.14159265358979323846
 
 typedef struct gp_params {
@@ -41,6 +44,10 @@ typedef struct gp_params {
   double skin;        /* Verlet skin */
   double overlap_max; /* largest allowed overlap, as a fraction of the smaller diameter */
   char sweep[GP_SWEEP_MAX]; /* label grouping jobs; not part of the job hash */
+  /* piston displacements s at which the runner appends a particle snapshot
+   * ("5, 10, 20"; "" for none): each in (0, s_max], increasing.  Not part of
+   * the job hash: snapshots change no result (docs/cli.md). */
+  char snapshot_s[GP_SNAPSHOT_TEXT_MAX];
 } gp_params;
 
 typedef enum gp_param_type { GP_PT_DOUBLE, GP_PT_U64, GP_PT_STRING } gp_param_type;
@@ -50,6 +57,7 @@ typedef struct gp_param_info {
   const char *name;   /* as in job files, --set and the jobs table */
   gp_param_type type;
   size_t offset;      /* offsetof(gp_params, field) */
+  size_t size;        /* sizeof the field (a GP_PT_STRING's char array, with its NUL) */
   double min, max;    /* allowed closed range, after "zero means derived" */
   int zero_is_auto;   /* 0 means "derive it" (W, X, dt, L_stop, s_max) */
   int min_exclusive;  /* the range is (min, max] instead of [min, max] */
