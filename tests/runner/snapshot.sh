@@ -11,6 +11,9 @@
 #      worker from an older checkpoint and replays frame 1's step: the file
 #      ends with exactly 2 frames, identical to case 1's, and the results
 #      again equal the job without snapshots.
+#   2b. The same, with the snapshot file then cut to half: the resuming
+#      worker moves it aside (snapshots.h5.refused, event snapshots_refused)
+#      and, resuming before frame 1, writes both frames again.
 #   3. Bad lists are refused at enqueue (exit 2), naming snapshot_s, the bad
 #      entry and the range; the database stays byte-identical.
 # Needs h5dump and h5diff (hdf5-tools).
@@ -99,6 +102,30 @@ check_eq "the .xmf lists 2 frames" "$(grep -c '<Grid Name="frame_' runs/job-1/sn
 check "no duplicate or missing sample rows" samples_complete k.db 1
 check "samples, profiles and summary equal the job without snapshots" \
   same_results k.db 1 ../ref/ref.db 1
+check_eq "no snapshot missed" \
+  "$(q k.db "SELECT count(*) FROM events WHERE job_id = 1 AND event LIKE 'snapshot%missed'")" 0
+cd ..
+
+# 2b. Killed the same way, then the snapshot file damaged.
+mkdir damaged && cd damaged || exit 1
+"$G" enqueue --db d.db "${JOB[@]}" "${SNAP[@]}" >/dev/null 2>&1
+GP_FAULT=snap-kill:1 "$G" work --db d.db --until-empty --lease 2 --checkpoint-every 0 2>a.log &
+a=$!
+{ wait $a; } 2>/dev/null
+check_eq "damaged: worker A died of SIGKILL" "$?" 137
+size=$(stat -c %s $F)
+truncate -s $((size / 2)) $F
+sleep 2.5
+"$G" work --db d.db --until-empty 2>b.log
+check_eq "damaged: job done" "$(q d.db "SELECT state FROM jobs WHERE id = 1")" done
+check "damaged: the cut file moved aside" test -e $F.refused
+check_eq "damaged: event snapshots_refused" \
+  "$(q d.db "SELECT count(*) FROM events WHERE job_id = 1 AND event = 'snapshots_refused'")" 1
+check_eq "damaged: 2 frames in the new file" "$(frames $F)" 2
+check "damaged: frames equal the uninterrupted run's" \
+  h5diff -q $F ../plain/$F /particles/grains/position/value
+check "damaged: samples, profiles and summary equal the job without snapshots" \
+  same_results d.db 1 ../ref/ref.db 1
 cd ..
 
 # 3. Bad lists refused at enqueue, database untouched.
