@@ -80,38 +80,206 @@ static int parse_int(const char *s, long long *out) {
 
 static int is_help(const char *a) { return !strcmp(a, "--help") || !strcmp(a, "-h"); }
 
+/* ---- arguments of enqueue, work, run and demo --------------------------- */
+
+/* The options a command takes (cmd_args_parse). */
+enum {
+  ARG_JOBS_IN = 1,   /* --set NAME=VALUE and job FILEs */
+  ARG_ONE_FILE = 2,  /* at most one job FILE (demo) */
+  ARG_WORKER = 4,    /* --threads, --lease, --checkpoint-every */
+  ARG_NJOBS = 8,     /* --jobs N */
+  ARG_WORK = 16,     /* --max-jobs, --until-empty */
+  ARG_PRIORITY = 32  /* --priority N */
+};
+
+typedef struct cmd_args {
+  const char *db;
+  const char **sets; /* argv strings, not owned */
+  const char **files; /* argv strings, not owned */
+  int nsets, nfiles;
+  gp_worker_opts o;
+  long long njobs;
+  int priority, has_priority;
+} cmd_args;
+
+static void cmd_args_init(cmd_args *a, int argc, const char *db, long long njobs) {
+  memset(a, 0, sizeof *a);
+  a->db = db;
+  a->sets = gp_calloc((size_t)argc + 1, sizeof *a->sets, "sets");
+  a->files = gp_calloc((size_t)argc + 1, sizeof *a->files, "files");
+  gp_worker_opts_default(&a->o);
+  a->njobs = njobs;
+}
+
+static void cmd_args_free(cmd_args *a) {
+  gp_free(a->sets);
+  gp_free(a->files);
+}
+
+#define PRIORITY_RANGE "[-1000000, 1000000]" /* GP_PRIORITY_MIN, GP_PRIORITY_MAX */
+
+/* Parse argv[1..] of cmd, accepting the options in `what`.  0: parsed;
+ * -1: --help printed; > 0: the exit code of a usage error (printed). */
+static int cmd_args_parse(const char *cmd, const char *help, unsigned what, int argc,
+                          char **argv, cmd_args *a) {
+  for (int i = 1; i < argc; i++) {
+    const char *v = NULL, *arg = argv[i];
+    int missing = 0;
+    double d;
+    long long k;
+    if (is_help(arg)) {
+      fputs(help, stdout);
+      return -1;
+    }
+    if (opt_value(argc, argv, &i, "--db", &v, &missing)) {
+      if (missing) return usage_error(cmd, "%s needs a value", "--db");
+      a->db = v;
+    } else if ((what & ARG_JOBS_IN) && opt_value(argc, argv, &i, "--set", &v, &missing)) {
+      if (missing) return usage_error(cmd, "%s needs NAME=VALUE", "--set");
+      a->sets[a->nsets++] = v;
+    } else if ((what & ARG_PRIORITY) && opt_value(argc, argv, &i, "--priority", &v, &missing)) {
+      if (missing || parse_int(v, &k) || k < GP_PRIORITY_MIN || k > GP_PRIORITY_MAX)
+        return usage_error(cmd, "--priority %s: must be an integer in " PRIORITY_RANGE,
+                           v ? v : "");
+      a->priority = (int)k;
+      a->has_priority = 1;
+    } else if ((what & ARG_WORKER) && opt_value(argc, argv, &i, "--threads", &v, &missing)) {
+      if (missing || parse_double(v, &d) || d < 1 || d > 1024 || d != floor(d))
+        return usage_error(cmd, "--threads %s: must be an integer in 1..1024", v ? v : "");
+      a->o.threads = (int)d;
+    } else if ((what & ARG_WORKER) && opt_value(argc, argv, &i, "--lease", &v, &missing)) {
+      if (missing || parse_double(v, &d) || d < 0.5 || d > 86400)
+        return usage_error(cmd, "--lease %s: must be seconds in 0.5..86400", v ? v : "");
+      a->o.lease_s = d;
+    } else if ((what & ARG_WORKER) &&
+               opt_value(argc, argv, &i, "--checkpoint-every", &v, &missing)) {
+      if (missing || parse_double(v, &d) || d < 0)
+        return usage_error(cmd, "--checkpoint-every %s: must be seconds >= 0", v ? v : "");
+      a->o.checkpoint_every = d;
+    } else if ((what & ARG_NJOBS) && opt_value(argc, argv, &i, "--jobs", &v, &missing)) {
+      if (missing || parse_int(v, &a->njobs) || a->njobs < 1 || a->njobs > 1024)
+        return usage_error(cmd, "--jobs %s: must be an integer in 1..1024", v ? v : "");
+    } else if ((what & ARG_WORK) && opt_value(argc, argv, &i, "--max-jobs", &v, &missing)) {
+      if (missing || parse_int(v, &k) || k < 1 || k > 1000000000)
+        return usage_error(cmd, "--max-jobs %s: must be an integer >= 1", v ? v : "");
+      a->o.max_jobs = (int)k;
+    } else if ((what & ARG_WORK) && !strcmp(arg, "--until-empty")) {
+      a->o.until_empty = 1;
+    } else if (arg[0] == '-' && arg[1]) {
+      return usage_error(cmd, "unknown option %s", arg);
+    } else if ((what & ARG_JOBS_IN) || ((what & ARG_ONE_FILE) && a->nfiles == 0)) {
+      a->files[a->nfiles++] = argv[i];
+    } else {
+      return usage_error(cmd, (what & ARG_ONE_FILE) ? "one job file only (extra: %s)"
+                                                    : "unexpected argument %s", arg);
+    }
+  }
+  return 0;
+}
+
+/* cmd_args_init and cmd_args_parse; 1 when the command ends here with
+ * *code (0 after --help, else a usage error's). */
+static int cmd_args_get(const char *cmd, const char *help, unsigned what, int argc, char **argv,
+                        const char *db, long long njobs, cmd_args *a, int *code) {
+  cmd_args_init(a, argc, db, njobs);
+  int r = cmd_args_parse(cmd, help, what, argc, argv, a);
+  *code = r < 0 ? GP_EXIT_OK : r;
+  return r != 0;
+}
+
 /* ---- enqueue ---------------------------------------------------------- */
 
 static const char ENQUEUE_HELP[] =
-    "usage: grainpress enqueue [--db PATH] FILE... \n"
-    "       grainpress enqueue [--db PATH] --set NAME=VALUE [--set NAME=VALUE ...]\n"
+    "usage: grainpress enqueue [--db PATH] [--priority N] FILE... \n"
+    "       grainpress enqueue [--db PATH] [--priority N] --set NAME=VALUE [--set ...]\n"
     "Add the jobs of job files (INI: [job] / [sweep] sections, docs/cli.md) or of\n"
     "--set parameters (a comma list sweeps) to the queue.  Everything is validated\n"
     "first: one bad job anywhere and nothing is written (exit 2).  A job whose\n"
     "parameters (seed included) are already in the database is not added again.\n"
+    "  --priority N  claim order, an integer in " PRIORITY_RANGE ", higher first\n"
+    "                (default 0, or the job file's priority key, which --priority\n"
+    "                overrides); not part of a job's identity: for a job already\n"
+    "                present and not done, its priority is changed to N\n"
     "Prints the id of each added job on stdout, one per line.\n";
 
-/* Parse files and sets into l (all or nothing). */
-static gp_rc collect_jobs(char **files, int nfiles, const char **sets, int nsets,
-                          gp_joblist *l, gp_error *err) {
+/* The jobs of one command line, parsed, then enqueued in one transaction. */
+typedef struct batch {
+  gp_joblist l;
+  int64_t *ids;
+  int *added;
+  char (*states)[16]; /* of jobs already present */
+  char (*notes)[64];  /* what happened to the priority of a job already present */
+} batch;
+
+static void batch_free(batch *b) {
+  gp_joblist_free(&b->l);
+  gp_free(b->ids);
+  gp_free(b->added);
+  gp_free(b->states);
+  gp_free(b->notes);
+}
+
+/* Parse the files and sets of a into b->l (all or nothing). */
+static gp_rc batch_parse(batch *b, const cmd_args *a, gp_error *err) {
   gp_rc rc = GP_OK;
-  for (int f = 0; f < nfiles; f++)
-    if ((rc = gp_jobfile_parse(files[f], l, err)) != GP_OK) return rc;
-  if (nsets) rc = gp_jobfile_parse_sets(sets, (size_t)nsets, l, err);
+  memset(b, 0, sizeof *b);
+  gp_joblist_init(&b->l);
+  for (int f = 0; f < a->nfiles; f++)
+    if ((rc = gp_jobfile_parse(a->files[f], &b->l, err)) != GP_OK) return rc;
+  if (a->nsets) rc = gp_jobfile_parse_sets(a->sets, (size_t)a->nsets, &b->l, err);
   return rc;
 }
 
-/* Enqueue all of l in one transaction; ids[] (l->n) get the ids, added[] 0/1. */
-static gp_rc enqueue_all(gp_queue *q, const gp_joblist *l, int64_t *ids, int *added,
-                         char (*states)[16], gp_error *err) {
+/* Enqueue all of b->l in one transaction.  A job's priority is a's
+ * --priority, else its file's priority key, else left alone (0 for a new
+ * job); a job already present gets it unless it is done. */
+static gp_rc batch_enqueue(gp_queue *q, batch *b, const cmd_args *a, gp_error *err) {
+  size_t n = b->l.n;
+  b->ids = gp_calloc(n + 1, sizeof *b->ids, "ids");
+  b->added = gp_calloc(n + 1, sizeof *b->added, "added");
+  b->states = gp_calloc(n + 1, sizeof *b->states, "states");
+  b->notes = gp_calloc(n + 1, sizeof *b->notes, "notes");
   gp_rc rc = gp_queue_exec(q, "BEGIN IMMEDIATE", err);
   if (rc != GP_OK) return rc;
-  for (size_t i = 0; i < l->n; i++)
-    if ((rc = gp_queue_enqueue(q, &l->v[i].p, &ids[i], &added[i], states[i], err)) != GP_OK) {
-      sqlite3_exec(gp_queue_db(q), "ROLLBACK", NULL, NULL, NULL);
-      return rc;
+  for (size_t i = 0; i < n; i++) {
+    const gp_jobspec *js = &b->l.v[i];
+    if ((rc = gp_queue_enqueue(q, &js->p, &b->ids[i], &b->added[i], b->states[i], err)) !=
+        GP_OK)
+      goto fail;
+    int has = a->has_priority || js->has_priority, old;
+    int prio = a->has_priority ? a->priority : js->priority;
+    if (!has) continue;
+    if (!b->added[i] && !strcmp(b->states[i], "done")) {
+      snprintf(b->notes[i], sizeof b->notes[i], "; done, so its priority is left as it was");
+      continue;
     }
+    if ((rc = gp_queue_set_priority(q, b->ids[i], prio, &old, err)) != GP_OK) goto fail;
+    if (b->added[i]) continue;
+    if (old != prio)
+      snprintf(b->notes[i], sizeof b->notes[i], "; priority changed from %d to %d", old, prio);
+    else
+      snprintf(b->notes[i], sizeof b->notes[i], "; priority %d already", prio);
+  }
   return gp_queue_exec(q, "COMMIT", err);
+fail:
+  sqlite3_exec(gp_queue_db(q), "ROLLBACK", NULL, NULL, NULL);
+  return rc;
+}
+
+/* Open db and enqueue b (parsed); on failure prints "grainpress CMD: ..."
+ * and returns the exit code, else 0. */
+static int batch_open_enqueue(const char *cmd, batch *b, const cmd_args *a) {
+  gp_queue *q = NULL;
+  gp_error e;
+  int code = 0;
+  if (gp_queue_open(a->db, 0, &q, &e) != GP_OK) {
+    code = report(&e);
+  } else if (batch_enqueue(q, b, a, &e) != GP_OK) {
+    fprintf(stderr, "grainpress %s: %s\nnothing was enqueued\n", cmd, e.msg);
+    code = gp_exit_code(e.rc);
+  }
+  gp_queue_close(q);
+  return code;
 }
 
 static void describe(const gp_params *p, char *buf, size_t n) {
@@ -120,76 +288,41 @@ static void describe(const gp_params *p, char *buf, size_t n) {
 }
 
 int gp_cmd_enqueue(int argc, char **argv) {
-  const char *db = DEFAULT_DB;
-  const char **sets = gp_calloc((size_t)argc + 1, sizeof *sets, "sets");
-  char **files = gp_calloc((size_t)argc + 1, sizeof *files, "files");
-  int nsets = 0, nfiles = 0, code = GP_EXIT_OK;
-  gp_joblist l;
-  gp_joblist_init(&l);
-  gp_queue *q = NULL;
-  int64_t *ids = NULL;
-  int *added = NULL;
-  char(*states)[16] = NULL;
+  cmd_args a;
+  batch b;
   gp_error e;
-  for (int i = 1; i < argc; i++) {
-    const char *v = NULL;
-    int missing = 0;
-    if (is_help(argv[i])) {
-      fputs(ENQUEUE_HELP, stdout);
-      goto end;
-    } else if (opt_value(argc, argv, &i, "--db", &v, &missing)) {
-      if (missing) { code = usage_error("enqueue", "%s needs a value", "--db"); goto end; }
-      db = v;
-    } else if (opt_value(argc, argv, &i, "--set", &v, &missing)) {
-      if (missing) { code = usage_error("enqueue", "%s needs NAME=VALUE", "--set"); goto end; }
-      sets[nsets++] = v;
-    } else if (argv[i][0] == '-' && argv[i][1]) {
-      code = usage_error("enqueue", "unknown option %s", argv[i]);
-      goto end;
-    } else {
-      files[nfiles++] = argv[i];
-    }
-  }
-  if (!nfiles && !nsets) {
+  memset(&b, 0, sizeof b);
+  int code;
+  if (cmd_args_get("enqueue", ENQUEUE_HELP, ARG_JOBS_IN | ARG_PRIORITY, argc, argv,
+                   DEFAULT_DB, 1, &a, &code))
+    goto end;
+  if (!a.nfiles && !a.nsets) {
     code = usage_error("enqueue", "%s", "give job files or --set NAME=VALUE");
     goto end;
   }
-  if (collect_jobs(files, nfiles, sets, nsets, &l, &e) != GP_OK) {
+  if (batch_parse(&b, &a, &e) != GP_OK) {
     fprintf(stderr, "grainpress enqueue: %s\nnothing was enqueued\n", e.msg);
     code = e.rc == GP_ERR_IO ? GP_EXIT_USAGE : gp_exit_code(e.rc);
     goto end;
   }
-  if (gp_queue_open(db, 0, &q, &e) != GP_OK) { code = report(&e); goto end; }
-  ids = gp_calloc(l.n + 1, sizeof *ids, "ids");
-  added = gp_calloc(l.n + 1, sizeof *added, "added");
-  states = gp_calloc(l.n + 1, sizeof *states, "states");
-  if (enqueue_all(q, &l, ids, added, states, &e) != GP_OK) {
-    fprintf(stderr, "grainpress enqueue: %s\nnothing was enqueued\n", e.msg);
-    code = gp_exit_code(e.rc);
-    goto end;
-  }
+  if ((code = batch_open_enqueue("enqueue", &b, &a))) goto end;
   int nadd = 0;
-  for (size_t i = 0; i < l.n; i++) {
+  for (size_t i = 0; i < b.l.n; i++) {
     char d[300];
-    describe(&l.v[i].p, d, sizeof d);
-    if (added[i]) {
-      printf("%lld\n", (long long)ids[i]);
+    describe(&b.l.v[i].p, d, sizeof d);
+    if (b.added[i]) {
+      printf("%lld\n", (long long)b.ids[i]);
       nadd++;
     } else {
-      fprintf(stderr, "job %lld already present (%s): %s from %s; not added\n",
-              (long long)ids[i], states[i], d, l.v[i].origin);
+      fprintf(stderr, "job %lld already present (%s): %s from %s; not added%s\n",
+              (long long)b.ids[i], b.states[i], d, b.l.v[i].origin, b.notes[i]);
     }
   }
   fprintf(stderr, "enqueued %d new job(s), %zu already present, database %s\n", nadd,
-          l.n - (size_t)nadd, db);
+          b.l.n - (size_t)nadd, a.db);
 end:
-  gp_queue_close(q);
-  gp_joblist_free(&l);
-  gp_free(ids);
-  gp_free(added);
-  gp_free(states);
-  gp_free(sets);
-  gp_free(files);
+  batch_free(&b);
+  cmd_args_free(&a);
   return code;
 }
 
@@ -198,7 +331,8 @@ end:
 static const char WORK_HELP[] =
     "usage: grainpress work [--db PATH] [--jobs N] [--threads T] [--max-jobs K]\n"
     "                       [--until-empty] [--lease SECONDS] [--checkpoint-every SECONDS]\n"
-    "Claim queued jobs and run them, one after the other.\n"
+    "Claim queued jobs (the highest priority first, then the oldest) and run them,\n"
+    "one after the other.\n"
     "  --jobs N              run N workers as separate processes (default 1)\n"
     "  --threads T           force-loop threads per job (default 1)\n"
     "  --max-jobs K          each worker stops after K jobs\n"
@@ -209,6 +343,8 @@ static const char WORK_HELP[] =
     "                        job whose lease expired is taken over by another worker\n"
     "  --checkpoint-every S  wall seconds between checkpoints (default 300; 0: as often\n"
     "                        as possible)\n"
+    "A job cancelled while it runs is dropped at the worker's next heartbeat (its\n"
+    "last checkpoint is kept for retry) and the worker goes on with the next job.\n"
     "SIGINT/SIGTERM: checkpoint, give the job back to the queue, exit 0.\n"
     "Exit status: 0, or 1 when a job failed, 3 on a database error.\n";
 
@@ -216,40 +352,8 @@ static const char RUN_HELP[] =
     "usage: grainpress run [--db PATH] [--threads T] [--checkpoint-every S] [--lease S]\n"
     "                      (--set NAME=VALUE ... | FILE)\n"
     "Enqueue one job (or find it when its parameters are already queued) and work it\n"
-    "in the foreground; prints its summary.  Exit status 1 when the job failed.\n";
-
-/* Options shared by work and run; returns -1 when argv[*i] is not one,
- * else 0 or an exit code > 0. */
-static int worker_option(const char *cmd, int argc, char **argv, int *i, gp_worker_opts *o,
-                         const char **db) {
-  const char *v = NULL;
-  int missing = 0;
-  double d;
-  if (opt_value(argc, argv, i, "--db", &v, &missing)) {
-    if (missing) return usage_error(cmd, "%s needs a value", "--db");
-    *db = v;
-    return 0;
-  }
-  if (opt_value(argc, argv, i, "--threads", &v, &missing)) {
-    if (missing || parse_double(v, &d) || d < 1 || d > 1024 || d != floor(d))
-      return usage_error(cmd, "--threads %s: must be an integer in 1..1024", v ? v : "");
-    o->threads = (int)d;
-    return 0;
-  }
-  if (opt_value(argc, argv, i, "--lease", &v, &missing)) {
-    if (missing || parse_double(v, &d) || d < 0.5 || d > 86400)
-      return usage_error(cmd, "--lease %s: must be seconds in 0.5..86400", v ? v : "");
-    o->lease_s = d;
-    return 0;
-  }
-  if (opt_value(argc, argv, i, "--checkpoint-every", &v, &missing)) {
-    if (missing || parse_double(v, &d) || d < 0)
-      return usage_error(cmd, "--checkpoint-every %s: must be seconds >= 0", v ? v : "");
-    o->checkpoint_every = d;
-    return 0;
-  }
-  return -1;
-}
+    "in the foreground; prints its summary.  Exit status 1 when the job failed or\n"
+    "was cancelled meanwhile.\n";
 
 /* Fork n workers, forward SIGINT/SIGTERM to them, wait.  In a child,
  * *child is set and the child's exit code returned. */
@@ -301,120 +405,90 @@ static int work_fork(const char *db, const gp_worker_opts *o, int n, int *child)
 }
 
 int gp_cmd_work(int argc, char **argv) {
-  const char *db = DEFAULT_DB;
-  gp_worker_opts o;
-  gp_worker_opts_default(&o);
-  long long njobs = 1, k;
-  for (int i = 1; i < argc; i++) {
-    const char *v = NULL;
-    int missing = 0, r;
-    if (is_help(argv[i])) {
-      fputs(WORK_HELP, stdout);
-      return GP_EXIT_OK;
-    }
-    if ((r = worker_option("work", argc, argv, &i, &o, &db)) >= 0) {
-      if (r) return r;
-    } else if (opt_value(argc, argv, &i, "--jobs", &v, &missing)) {
-      if (missing || parse_int(v, &njobs) || njobs < 1 || njobs > 1024)
-        return usage_error("work", "--jobs %s: must be an integer in 1..1024", v ? v : "");
-    } else if (opt_value(argc, argv, &i, "--max-jobs", &v, &missing)) {
-      if (missing || parse_int(v, &k) || k < 1)
-        return usage_error("work", "--max-jobs %s: must be an integer >= 1", v ? v : "");
-      o.max_jobs = (int)k;
-    } else if (!strcmp(argv[i], "--until-empty")) {
-      o.until_empty = 1;
-    } else {
-      return usage_error("work", "unknown argument %s", argv[i]);
-    }
-  }
-  o.progress = njobs == 1 && isatty(STDERR_FILENO);
+  cmd_args a;
+  int code;
+  if (cmd_args_get("work", WORK_HELP, ARG_WORKER | ARG_NJOBS | ARG_WORK, argc, argv, DEFAULT_DB,
+                   1, &a, &code))
+    goto end;
+  a.o.progress = a.njobs == 1 && isatty(STDERR_FILENO);
   gp_worker_signals_install();
-  if (njobs > 1) {
+  if (a.njobs > 1) {
     int child;
-    return work_fork(db, &o, (int)njobs, &child);
+    code = work_fork(a.db, &a.o, (int)a.njobs, &child);
+    goto end;
   }
   int ran, failed;
   gp_error e;
-  if (gp_worker_run(db, &o, &ran, &failed, &e) != GP_OK) return report(&e);
-  return failed ? GP_EXIT_FAIL : GP_EXIT_OK;
+  if (gp_worker_run(a.db, &a.o, &ran, &failed, &e) != GP_OK) code = report(&e);
+  else code = failed ? GP_EXIT_FAIL : GP_EXIT_OK;
+end:
+  cmd_args_free(&a);
+  return code;
 }
 
 static int print_summary_of(const char *db, int64_t id);
 
-int gp_cmd_run(int argc, char **argv) {
-  const char *db = DEFAULT_DB;
-  gp_worker_opts o;
-  gp_worker_opts_default(&o);
-  const char **sets = gp_calloc((size_t)argc + 1, sizeof *sets, "sets");
-  char **files = gp_calloc((size_t)argc + 1, sizeof *files, "files");
-  int nsets = 0, nfiles = 0, code = GP_EXIT_OK;
-  gp_joblist l;
-  gp_joblist_init(&l);
+/* The state of job id now (read-only), "?" when it cannot be read. */
+static void job_state_now(const char *db, int64_t id, char *buf, size_t n) {
   gp_queue *q = NULL;
   gp_error e;
-  for (int i = 1; i < argc; i++) {
-    const char *v = NULL;
-    int missing = 0, r;
-    if (is_help(argv[i])) {
-      fputs(RUN_HELP, stdout);
-      goto end;
-    }
-    if ((r = worker_option("run", argc, argv, &i, &o, &db)) >= 0) {
-      if (r) { code = r; goto end; }
-    } else if (opt_value(argc, argv, &i, "--set", &v, &missing)) {
-      if (missing) { code = usage_error("run", "%s needs NAME=VALUE", "--set"); goto end; }
-      sets[nsets++] = v;
-    } else if (argv[i][0] == '-' && argv[i][1]) {
-      code = usage_error("run", "unknown option %s", argv[i]);
-      goto end;
-    } else {
-      files[nfiles++] = argv[i];
-    }
-  }
-  if (collect_jobs(files, nfiles, sets, nsets, &l, &e) != GP_OK) {
+  gp_job job;
+  int found = 0;
+  snprintf(buf, n, "?");
+  if (gp_queue_open(db, 1, &q, &e) == GP_OK && gp_queue_get(q, id, &job, &found, &e) == GP_OK &&
+      found)
+    snprintf(buf, n, "%s", job.state);
+  gp_queue_close(q);
+}
+
+int gp_cmd_run(int argc, char **argv) {
+  cmd_args a;
+  batch b;
+  gp_error e;
+  memset(&b, 0, sizeof b);
+  int code;
+  if (cmd_args_get("run", RUN_HELP, ARG_JOBS_IN | ARG_WORKER, argc, argv, DEFAULT_DB, 1,
+                   &a, &code))
+    goto end;
+  if (batch_parse(&b, &a, &e) != GP_OK) {
     fprintf(stderr, "grainpress run: %s\n", e.msg);
     code = GP_EXIT_USAGE;
     goto end;
   }
-  if (l.n != 1) {
+  if (b.l.n != 1) {
     fprintf(stderr, "grainpress run: these parameters make %zu jobs; run takes one "
-            "(use enqueue + work for sweeps)\n", l.n);
+            "(use enqueue + work for sweeps)\n", b.l.n);
     code = GP_EXIT_USAGE;
     goto end;
   }
-  if (gp_queue_open(db, 0, &q, &e) != GP_OK) { code = report(&e); goto end; }
-  int64_t id;
-  int added;
-  char state[16];
-  if (enqueue_all(q, &l, &id, &added, &state, &e) != GP_OK) { code = report(&e); goto end; }
-  gp_queue_close(q);
-  q = NULL;
-  if (!added && !strcmp(state, "done")) {
+  if ((code = batch_open_enqueue("run", &b, &a))) goto end;
+  int64_t id = b.ids[0];
+  if (!b.added[0] && !strcmp(b.states[0], "done")) {
     fprintf(stderr, "job %lld has these parameters and is done already\n", (long long)id);
-    code = print_summary_of(db, id);
+    code = print_summary_of(a.db, id);
     goto end;
   }
-  fprintf(stderr, "job %lld (%s)\n", (long long)id, added ? "new" : state);
-  o.only_id = id;
-  o.max_jobs = 1;
-  o.progress = isatty(STDERR_FILENO);
+  fprintf(stderr, "job %lld (%s)\n", (long long)id, b.added[0] ? "new" : b.states[0]);
+  a.o.only_id = id;
+  a.o.max_jobs = 1;
+  a.o.progress = isatty(STDERR_FILENO);
   gp_worker_signals_install();
   int ran, failed;
-  if (gp_worker_run(db, &o, &ran, &failed, &e) != GP_OK) { code = report(&e); goto end; }
+  if (gp_worker_run(a.db, &a.o, &ran, &failed, &e) != GP_OK) { code = report(&e); goto end; }
   if (gp_worker_stop) goto end;
   if (failed) { code = GP_EXIT_FAIL; goto end; }
   if (!ran) {
-    fprintf(stderr, "grainpress run: job %lld could not be claimed (it is %s; see grainpress "
-            "show %lld)\n", (long long)id, state, (long long)id);
+    char now[16];
+    job_state_now(a.db, id, now, sizeof now);
+    fprintf(stderr, "grainpress run: job %lld did not finish here: it is %s now (see "
+            "grainpress show %lld)\n", (long long)id, now, (long long)id);
     code = GP_EXIT_FAIL;
     goto end;
   }
-  code = print_summary_of(db, id);
+  code = print_summary_of(a.db, id);
 end:
-  gp_queue_close(q);
-  gp_joblist_free(&l);
-  gp_free(sets);
-  gp_free(files);
+  batch_free(&b);
+  cmd_args_free(&a);
   return code;
 }
 
@@ -440,66 +514,32 @@ static const char DEMO_HELP[] =
 static gp_rc run_query(const char *db, const char *sql, int csv, gp_error *err);
 
 int gp_cmd_demo(int argc, char **argv) {
-  const char *db = DEMO_DB, *file = NULL;
-  gp_worker_opts o;
-  gp_worker_opts_default(&o);
-  long long njobs = 2;
-  int code = GP_EXIT_OK;
-  gp_joblist l;
-  gp_joblist_init(&l);
-  gp_queue *q = NULL;
-  int64_t *ids = NULL;
-  int *added = NULL;
-  char(*states)[16] = NULL;
-  char *sql = NULL;
+  cmd_args a;
+  batch b;
   gp_error e;
-  for (int i = 1; i < argc; i++) {
-    const char *v = NULL;
-    int missing = 0, r;
-    if (is_help(argv[i])) {
-      fputs(DEMO_HELP, stdout);
-      goto end;
-    }
-    if ((r = worker_option("demo", argc, argv, &i, &o, &db)) >= 0) {
-      if (r) { code = r; goto end; }
-    } else if (opt_value(argc, argv, &i, "--jobs", &v, &missing)) {
-      if (missing || parse_int(v, &njobs) || njobs < 1 || njobs > 1024) {
-        code = usage_error("demo", "--jobs %s: must be an integer in 1..1024", v ? v : "");
-        goto end;
-      }
-    } else if (argv[i][0] == '-' && argv[i][1]) {
-      code = usage_error("demo", "unknown option %s", argv[i]);
-      goto end;
-    } else if (!file) {
-      file = argv[i];
-    } else {
-      code = usage_error("demo", "one job file only (extra: %s)", argv[i]);
-      goto end;
-    }
-  }
-  if (!file) file = DEMO_FILE;
-  if (gp_jobfile_parse(file, &l, &e) != GP_OK) {
+  char *sql = NULL;
+  memset(&b, 0, sizeof b);
+  int code;
+  if (cmd_args_get("demo", DEMO_HELP, ARG_ONE_FILE | ARG_WORKER | ARG_NJOBS, argc, argv, DEMO_DB, 2,
+                   &a, &code))
+    goto end;
+  if (!a.nfiles) a.files[a.nfiles++] = DEMO_FILE;
+  if (batch_parse(&b, &a, &e) != GP_OK) {
     fprintf(stderr, "grainpress demo: %s\nnothing was enqueued\n", e.msg);
     code = GP_EXIT_USAGE;
     goto end;
   }
-  if (gp_queue_open(db, 0, &q, &e) != GP_OK) { code = report(&e); goto end; }
-  ids = gp_calloc(l.n + 1, sizeof *ids, "ids");
-  added = gp_calloc(l.n + 1, sizeof *added, "added");
-  states = gp_calloc(l.n + 1, sizeof *states, "states");
-  if (enqueue_all(q, &l, ids, added, states, &e) != GP_OK) { code = report(&e); goto end; }
-  gp_queue_close(q);
-  q = NULL;
-  fprintf(stderr, "grainpress demo: %zu job(s) from %s in %s:", l.n, file, db);
-  for (size_t i = 0; i < l.n; i++)
-    fprintf(stderr, " %lld (%s)", (long long)ids[i], added[i] ? "new" : states[i]);
+  if ((code = batch_open_enqueue("demo", &b, &a))) goto end;
+  fprintf(stderr, "grainpress demo: %zu job(s) from %s in %s:", b.l.n, a.files[0], a.db);
+  for (size_t i = 0; i < b.l.n; i++)
+    fprintf(stderr, " %lld (%s)", (long long)b.ids[i], b.added[i] ? "new" : b.states[i]);
   fprintf(stderr, "\ngrainpress demo: %lld worker(s) until the queue is empty "
-          "(progress: grainpress status --db %s)\n", njobs, db);
-  o.until_empty = 1;
-  o.progress = 0;
+          "(progress: grainpress status --db %s)\n", a.njobs, a.db);
+  a.o.until_empty = 1;
+  a.o.progress = 0;
   gp_worker_signals_install();
   int child = 0;
-  int wc = work_fork(db, &o, (int)njobs, &child);
+  int wc = work_fork(a.db, &a.o, (int)a.njobs, &child);
   if (child) {
     code = wc;
     goto end;
@@ -511,30 +551,27 @@ int gp_cmd_demo(int argc, char **argv) {
     goto end;
   }
   /* The summary of these jobs, by SQL, as a user would ask for it. */
-  size_t cap = 600 + 24 * l.n, len;
+  size_t cap = 600 + 24 * b.l.n, len;
   sql = gp_malloc(cap, "demo query");
   len = (size_t)snprintf(sql, cap,
                          "SELECT job_id, D, W, phi0, I, nu_m, phi0_measured, theta_deg, "
                          "Ls_slope, Ls_predicted, Ky, Kz, Kz_fit, Kz_fit_err, sigmaT, "
                          "sigmaT_pred, alpha, Z, max_overlap, n_samples "
                          "FROM summary WHERE job_id IN (");
-  for (size_t i = 0; i < l.n; i++)
-    len += (size_t)snprintf(sql + len, cap - len, "%s%lld", i ? ", " : "", (long long)ids[i]);
+  for (size_t i = 0; i < b.l.n; i++)
+    len += (size_t)snprintf(sql + len, cap - len, "%s%lld", i ? ", " : "", (long long)b.ids[i]);
   snprintf(sql + len, cap - len, ") ORDER BY D, job_id");
-  printf("\n$ grainpress query --db %s \"%s\"\n\n", db, sql);
+  printf("\n$ grainpress query --db %s \"%s\"\n\n", a.db, sql);
   fflush(stdout);
-  if (run_query(db, sql, 0, &e) != GP_OK) { code = report(&e); goto end; }
+  if (run_query(a.db, sql, 0, &e) != GP_OK) { code = report(&e); goto end; }
   if (wc != GP_EXIT_OK) {
-    fprintf(stderr, "grainpress demo: a job failed (grainpress status --db %s)\n", db);
+    fprintf(stderr, "grainpress demo: a job failed (grainpress status --db %s)\n", a.db);
     code = wc;
   }
 end:
-  gp_queue_close(q);
-  gp_joblist_free(&l);
-  gp_free(ids);
-  gp_free(added);
-  gp_free(states);
   gp_free(sql);
+  batch_free(&b);
+  cmd_args_free(&a);
   return code;
 }
 
@@ -844,7 +881,7 @@ static int show_job(const char *db, int64_t id, int with_events) {
   char dir[4096];
   gp_queue_job_dir(q, id, dir, sizeof dir);
   printf("job %lld\n", (long long)id);
-  if (print_record(d, "SELECT state, attempts, max_attempts, worker, "
+  if (print_record(d, "SELECT state, priority, attempts, max_attempts, worker, "
                    "datetime(created_at, 'unixepoch', 'localtime') AS created, "
                    "datetime(started_at, 'unixepoch', 'localtime') AS started, "
                    "datetime(finished_at, 'unixepoch', 'localtime') AS finished, "

@@ -8,6 +8,7 @@
 
 #include <errno.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <ini.h>
@@ -26,6 +27,7 @@ typedef struct jf_section {
   char label[GP_SWEEP_MAX]; /* NAME of [sweep NAME] / [job NAME], or "" */
   int is_sweep;
   int line;       /* line of its first key */
+  int has_priority, priority, priority_line; /* the key priority, not a parameter */
   size_t nkeys, cap;
   jf_key *keys;
 } jf_section;
@@ -150,6 +152,30 @@ static jf_section *section_get(jf_ctx *c, const char *name, int line) {
   return &c->secs[c->nsec - 1];
 }
 
+/* priority = N: one integer for every job of the section, in
+ * [GP_PRIORITY_MIN, GP_PRIORITY_MAX]; a list is refused, in sweeps too. */
+static int add_priority(jf_ctx *c, jf_section *s, const char *value, int line) {
+  char msg[400];
+  if (s->has_priority) {
+    snprintf(msg, sizeof msg, "duplicate key priority in [%s] (first set at line %d)", s->name,
+             s->priority_line);
+    return fail(c, line, msg);
+  }
+  char *end;
+  errno = 0;
+  long long v = strtoll(value, &end, 10);
+  if (errno || end == value || *end || v < GP_PRIORITY_MIN || v > GP_PRIORITY_MAX) {
+    snprintf(msg, sizeof msg, "priority = %.100s: must be one integer in [%d, %d] (higher "
+             "runs first; it applies to every job of [%.100s])", value, GP_PRIORITY_MIN,
+             GP_PRIORITY_MAX, s->name);
+    return fail(c, line, msg);
+  }
+  s->has_priority = 1;
+  s->priority = (int)v;
+  s->priority_line = line;
+  return 1;
+}
+
 /* Add key = value (a list in sweeps) to the current section. */
 static int add_key(jf_ctx *c, const char *section, const char *name, const char *value,
                    int line) {
@@ -162,6 +188,7 @@ static int add_key(jf_ctx *c, const char *section, const char *name, const char 
   }
   jf_section *s = section_get(c, section, line);
   if (!s) return 0;
+  if (strcmp(name, "priority") == 0) return add_priority(c, s, value, line);
   const gp_param_info *info = gp_params_find(name);
   if (!info) {
     size_t n, len = 0;
@@ -258,6 +285,8 @@ static gp_rc expand(jf_ctx *c, gp_joblist *out, gp_error *err) {
       char combo[700] = "";
       size_t clen = 0;
       gp_params_defaults(&js.p);
+      js.priority = s->priority;
+      js.has_priority = s->has_priority;
       if (s->label[0] && gp_params_set(&js.p, "sweep", s->label, &e) != GP_OK) {
         where(c, c->is_args ? 0 : s->line, w, sizeof w);
         rc = gp_error_set(err, GP_ERR_INVALID, "%s: [%s]: %s", w, s->name, e.msg);

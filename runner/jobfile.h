@@ -6,7 +6,8 @@
  * [sweep] or [sweep NAME] a cartesian product of the listed values
  * ("D = 1, 2, 3"); keys are the engine's parameter names; the sweep label
  * is the key sweep, else the section's NAME.  Section names must be unique
- * within a file. */
+ * within a file.  The key priority (one integer) sets the claim order of
+ * every job of its section; it is not a parameter. */
 #ifndef GP_RUNNER_JOBFILE_H
 #define GP_RUNNER_JOBFILE_H
 
@@ -21,8 +22,15 @@
 /* One resolved parameter set and where it came from. */
 typedef struct gp_jobspec {
   gp_params p;
+  int priority;     /* claim order, higher first (key priority); not a parameter: not
+                       in the hash, not in the checkpoint */
+  int has_priority; /* 1 when the section (or --set) gave priority */
   char origin[256]; /* "jobs/gap.ini line 3 [sweep gap]" */
 } gp_jobspec;
+
+/* Range of the priority key (and of enqueue --priority). */
+#define GP_PRIORITY_MIN (-1000000)
+#define GP_PRIORITY_MAX 1000000
 
 typedef struct gp_joblist {
   size_t n, cap;

@@ -593,3 +593,40 @@ gp_rc gp_queue_retry(gp_queue *q, int64_t id, gp_error *err) {
                          "WHERE id = ?1",
                          "failed or cancelled", "retried", err);
 }
+
+gp_rc gp_queue_set_priority(gp_queue *q, int64_t id, int priority, int *old, gp_error *err) {
+  gp_rc rc = GP_OK;
+  sqlite3_stmt *st = NULL;
+  *old = 0;
+  if (sqlite3_prepare_v2(q->db, "SELECT priority FROM jobs WHERE id = ?", -1, &st, NULL) !=
+      SQLITE_OK) {
+    rc = gp_db_error(q->db, err, "read priority");
+    goto end;
+  }
+  sqlite3_bind_int64(st, 1, id);
+  if (sqlite3_step(st) != SQLITE_ROW) {
+    rc = gp_error_set(err, GP_ERR_INVALID, "job %lld: no such job", (long long)id);
+    goto end;
+  }
+  *old = sqlite3_column_int(st, 0);
+  sqlite3_finalize(st);
+  st = NULL;
+  if (*old == priority) goto end;
+  if (sqlite3_prepare_v2(q->db, "UPDATE jobs SET priority = ? WHERE id = ?", -1, &st, NULL) !=
+      SQLITE_OK) {
+    rc = gp_db_error(q->db, err, "set priority");
+    goto end;
+  }
+  sqlite3_bind_int(st, 1, priority);
+  sqlite3_bind_int64(st, 2, id);
+  if (sqlite3_step(st) != SQLITE_DONE) {
+    rc = gp_db_error(q->db, err, "set priority");
+    goto end;
+  }
+  char detail[64];
+  snprintf(detail, sizeof detail, "%d -> %d", *old, priority);
+  rc = gp_queue_event(q, id, NULL, "priority", detail, err);
+end:
+  sqlite3_finalize(st);
+  return rc;
+}

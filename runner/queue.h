@@ -100,6 +100,12 @@ gp_rc gp_queue_set_snapshots(gp_queue *q, int64_t id, const char *path, gp_error
 gp_rc gp_queue_cancel(gp_queue *q, int64_t id, gp_error *err);
 gp_rc gp_queue_retry(gp_queue *q, int64_t id, gp_error *err);
 
+/* Set the priority of job id (claims take the highest first, then the
+ * oldest); *old gets the previous value.  An event records a change.  No
+ * transaction of its own (enqueue calls it inside its own).  GP_ERR_INVALID
+ * when there is no such job. */
+gp_rc gp_queue_set_priority(gp_queue *q, int64_t id, int priority, int *old, gp_error *err);
+
 /* Append an event row (job, worker, event, detail). */
 gp_rc gp_queue_event(gp_queue *q, int64_t id, const char *worker, const char *event,
                      const char *detail, gp_error *err);

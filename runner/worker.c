@@ -383,8 +383,17 @@ static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
                                      &mine, err)) != GP_OK)
         goto end;
       if (!mine) {
-        log_line(o, worker, "job %lld: no longer this worker's (lease lost or cancelled); "
-                 "dropping it", (long long)job->id);
+        /* Cancelled (grainpress cancel) or taken over after the lease ran
+         * out: either way not this worker's to write.  The last checkpoint
+         * stays for whoever runs the job next (retry resumes from it). */
+        gp_job now;
+        int found = 0;
+        if (gp_queue_get(q, job->id, &now, &found, NULL) != GP_OK || !found)
+          snprintf(now.state, sizeof now.state, "?");
+        log_line(o, worker, "job %lld: no longer this worker's (%s); dropping it at step %lld, "
+                 "its last checkpoint kept", (long long)job->id,
+                 !strcmp(now.state, "cancelled") ? "cancelled" : "lease lost or taken over",
+                 (long long)gp_sim_step_count(sim));
         out = JOB_LOST;
         goto end;
       }
@@ -445,6 +454,11 @@ static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
     }
     log_line(o, worker, "job %lld done: %d samples, nu_m %.4g, theta %.3g deg, Kz %.3g",
              (long long)job->id, sum.n_samples, sum.nu_m, sum.theta_deg, sum.Kz);
+    if (sum.note[0]) { /* a value left NaN by a failed fit (a GSL error, not an abort) */
+      log_line(o, worker, "job %lld: note: %s", (long long)job->id, sum.note);
+      if ((*dbrc = gp_queue_event(q, job->id, worker, "note", sum.note, err)) != GP_OK)
+        goto end;
+    }
     out = JOB_DONE;
   }
   goto end;

@@ -11,6 +11,7 @@
 #include <gsl/gsl_multifit_nlinear.h>
 #include <gsl/gsl_vector.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "grainpress/alloc.h"
@@ -276,6 +277,7 @@ void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
     gp_error e;
     if (gp_fit_kz(fl, fs, nfit, p, nu_m, phi0, tt, &out->Kz_fit, &out->Kz_fit_err, &e) != GP_OK) {
       out->Kz_fit = out->Kz_fit_err = NAN; /* n_fit still says what it was tried on */
+      snprintf(out->note, sizeof out->note, "%.200s", e.msg);
     }
   }
 

@@ -1,7 +1,7 @@
 # Runner tests.  The C programs (test_*.c, added by tests/CMakeLists.txt)
 # also need the runner library; the shell tests drive the real grainpress
 # binary end to end (bash + the sqlite3 command-line tool).
-foreach(t runner_test_jobfile runner_test_schema runner_test_queue)
+foreach(t runner_test_jobfile runner_test_schema runner_test_queue runner_test_priority)
   if(TARGET ${t})
     target_link_libraries(${t} PRIVATE grainpress_runner)
     target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/runner)
@@ -15,7 +15,7 @@ endif()
 find_program(GP_BASH bash)
 find_program(GP_SQLITE3 sqlite3)
 if(GP_BASH AND GP_SQLITE3)
-  foreach(name enqueue_cli workers kill resume_signal smoke)
+  foreach(name enqueue_cli workers kill resume_signal smoke priority_cancel failures)
     if(NOT EXISTS ${CMAKE_CURRENT_LIST_DIR}/${name}.sh)
       continue()
     endif()

@@ -118,6 +118,8 @@ typedef struct gp_summary {
   double alpha, Z; int n_plug;
   double max_overlap;
   int n_samples;
+  char note[256];    /* why a value that was tried came out NaN (the K_z fit's
+                        GSL error), "" when none: the runner logs it as an event */
 } gp_summary;
 
 /* Collects the samples and profiles of one run. */
