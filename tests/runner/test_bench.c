@@ -1,0 +1,238 @@
+/* test_bench.c: `grainpress bench` (runner/bench.c) end to end, on a short
+ * settle: usage errors exit 2 with a message, the report has every key and
+ * a rate that is particles * steps / seconds, the settled-state cache is
+ * written, reused and bitwise the state a fresh settle gives, and the
+ * LIGGGHTS data file holds the same grains inside the cell. */
+#define _POSIX_C_SOURCE 200809L
+
+#include <dirent.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "bench.h"
+#include "gp_test.h"
+
+static char g_out[1 << 16];
+
+/* Run gp_cmd_bench on a NULL-terminated argument list with stdout captured
+ * into g_out; returns its status. */
+static int bench(const char *first, ...) __attribute__((sentinel));
+static int bench(const char *first, ...) {
+  char *argv[32];
+  int argc = 0;
+  argv[argc++] = (char *)"bench";
+  va_list ap;
+  va_start(ap, first);
+  for (const char *a = first; a && argc < 31; a = va_arg(ap, const char *))
+    argv[argc++] = (char *)a;
+  va_end(ap);
+  argv[argc] = NULL;
+
+  fflush(stdout);
+  FILE *tmp = tmpfile();
+  int saved = dup(1);
+  if (!tmp || saved < 0) {
+    fprintf(stderr, "test_bench: cannot capture stdout\n");
+    exit(1);
+  }
+  dup2(fileno(tmp), 1);
+  int rc = gp_cmd_bench(argc, argv);
+  fflush(stdout);
+  dup2(saved, 1);
+  close(saved);
+  rewind(tmp);
+  size_t k = fread(g_out, 1, sizeof g_out - 1, tmp);
+  g_out[k] = '\0';
+  fclose(tmp);
+  fprintf(stderr, "--- bench");
+  for (int i = 1; i < argc; i++) fprintf(stderr, " %s", argv[i]);
+  fprintf(stderr, " -> %d\n%s", rc, g_out);
+  return rc;
+}
+
+/* The value text of "key: value" in g_out, or NULL. */
+static const char *value_of(const char *key) {
+  static char buf[4096];
+  size_t kl = strlen(key);
+  const char *p = g_out;
+  while (p && *p) {
+    if (strncmp(p, key, kl) == 0 && p[kl] == ':' && p[kl + 1] == ' ') {
+      const char *v = p + kl + 2;
+      size_t n = strcspn(v, "\n");
+      if (n >= sizeof buf) n = sizeof buf - 1;
+      memcpy(buf, v, n);
+      buf[n] = '\0';
+      return buf;
+    }
+    p = strchr(p, '\n');
+    if (p) p++;
+  }
+  return NULL;
+}
+
+static double num_of(const char *key) {
+  const char *v = value_of(key);
+  return v ? strtod(v, NULL) : NAN;
+}
+
+/* The last non-empty line of g_out. */
+static const char *last_line(void) {
+  static char buf[256];
+  size_t n = strlen(g_out);
+  while (n > 0 && g_out[n - 1] == '\n') n--;
+  size_t s = n;
+  while (s > 0 && g_out[s - 1] != '\n') s--;
+  size_t len = n - s < sizeof buf - 1 ? n - s : sizeof buf - 1;
+  memcpy(buf, g_out + s, len);
+  buf[len] = '\0';
+  return buf;
+}
+
+static void remove_dir(const char *dir) {
+  DIR *d = opendir(dir);
+  if (!d) return;
+  struct dirent *e;
+  char path[4096];
+  while ((e = readdir(d)) != NULL) {
+    if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
+    snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+    unlink(path);
+  }
+  closedir(d);
+  rmdir(dir);
+}
+
+static void test_usage(void) {
+  CHECK(bench("--threads", "0", NULL) == 2);
+  CHECK(bench("--threads", "-3", NULL) == 2);
+  CHECK(bench("--threads", "2x", NULL) == 2);
+  CHECK(bench("--steps", "-1", NULL) == 2);
+  CHECK(bench("--steps", "0", NULL) == 2);
+  CHECK(bench("--steps=abc", NULL) == 2);
+  CHECK(bench("--dt", "-1e-5", NULL) == 2);
+  CHECK(bench("--dt", "nan", NULL) == 2);
+  CHECK(bench("--settle-time", "0", NULL) == 2);
+  CHECK(bench("--threads", NULL) == 2);
+  CHECK(bench("--frobnicate", NULL) == 2);
+  /* 1e9 steps at u = 0.112, dt = 5e-5 would push the piston 5590 */
+  CHECK(bench("--steps", "1000000000", "--no-cache", NULL) == 2);
+  /* a dt far above the dashpot bound is refused by the engine's resolve */
+  CHECK(bench("--dt", "0.01", "--no-cache", NULL) == 2);
+  CHECK(bench("--help", NULL) == 0);
+  CHECK(strstr(g_out, "usage: grainpress bench") != NULL);
+}
+
+static void check_report(int steps, int threads) {
+  const char *keys[] = {"particles", "steps", "threads", "dt", "seconds",
+                        "particle_steps_per_s", "settle", "state_hash"};
+  for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
+    if (!value_of(keys[k])) {
+      fprintf(stderr, "missing key %s\n", keys[k]);
+      CHECK(value_of(keys[k]) != NULL);
+    }
+  }
+  CHECK(strncmp(last_line(), "particle_steps_per_s: ", 22) == 0);
+  double n = num_of("particles");
+  /* densest hexagonal fill of 60 x 10 x 5: 5 layers of 10 rows of about
+   * 60 sites (3,000; the issue's estimate was "about 3,550") */
+  CHECK(n >= 2800 && n <= 4200);
+  CHECK_NEAR(num_of("steps"), steps, 0);
+  CHECK_NEAR(num_of("threads"), threads, 0);
+  CHECK_REL(num_of("dt"), 5e-5, 1e-12);
+  double secs = num_of("seconds");
+  CHECK(secs > 0);
+  /* seconds is printed with 6 decimals: allow for that rounding */
+  double rate = num_of("particle_steps_per_s");
+  CHECK(fabs(rate - n * steps / secs) <= 1e-5 * rate + n * steps * 1e-6 / (secs * secs));
+}
+
+static void test_runs(void) {
+  char dir[] = "bench-cache-XXXXXX";
+  if (!mkdtemp(dir)) {
+    perror("mkdtemp");
+    gp_test_failures++;
+    return;
+  }
+  char hash_fresh[64] = "", hash_cached[64] = "", hash_nocache[64] = "";
+
+  /* 1: settles (2000 steps), writes the cache */
+  CHECK(bench("--settle-time", "0.1", "--steps", "20", "--cache", dir, NULL) == 0);
+  check_report(20, 1);
+  const char *how = value_of("settle");
+  CHECK(how && strncmp(how, "settled 2000 steps", 18) == 0 && strstr(how, "saved") != NULL);
+  if (value_of("state_hash")) snprintf(hash_fresh, sizeof hash_fresh, "%s", value_of("state_hash"));
+  double n1 = num_of("particles");
+
+  /* 2: the same problem loads the cache and ends in the bitwise same state */
+  CHECK(bench("--settle-time", "0.1", "--steps", "20", "--cache", dir, NULL) == 0);
+  check_report(20, 1);
+  how = value_of("settle");
+  CHECK(how && strncmp(how, "loaded ", 7) == 0);
+  if (value_of("state_hash"))
+    snprintf(hash_cached, sizeof hash_cached, "%s", value_of("state_hash"));
+  CHECK(hash_fresh[0] && strcmp(hash_fresh, hash_cached) == 0);
+  CHECK_NEAR(num_of("particles"), n1, 0);
+
+  /* 3: --no-cache settles again and agrees bitwise */
+  CHECK(bench("--settle-time", "0.1", "--steps", "20", "--no-cache", NULL) == 0);
+  how = value_of("settle");
+  CHECK(how && strstr(how, "not cached") != NULL);
+  if (value_of("state_hash"))
+    snprintf(hash_nocache, sizeof hash_nocache, "%s", value_of("state_hash"));
+  CHECK(strcmp(hash_fresh, hash_nocache) == 0);
+
+  /* 4: two threads, from the cache; a different settle time is another key */
+  CHECK(bench("--settle-time", "0.1", "--steps", "10", "--threads", "2", "--cache", dir,
+              NULL) == 0);
+  check_report(10, 2);
+  CHECK(strncmp(value_of("settle") ? value_of("settle") : "", "loaded ", 7) == 0);
+
+  /* 5: the LIGGGHTS data file of the state at t = 0 */
+  char data[128];
+  snprintf(data, sizeof data, "%s/bench.data", dir);
+  CHECK(bench("--settle-time", "0.1", "--steps", "1", "--cache", dir, "--write-lammps", data,
+              NULL) == 0);
+  FILE *f = fopen(data, "r");
+  CHECK(f != NULL);
+  if (f) {
+    char line[512];
+    long natoms = -1, seen = 0, bad = 0, nvel = 0;
+    int section = 0; /* 1 atoms, 2 velocities */
+    const double rho_p = 6.0 / acos(-1.0);
+    while (fgets(line, sizeof line, f)) {
+      long id;
+      int type;
+      double d, rho, x, y, z;
+      if (strstr(line, " atoms") && natoms < 0) natoms = strtol(line, NULL, 10);
+      if (strncmp(line, "Atoms", 5) == 0) section = 1;
+      if (strncmp(line, "Velocities", 10) == 0) section = 2;
+      if (section == 1 &&
+          sscanf(line, "%ld %d %lf %lf %lf %lf %lf", &id, &type, &d, &rho, &x, &y, &z) == 7) {
+        seen++;
+        if (type != 1 || d < 0.5 - 1e-12 || d > 1 + 1e-12 || fabs(rho - rho_p) > 1e-9 ||
+            x < 0 || x > 60 || y < 0 || y > 10 || z < 0 || z > 5)
+          bad++;
+      }
+      double vv[6];
+      if (section == 2 && sscanf(line, "%ld %lf %lf %lf %lf %lf %lf", &id, &vv[0], &vv[1],
+                                 &vv[2], &vv[3], &vv[4], &vv[5]) == 7)
+        nvel++;
+    }
+    fclose(f);
+    CHECK_NEAR((double)natoms, n1, 0);
+    CHECK_NEAR((double)seen, n1, 0);
+    CHECK_NEAR((double)nvel, n1, 0);
+    CHECK(bad == 0);
+  }
+  remove_dir(dir);
+}
+
+int main(void) {
+  test_usage();
+  test_runs();
+  TEST_END();
+}
