@@ -11,6 +11,8 @@
 #      and goes on with the next job; grainpress retry brings it back, a
 #      worker resumes it from that checkpoint, and its samples, profiles
 #      and summary equal those of an uninterrupted run of the same job.
+#   3. grainpress run whose job is cancelled while it runs exits 1 and says
+#      the job's state.
 source "$(dirname "$0")/lib.sh" "$1" "$2" runner_priority_cancel
 JOB=("${SMALL[@]}" --set s_max=4)
 TINY=("${SMALL[@]}" --set s_max=1)
@@ -121,5 +123,18 @@ check "job 1 done after retry" state_is c.db 1 done
 check_match "resumed from the kept checkpoint" b.log "job 1: resuming from checkpoint.h5 at step [1-9]"
 check "no duplicate or missing sample rows" samples_complete c.db 1
 check "cancelled + retried run equals the uninterrupted one" same_results c.db 1 ../ref/ref.db 1
+cd ..
+
+# ---- 3. grainpress run whose job is cancelled meanwhile: exit 1, says so ----
+mkdir run && cd run || exit 1
+"$G" run --db r.db "${JOB[@]}" --lease 1.5 >run.out 2>run.err &
+r=$!
+wait_for 120 past_s r.db 1 0.2
+"$G" cancel --db r.db 1 >/dev/null 2>&1
+wait $r
+check_eq "run, cancelled meanwhile: exit 1" "$?" 1
+check_match "run: says what became of the job" run.err \
+  "grainpress run: job 1 did not finish here: it is cancelled now"
+check_eq "run: no summary printed" "$(cat run.out)" ""
 cd ..
 finish
