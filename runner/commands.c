@@ -506,9 +506,9 @@ static const char DEMO_HELP[] =
     "tree's jobs/demo.ini: three gap spacings, a few minutes on 2 cores), run N\n"
     "worker processes (default 2) until the queue is empty, then print the summary\n"
     "table of those jobs from SQL (and the query that made it).  The database\n"
-    "defaults to ./" DEMO_DB ", its run directories to ./runs/; running the\n"
-    "demo again resumes or reuses what is there.  SIGINT/SIGTERM: the workers\n"
-    "checkpoint and stop; run the demo again to go on.\n"
+    "defaults to ./" DEMO_DB ", its run directories to ./grainpress-demo.runs/;\n"
+    "running the demo again resumes or reuses what is there.  SIGINT/SIGTERM: the\n"
+    "workers checkpoint and stop; run the demo again to go on.\n"
     "Exit status: 0, 1 when a job failed, 2 bad input, 3 database error.\n";
 
 static gp_rc run_query(const char *db, const char *sql, int csv, gp_error *err);
@@ -890,7 +890,8 @@ static int show_job(const char *db, int64_t id, int with_events) {
                    "datetime(finished_at, 'unixepoch', 'localtime') AS finished, "
                    "datetime(heartbeat_at, 'unixepoch', 'localtime') AS heartbeat, "
                    "datetime(lease_expires, 'unixepoch', 'localtime') AS lease_expires, "
-                   "last_error, hash, checkpoint, progress_step, progress_s, progress_L, "
+                   "last_error, hash, checkpoint, snapshots, progress_step, progress_s, "
+                   "progress_L, "
                    "(SELECT count(*) FROM sample_data WHERE job_id = ?1) AS sample_rows, "
                    "(SELECT count(*) FROM profile_data WHERE job_id = ?1) AS profile_rows "
                    "FROM jobs WHERE id = ?1", id, &e) != GP_OK) {

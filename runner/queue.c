@@ -18,7 +18,8 @@
 struct gp_queue {
   sqlite3 *db;
   char *path;
-  char *dir; /* absolute directory of the database */
+  char *dir;  /* absolute directory of the database */
+  char *runs; /* its run directories: <dir>/<db name less .db>.runs */
 };
 
 double gp_now(void) {
@@ -36,7 +37,7 @@ sqlite3 *gp_queue_db(const gp_queue *q) { return q->db; }
 const char *gp_queue_path(const gp_queue *q) { return q->path; }
 
 void gp_queue_job_dir(const gp_queue *q, int64_t id, char *buf, size_t n) {
-  snprintf(buf, n, "%s/runs/job-%lld", q->dir, (long long)id);
+  snprintf(buf, n, "%s/job-%lld", q->runs, (long long)id);
 }
 
 gp_rc gp_queue_exec(gp_queue *q, const char *sql, gp_error *err) {
@@ -110,6 +111,14 @@ gp_rc gp_queue_open(const char *path, int readonly, gp_queue **out, gp_error *er
     char *abs = realpath(d, NULL);
     q->dir = gp_strdup(abs ? abs : d, "db dir");
     free(abs); /* from libc's realpath, not gp_malloc */
+    /* one runs folder per database, so that two databases in one directory
+     * (the demo's and a study's) never share a job's files */
+    const char *name = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
+    size_t len = strlen(name);
+    if (len > 3 && strcmp(name + len - 3, ".db") == 0) len -= 3;
+    size_t rn = strlen(q->dir) + len + 8;
+    q->runs = gp_malloc(rn, "runs dir");
+    snprintf(q->runs, rn, "%s/%.*s.runs", q->dir, (int)len, name);
     gp_free(copy);
   }
   int v = user_version(q->db);
@@ -154,6 +163,7 @@ void gp_queue_close(gp_queue *q) {
   sqlite3_close(q->db);
   gp_free(q->path);
   gp_free(q->dir);
+  gp_free(q->runs);
   gp_free(q);
 }
 

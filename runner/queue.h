@@ -53,7 +53,8 @@ void gp_queue_close(gp_queue *q);
 
 sqlite3 *gp_queue_db(const gp_queue *q);
 const char *gp_queue_path(const gp_queue *q);
-/* The directory of job id's files: <dir of the database>/runs/job-<id>. */
+/* The directory of job id's files: <dir of the database>/<its name less
+ * .db>.runs/job-<id> (grainpress.db: grainpress.runs/job-1). */
 void gp_queue_job_dir(const gp_queue *q, int64_t id, char *buf, size_t n);
 
 /* Apply the pending migrations of schema/ to db (each in BEGIN IMMEDIATE,

@@ -117,7 +117,7 @@ check "query does not create a database" test ! -e nosuch.db
 check_eq "show exit status" "$?" 0
 check_match "show: state" show.txt "^  state +queued$"
 check_match "show: parameters" show.txt "^  phi0 +0.25$"
-check_match "show: run directory" show.txt "^  run_dir +/.*/runs/job-7$"
+check_match "show: run directory" show.txt "^  run_dir +/.*/e.runs/job-7$"
 "$G" show --db e.db 99 >/dev/null 2>&1
 check_eq "show of a missing job: exit 2" "$?" 2
 "$G" status --db e.db >st.txt

@@ -44,10 +44,10 @@ last_worker() { # NAME DB EXIT ERROR_REGEX EVENTS
 # ---- 1. garbage checkpoint, no older one: failed once, no loop, exit 1 ----
 mkdir garbage && cd garbage || exit 1
 add g.db
-mkdir -p runs/job-1
-printf 'not an HDF5 file\n' >runs/job-1/checkpoint.h5
+mkdir -p g.runs/job-1
+printf 'not an HDF5 file\n' >g.runs/job-1/checkpoint.h5
 last_worker garbage g.db 1 \
-  "checkpoint .*/runs/job-1/checkpoint.h5 unreadable and no usable older one: .*no previous checkpoint" \
+  "checkpoint .*/g.runs/job-1/checkpoint.h5 unreadable and no usable older one: .*no previous checkpoint" \
   "enqueued claimed failed"
 "$G" status --db g.db >status.txt 2>&1
 check_match "garbage: status lists the failure" status.txt "unreadable and no usable older one"
@@ -59,9 +59,9 @@ add t.db
 GP_FAULT=ckpt-torn:2 "$G" work --db t.db --until-empty --lease $LEASE --checkpoint-every 0 \
   2>t.a.log
 check_eq "torn: the faulty worker died of SIGKILL" "$?" 137
-check "torn: it left checkpoint.h5 and .prev" test -f runs/job-1/checkpoint.h5.prev
-size=$(stat -c %s runs/job-1/checkpoint.h5.prev)
-truncate -s $((size / 2)) runs/job-1/checkpoint.h5.prev
+check "torn: it left checkpoint.h5 and .prev" test -f t.runs/job-1/checkpoint.h5.prev
+size=$(stat -c %s t.runs/job-1/checkpoint.h5.prev)
+truncate -s $((size / 2)) t.runs/job-1/checkpoint.h5.prev
 last_worker torn t.db 1 \
   "checkpoint.h5 unreadable and no usable older one: .*; and the previous one: .*checkpoint.h5.prev" \
   "enqueued claimed taken_over failed"

@@ -39,14 +39,14 @@ run_case() {
   if [ -z "$fault" ]; then
     wait_for 120 past_s "$db" 1 1.5
     check "$name: job under way (s = $(progress_s "$db" 1)) and checkpointed before the kill" \
-      test -f runs/job-1/checkpoint.h5
+      test -f "$name".runs/job-1/checkpoint.h5
     kill -9 $a
   fi
   { wait $a; } 2>/dev/null
   check_eq "$name: worker A died of SIGKILL" "$?" 137
   check "$name: A left the job running (its lease now expires)" state_is "$db" 1 running
   if [ "$fault" = "${fault#ckpt-kill}" ]; then :; else
-    check "$name: a half-written checkpoint.h5.tmp is left" test -f runs/job-1/checkpoint.h5.tmp
+    check "$name: a half-written checkpoint.h5.tmp is left" test -f "$name".runs/job-1/checkpoint.h5.tmp
   fi
   local t0=$SECONDS
   wait_for 120 state_is "$db" 1 done

@@ -65,7 +65,7 @@ check_eq "bad priorities: nothing written" \
   "$(njobs p.db) $(q p.db "SELECT group_concat(priority, ' ') FROM (SELECT * FROM jobs ORDER BY id)")" \
   "3 5 7 -4"
 
-for k in 1 2 3; do mkdir -p runs/job-$k && printf 'garbage\n' >runs/job-$k/checkpoint.h5; done
+for k in 1 2 3; do mkdir -p p.runs/job-$k && printf 'garbage\n' >p.runs/job-$k/checkpoint.h5; done
 "$G" work --db p.db --until-empty 2>work.log
 check_eq "work: exit 1 (the jobs failed, as they should here)" "$?" 1
 check_eq "claimed by priority: 2 (7), 1 (5), 3 (-4)" \
@@ -90,9 +90,9 @@ cd .. && mkdir cancel && cd cancel || exit 1
 "$G" work --db c.db --until-empty --lease 1.5 --checkpoint-every 0.2 2>a.log &
 a=$!
 wait_for 120 past_s c.db 1 0.5
-wait_for 30 test -f runs/job-1/checkpoint.h5
+wait_for 30 test -f c.runs/job-1/checkpoint.h5
 check "job 1 under way (s = $(progress_s c.db 1)) with a checkpoint" \
-  test -f runs/job-1/checkpoint.h5
+  test -f c.runs/job-1/checkpoint.h5
 "$G" cancel --db c.db 1 >cancel.txt 2>&1
 check_eq "cancel: exit 0" "$?" 0
 check_match "cancel: says so" cancel.txt "^job 1 cancelled$"
@@ -107,7 +107,7 @@ check_eq "job 1: not finished, no summary" \
   "$(q c.db "SELECT count(*) FROM events WHERE job_id = 1 AND event = 'finished'")
 $(q c.db "SELECT count(*) FROM summaries WHERE job_id = 1")" "0
 0"
-check "job 1: checkpoint kept" test -f runs/job-1/checkpoint.h5
+check "job 1: checkpoint kept" test -f c.runs/job-1/checkpoint.h5
 "$G" status --db c.db >status.txt 2>&1
 check_match "status counts it" status.txt "done 1  failed 0  cancelled 1"
 "$G" cancel --db c.db 2 >/dev/null 2>err.txt

@@ -19,7 +19,7 @@ stop_case() { # NAME SIGNAL
   "$G" work --db "$db" --until-empty --lease 3 2>"$name.a.log" &
   local a=$!
   wait_for 120 past_s "$db" 1 1.5
-  check "$name: no checkpoint before the signal" test ! -e runs/job-1/checkpoint.h5
+  check "$name: no checkpoint before the signal" test ! -e "$name".runs/job-1/checkpoint.h5
   local t0=$(date +%s.%N)
   kill -"$sig" $a
   wait $a
@@ -30,7 +30,7 @@ stop_case() { # NAME SIGNAL
   check "$name: job back in the queue" state_is "$db" 1 queued
   check_eq "$name: no worker, no lease, attempts not counted" \
     "$(q "$db" "SELECT coalesce(worker, '-'), coalesce(lease_expires, '-'), attempts FROM jobs")" "-|-|0"
-  check "$name: a fresh checkpoint was written" test -s runs/job-1/checkpoint.h5
+  check "$name: a fresh checkpoint was written" test -s "$name".runs/job-1/checkpoint.h5
   check_match "$name: the worker says where it stopped" "$name.a.log" \
     "job 1: signal [0-9]+: checkpointed at step [0-9]+ and released"
   local step
@@ -68,7 +68,7 @@ check_eq "fork: both jobs back in the queue" "$(q f.db "SELECT group_concat(stat
   "queued,queued"
 check_eq "fork: both released by a signal" \
   "$(q f.db "SELECT count(*) FROM events WHERE event = 'released' AND detail = 'signal'")" 2
-check "fork: both checkpointed" test -s runs/job-1/checkpoint.h5 -a -s runs/job-2/checkpoint.h5
+check "fork: both checkpointed" test -s f.runs/job-1/checkpoint.h5 -a -s f.runs/job-2/checkpoint.h5
 "$G" work --db f.db --jobs 2 --until-empty 2>b.log
 check_eq "fork: both finished after resuming" \
   "$(q f.db "SELECT group_concat(state) FROM jobs")|$(grep -c "resuming from checkpoint.h5 at" b.log)" \

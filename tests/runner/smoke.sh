@@ -12,9 +12,9 @@ check_match "demo printed the summary table" demo.out '^\(2 rows\)$'
 check_eq "both jobs done" "$(q s.db "SELECT group_concat(state) FROM jobs")" "done,done"
 check_eq "two workers ran them" \
   "$(q s.db "SELECT count(DISTINCT worker) FROM events WHERE event = 'finished'")" 2
-check "checkpoints (HDF5) were written" test -s runs/job-1/checkpoint.h5 -a -s runs/job-2/checkpoint.h5
+check "checkpoints (HDF5) were written" test -s s.runs/job-1/checkpoint.h5 -a -s s.runs/job-2/checkpoint.h5
 if command -v h5dump >/dev/null; then
-  check "h5dump reads a checkpoint" h5dump -H runs/job-1/checkpoint.h5 >/dev/null
+  check "h5dump reads a checkpoint" h5dump -H s.runs/job-1/checkpoint.h5 >/dev/null
 fi
 
 # in RANGE: every summary row has lo < col < hi (and a value).

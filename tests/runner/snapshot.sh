@@ -1,6 +1,6 @@
 # snapshot.sh: particle snapshots at chosen piston displacements
 # (snapshot_s, issue 4), end to end through the real worker.
-#   1. A tiny job with snapshot_s = "1, 2" leaves runs/job-1/snapshots.h5
+#   1. A tiny job with snapshot_s = "1, 2" leaves j.runs/job-1/snapshots.h5
 #      with exactly 2 frames, at the first steps where the piston has
 #      travelled 1 and 2, and a snapshots.xmf (valid XML) listing both; its
 #      samples, profiles and summary equal, bit for bit, those of the same
@@ -20,7 +20,7 @@
 source "$(dirname "$0")/lib.sh" "$1" "$2" runner_snapshot
 JOB=(--set D=2 --set W=3 --set phi0=0.4 --set I=0.3 --set t_settle=1 --set s_max=3)
 SNAP=(--set "snapshot_s=1, 2")
-F=runs/job-1/snapshots.h5
+F=j.runs/job-1/snapshots.h5
 
 # The values of dataset $2 of file $1, one per line (h5dump's text).
 values() {
@@ -32,22 +32,22 @@ frames() { values "$1" /particles/grains/position/step | wc -l; }
 
 # The reference: the same job, no snapshots.
 mkdir ref && cd ref || exit 1
-"$G" enqueue --db ref.db "${JOB[@]}" >/dev/null 2>&1
-"$G" work --db ref.db --until-empty 2>ref.log
-check_eq "reference job done" "$(q ref.db "SELECT state FROM jobs WHERE id = 1")" done
+"$G" enqueue --db j.db "${JOB[@]}" >/dev/null 2>&1
+"$G" work --db j.db --until-empty 2>ref.log
+check_eq "reference job done" "$(q j.db "SELECT state FROM jobs WHERE id = 1")" done
 check "reference: no snapshot file" test ! -e $F
 cd ..
 
 # 1. Uninterrupted, with snapshots.
 mkdir plain && cd plain || exit 1
-"$G" enqueue --db s.db "${JOB[@]}" "${SNAP[@]}" >/dev/null 2>&1
-check_eq "snapshot_s stored as given" "$(q s.db "SELECT snapshot_s FROM jobs WHERE id = 1")" "1, 2"
+"$G" enqueue --db j.db "${JOB[@]}" "${SNAP[@]}" >/dev/null 2>&1
+check_eq "snapshot_s stored as given" "$(q j.db "SELECT snapshot_s FROM jobs WHERE id = 1")" "1, 2"
 check_eq "same hash as the job without snapshots" \
-  "$(q s.db "SELECT hash FROM jobs WHERE id = 1")" "$(q ../ref/ref.db "SELECT hash FROM jobs WHERE id = 1")"
-"$G" work --db s.db --until-empty 2>plain.log
-check_eq "job done" "$(q s.db "SELECT state FROM jobs WHERE id = 1")" done
+  "$(q j.db "SELECT hash FROM jobs WHERE id = 1")" "$(q ../ref/j.db "SELECT hash FROM jobs WHERE id = 1")"
+"$G" work --db j.db --until-empty 2>plain.log
+check_eq "job done" "$(q j.db "SELECT state FROM jobs WHERE id = 1")" done
 check "snapshots.h5 written" test -s $F
-check "snapshots.xmf written" test -s runs/job-1/snapshots.xmf
+check "snapshots.xmf written" test -s j.runs/job-1/snapshots.xmf
 check_eq "2 frames" "$(frames $F)" 2
 check_eq "2 piston positions" "$(values $F /observables/piston_position/value | wc -l)" 2
 check_eq "velocity has 2 frames too" "$(values $F /particles/grains/velocity/step | wc -l)" 2
@@ -57,39 +57,39 @@ logged=$(sed -n 's/.*snapshot s = [0-9.]* (step \([0-9]*\),.*/\1/p' plain.log | 
 check_eq "frame steps as logged" "$steps" "$logged"
 check "piston at 1 and 2 (within one step of travel)" awk -v v="$(values $F /observables/piston_position/value | tr '\n' ' ')" \
   'BEGIN { split(v, a, " "); exit !(a[1] >= 1 && a[1] < 1.001 && a[2] >= 2 && a[2] < 2.001) }'
-check_eq "the .xmf lists 2 frames" "$(grep -c '<Grid Name="frame_' runs/job-1/snapshots.xmf)" 2
-check_match "the .xmf points into snapshots.h5" runs/job-1/snapshots.xmf \
+check_eq "the .xmf lists 2 frames" "$(grep -c '<Grid Name="frame_' j.runs/job-1/snapshots.xmf)" 2
+check_match "the .xmf points into snapshots.h5" j.runs/job-1/snapshots.xmf \
   'snapshots.h5:/particles/grains/position/value'
 if command -v xmllint >/dev/null; then
-  check "the .xmf is well-formed XML" xmllint --noout runs/job-1/snapshots.xmf
+  check "the .xmf is well-formed XML" xmllint --noout j.runs/job-1/snapshots.xmf
 fi
 check "no temporary file left" test ! -e $F.tmp
-check_eq "jobs.snapshots is the file" "$(q s.db "SELECT snapshots FROM jobs WHERE id = 1")" "$PWD/$F"
+check_eq "jobs.snapshots is the file" "$(q j.db "SELECT snapshots FROM jobs WHERE id = 1")" "$PWD/$F"
 check_eq "one snapshot event per frame" \
-  "$(q s.db "SELECT count(*) FROM events WHERE job_id = 1 AND event = 'snapshot'")" 2
-"$G" show --db s.db 1 >show.txt 2>&1
+  "$(q j.db "SELECT count(*) FROM events WHERE job_id = 1 AND event = 'snapshot'")" 2
+"$G" show --db j.db 1 >show.txt 2>&1
 check_match "show names the snapshot file" show.txt "$PWD/$F"
 check_match "show lists snapshot_s" show.txt "snapshot_s +1, 2"
 check "samples, profiles and summary equal the job without snapshots" \
-  same_results s.db 1 ../ref/ref.db 1
+  same_results j.db 1 ../ref/j.db 1
 cd ..
 
 # 2. Killed right after frame 1, resumed from an older checkpoint.
 mkdir killed && cd killed || exit 1
-"$G" enqueue --db k.db "${JOB[@]}" "${SNAP[@]}" >/dev/null 2>&1
-GP_FAULT=snap-kill:1 "$G" work --db k.db --until-empty --lease 2 --checkpoint-every 0 2>a.log &
+"$G" enqueue --db j.db "${JOB[@]}" "${SNAP[@]}" >/dev/null 2>&1
+GP_FAULT=snap-kill:1 "$G" work --db j.db --until-empty --lease 2 --checkpoint-every 0 2>a.log &
 a=$!
 { wait $a; } 2>/dev/null
 check_eq "worker A died of SIGKILL" "$?" 137
 check_eq "A left 1 frame" "$(frames $F)" 1
-ck_step=$(h5dump -a /grainpress/state/step runs/job-1/checkpoint.h5 2>/dev/null |
+ck_step=$(h5dump -a /grainpress/state/step j.runs/job-1/checkpoint.h5 2>/dev/null |
   sed -n 's/^ *(0): *\([0-9]*\).*/\1/p')
 f1=$(values $F /particles/grains/position/step | head -1)
 check "A's newest checkpoint (step $ck_step) is before frame 1 (step $f1)" \
   test -n "$ck_step" -a "${ck_step:-0}" -lt "${f1:-0}"
 sleep 2.5 # A's lease expires
-"$G" work --db k.db --until-empty 2>b.log
-check_eq "job done after the take-over" "$(q k.db "SELECT state FROM jobs WHERE id = 1")" done
+"$G" work --db j.db --until-empty 2>b.log
+check_eq "job done after the take-over" "$(q j.db "SELECT state FROM jobs WHERE id = 1")" done
 check_match "B resumed from the checkpoint" b.log "job 1: resuming from checkpoint.h5 at step $ck_step"
 check_eq "exactly 2 frames after the replay" "$(frames $F)" 2
 check_eq "B appended frame 2 only" "$(grep -c 'snapshot s = ' b.log)" 1
@@ -98,34 +98,34 @@ for d in position/value position/step position/time velocity/value; do
     h5diff -q $F ../plain/$F /particles/grains/$d
 done
 check "piston positions equal" h5diff -q $F ../plain/$F /observables/piston_position/value
-check_eq "the .xmf lists 2 frames" "$(grep -c '<Grid Name="frame_' runs/job-1/snapshots.xmf)" 2
-check "no duplicate or missing sample rows" samples_complete k.db 1
+check_eq "the .xmf lists 2 frames" "$(grep -c '<Grid Name="frame_' j.runs/job-1/snapshots.xmf)" 2
+check "no duplicate or missing sample rows" samples_complete j.db 1
 check "samples, profiles and summary equal the job without snapshots" \
-  same_results k.db 1 ../ref/ref.db 1
+  same_results j.db 1 ../ref/j.db 1
 check_eq "no snapshot missed" \
-  "$(q k.db "SELECT count(*) FROM events WHERE job_id = 1 AND event LIKE 'snapshot%missed'")" 0
+  "$(q j.db "SELECT count(*) FROM events WHERE job_id = 1 AND event LIKE 'snapshot%missed'")" 0
 cd ..
 
 # 2b. Killed the same way, then the snapshot file damaged.
 mkdir damaged && cd damaged || exit 1
-"$G" enqueue --db d.db "${JOB[@]}" "${SNAP[@]}" >/dev/null 2>&1
-GP_FAULT=snap-kill:1 "$G" work --db d.db --until-empty --lease 2 --checkpoint-every 0 2>a.log &
+"$G" enqueue --db j.db "${JOB[@]}" "${SNAP[@]}" >/dev/null 2>&1
+GP_FAULT=snap-kill:1 "$G" work --db j.db --until-empty --lease 2 --checkpoint-every 0 2>a.log &
 a=$!
 { wait $a; } 2>/dev/null
 check_eq "damaged: worker A died of SIGKILL" "$?" 137
 size=$(stat -c %s $F)
 truncate -s $((size / 2)) $F
 sleep 2.5
-"$G" work --db d.db --until-empty 2>b.log
-check_eq "damaged: job done" "$(q d.db "SELECT state FROM jobs WHERE id = 1")" done
+"$G" work --db j.db --until-empty 2>b.log
+check_eq "damaged: job done" "$(q j.db "SELECT state FROM jobs WHERE id = 1")" done
 check "damaged: the cut file moved aside" test -e $F.refused
 check_eq "damaged: event snapshots_refused" \
-  "$(q d.db "SELECT count(*) FROM events WHERE job_id = 1 AND event = 'snapshots_refused'")" 1
+  "$(q j.db "SELECT count(*) FROM events WHERE job_id = 1 AND event = 'snapshots_refused'")" 1
 check_eq "damaged: 2 frames in the new file" "$(frames $F)" 2
 check "damaged: frames equal the uninterrupted run's" \
   h5diff -q $F ../plain/$F /particles/grains/position/value
 check "damaged: samples, profiles and summary equal the job without snapshots" \
-  same_results d.db 1 ../ref/ref.db 1
+  same_results j.db 1 ../ref/j.db 1
 cd ..
 
 # 3. Bad lists refused at enqueue, database untouched.
