@@ -516,36 +516,31 @@ gp_rc gp_queue_fail(gp_queue *q, int64_t id, const char *worker, const char *msg
                       msg, "failed", err);
 }
 
-gp_rc gp_queue_set_checkpoint(gp_queue *q, int64_t id, const char *path, gp_error *err) {
+/* Run `sql` (UPDATE ... SET col = ?1 WHERE id = ?2) with a text and an id. */
+static gp_rc set_job_text(gp_queue *q, const char *sql, const char *what, int64_t id,
+                          const char *text, gp_error *err) {
   gp_rc rc = GP_OK;
   sqlite3_stmt *st = NULL;
-  if (sqlite3_prepare_v2(q->db, "UPDATE jobs SET checkpoint = ? WHERE id = ?", -1, &st, NULL) !=
-      SQLITE_OK) {
-    rc = gp_db_error(q->db, err, "set checkpoint");
+  if (sqlite3_prepare_v2(q->db, sql, -1, &st, NULL) != SQLITE_OK) {
+    rc = gp_db_error(q->db, err, what);
     goto end;
   }
-  sqlite3_bind_text(st, 1, path, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(st, 1, text, -1, SQLITE_TRANSIENT);
   sqlite3_bind_int64(st, 2, id);
-  if (sqlite3_step(st) != SQLITE_DONE) rc = gp_db_error(q->db, err, "set checkpoint");
+  if (sqlite3_step(st) != SQLITE_DONE) rc = gp_db_error(q->db, err, what);
 end:
   sqlite3_finalize(st);
   return rc;
 }
 
+gp_rc gp_queue_set_checkpoint(gp_queue *q, int64_t id, const char *path, gp_error *err) {
+  return set_job_text(q, "UPDATE jobs SET checkpoint = ?1 WHERE id = ?2", "set checkpoint", id,
+                      path, err);
+}
+
 gp_rc gp_queue_set_snapshots(gp_queue *q, int64_t id, const char *path, gp_error *err) {
-  gp_rc rc = GP_OK;
-  sqlite3_stmt *st = NULL;
-  if (sqlite3_prepare_v2(q->db, "UPDATE jobs SET snapshots = ? WHERE id = ?", -1, &st, NULL) !=
-      SQLITE_OK) {
-    rc = gp_db_error(q->db, err, "set snapshots");
-    goto end;
-  }
-  sqlite3_bind_text(st, 1, path, -1, SQLITE_TRANSIENT);
-  sqlite3_bind_int64(st, 2, id);
-  if (sqlite3_step(st) != SQLITE_DONE) rc = gp_db_error(q->db, err, "set snapshots");
-end:
-  sqlite3_finalize(st);
-  return rc;
+  return set_job_text(q, "UPDATE jobs SET snapshots = ?1 WHERE id = ?2", "set snapshots", id,
+                      path, err);
 }
 
 /* state change of job id allowed from the states in `from` (SQL list). */
