@@ -19,21 +19,6 @@
 #define SNAP "snap_series.h5"
 #define CKPT "snap_ckpt.h5"
 
-static char *slurp(const char *path, long *n) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  *n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *s = malloc((size_t)*n + 1);
-  if (s && fread(s, 1, (size_t)*n, f) != (size_t)*n) {
-    free(s);
-    s = NULL;
-  }
-  fclose(f);
-  return s;
-}
-
 static void read_all(hid_t f, const char *name, hid_t type, void *buf, hsize_t *dims, int rank) {
   hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
   CHECK(d >= 0);
@@ -107,7 +92,7 @@ int main(void) {
   CHECK_OK(gp_run_advance(r, 300, NULL, NULL, &done, &err), &err);
   CHECK_OK(gp_checkpoint_save(r, CKPT, NULL, &err), &err);
   long n0 = 0, n1 = 0;
-  char *before = slurp(CKPT, &n0);
+  char *before = ck_slurp(CKPT, &n0);
 
   size_t n = r->sim->n;
   double(*x)[n][3] = calloc(2, sizeof *x), (*v)[n][3] = calloc(2, sizeof *v);
@@ -138,7 +123,7 @@ int main(void) {
   /* the run that took snapshots is the run that did not */
   CHECK(ck_runs_equal(ref, r));
   /* the checkpoint is untouched */
-  char *after = slurp(CKPT, &n1);
+  char *after = ck_slurp(CKPT, &n1);
   CHECK(before && after && n0 == n1 && memcmp(before, after, (size_t)n0) == 0);
 
   /* read back with plain HDF5 */

@@ -25,25 +25,9 @@
 #define XMF "atomic_snap.xmf"
 #define TMP "atomic_snap.h5.tmp"
 
-static char *slurp(const char *path, long *n) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  *n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *s = malloc((size_t)*n + 1);
-  if (s && fread(s, 1, (size_t)*n, f) != (size_t)*n) {
-    free(s);
-    s = NULL;
-  }
-  if (s) s[*n] = 0; /* for strstr */
-  fclose(f);
-  return s;
-}
-
 static int same_bytes(const char *a, long na, const char *path) {
   long nb = 0;
-  char *b = slurp(path, &nb);
+  char *b = ck_slurp(path, &nb);
   int ok = b && na == nb && memcmp(a, b, (size_t)na) == 0;
   free(b);
   return ok;
@@ -68,7 +52,7 @@ static long frames(int64_t *steps) {
 
 static long xmf_frames(void) {
   long n = 0, count = 0;
-  char *s = slurp(XMF, &n);
+  char *s = ck_slurp(XMF, &n);
   for (char *p = s; p && (p = strstr(p, "<Grid Name=\"frame_")); p++) count++;
   free(s);
   return count;
@@ -120,7 +104,7 @@ int main(void) {
   CHECK(frames(got) == 1 && got[0] == want[0]);
   CHECK(!exists(TMP));
   long n0 = 0;
-  char *one = slurp(SNAP, &n0);
+  char *one = ck_slurp(SNAP, &n0);
   CHECK(one != NULL);
 
   /* 1. failed at the XDMF rename: the frame was complete in the copy only */
@@ -174,13 +158,13 @@ int main(void) {
   /* 3. a damaged file is refused and left as it is */
   CHECK_OK(gp_run_advance(r, 40, NULL, NULL, &done, &err), &err);
   long n2 = 0;
-  char *two = slurp(SNAP, &n2);
+  char *two = ck_slurp(SNAP, &n2);
   CHECK(two != NULL && n2 > 100);
   if (two) {
     FILE *f = fopen(SNAP, "wb");
     fwrite(two, 1, (size_t)n2 / 2, f);
     fclose(f);
-    char *half = slurp(SNAP, &n0);
+    char *half = ck_slurp(SNAP, &n0);
     rc = gp_snapshot_append(r, SNAP, &err);
     CHECK(rc == GP_ERR_CORRUPT);
     CHECK(strstr(err.msg, SNAP) != NULL && strstr(err.msg, "truncated") != NULL);

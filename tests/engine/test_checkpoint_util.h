@@ -5,6 +5,7 @@
 #define GP_TEST_CHECKPOINT_UTIL_H
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
@@ -155,6 +156,25 @@ static inline int ck_copy_file(const char *src, const char *dst, long keep) {
 static inline long ck_file_size(const char *p) {
   struct stat st;
   return stat(p, &st) == 0 ? (long)st.st_size : -1;
+}
+
+/* The whole file at path, NUL-terminated (malloc'ed; NULL when unreadable);
+ * its length in *n when n is not NULL. */
+static inline char *ck_slurp(const char *path, long *n) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  long len = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *s = len >= 0 ? malloc((size_t)len + 1) : NULL;
+  if (s && fread(s, 1, (size_t)len, f) != (size_t)len) {
+    free(s);
+    s = NULL;
+  }
+  if (s) s[len] = '\0';
+  if (n) *n = len;
+  fclose(f);
+  return s;
 }
 
 #endif

@@ -353,25 +353,9 @@ static void visit_xmf(void *ctxp, xelem *st, int depth) {
   H5Dclose(d);
 }
 
-static char *slurp(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *s = malloc((size_t)n + 1);
-  if (s && fread(s, 1, (size_t)n, f) != (size_t)n) {
-    free(s);
-    s = NULL;
-  }
-  if (s) s[n] = '\0';
-  fclose(f);
-  return s;
-}
-
 /* The whole check of xmf against h5 (nframes frames of n grains). */
 static void check_xmf(const char *xmf, const char *h5, size_t n, size_t nframes) {
-  char *text = slurp(xmf), err[256];
+  char *text = ck_slurp(xmf, NULL), err[256];
   CHECK(text != NULL);
   if (!text) return;
   double *times = calloc(nframes, sizeof *times);
@@ -443,7 +427,7 @@ int main(void) {
   /* the checks can fail: an .xmf naming a dataset that is not there */
   {
     fprintf(stderr, "a broken copy (mismatches expected):\n");
-    char *t = slurp("xdmf_snaps.xmf");
+    char *t = ck_slurp("xdmf_snaps.xmf", NULL);
     char *hit = t ? strstr(t, "/particles/grains/radius") : NULL;
     CHECK(hit != NULL);
     if (hit) {
@@ -454,7 +438,7 @@ int main(void) {
       hid_t h = H5Fopen("xdmf_snaps.h5", H5F_ACC_RDONLY, H5P_DEFAULT);
       double times[3] = {0, 0, 0};
       xmf_ctx c = {h, "xdmf_snaps.h5", n, 3, times, 0, 0, 0, 0, 0, 0};
-      char *bt = slurp("xdmf_bad.xmf");
+      char *bt = ck_slurp("xdmf_bad.xmf", NULL);
       CHECK(xml_check(bt, visit_xmf, &c, e, sizeof e));
       CHECK(c.bad > 0);
       free(bt);
