@@ -34,6 +34,7 @@
 #include "grainpress/observe.h"
 #include "grainpress/run.h"
 #include "grainpress/sim.h"
+#include "files.h"
 
 /* The standard problem (issue 2). */
 #define BENCH_D 5.0
@@ -247,23 +248,6 @@ static gp_rc bench_params(const bench_opts *o, gp_params *out, gp_error *err) {
   return rc;
 }
 
-/* mkdir -p; returns 0 on success. */
-static int bench_mkdirs(const char *dir) {
-  char buf[BENCH_PATH_MAX];
-  snprintf(buf, sizeof buf, "%s", dir);
-  size_t len = strlen(buf);
-  for (size_t i = 1; i <= len; i++) {
-    if (buf[i] == '/' || buf[i] == '\0') {
-      char c = buf[i];
-      buf[i] = '\0';
-      if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
-      buf[i] = c;
-    }
-  }
-  struct stat st;
-  return (stat(dir, &st) == 0 && S_ISDIR(st.st_mode)) ? 0 : -1;
-}
-
 /* The default cache directory, or "" when there is none (no HOME). */
 static void bench_default_cache(char *dir, size_t n) {
   const char *xdg = getenv("XDG_CACHE_HOME");
@@ -404,7 +388,7 @@ static gp_rc bench_settled(const bench_opts *o, const gp_params *p, gp_run **out
   if (path[0]) {
     gp_error serr = {0};
     gp_provenance prov = {"grainpress bench settled state"};
-    if (bench_mkdirs(dir) != 0)
+    if (gp_mkdir_p(dir) != 0)
       fprintf(stderr, "grainpress bench: cache directory %s: %s; not caching\n", dir,
               strerror(errno));
     else if (gp_checkpoint_save(run, path, &prov, &serr) != GP_OK)

@@ -26,6 +26,7 @@
 #include "grainpress/alloc.h"
 #include "grainpress/checkpoint.h"
 #include "grainpress/run.h"
+#include "files.h"
 #include "queue.h"
 #include "store.h"
 
@@ -71,19 +72,6 @@ static int on_sample(void *ctx, const gp_run *run, size_t i) {
   c->last_L = c->pend[c->npend].front.L;
   c->npend++;
   return gp_worker_stop != 0;
-}
-
-static int mkdir_p(const char *path) {
-  char buf[4096];
-  snprintf(buf, sizeof buf, "%s", path);
-  for (char *p = buf + 1; *p; p++)
-    if (*p == '/') {
-      *p = 0;
-      if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
-      *p = '/';
-    }
-  if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
-  return 0;
 }
 
 static int file_exists(const char *path) {
@@ -298,7 +286,7 @@ static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
   gp_queue_job_dir(q, job->id, dir, sizeof dir);
   snprintf(ckpt, sizeof ckpt, "%s/checkpoint.h5", dir);
   snprintf(prev, sizeof prev, "%s.prev", ckpt);
-  if (mkdir_p(dir) != 0) {
+  if (gp_mkdir_p(dir) != 0) {
     snprintf(msg, sizeof msg, "run directory %s: cannot create: %s", dir, strerror(errno));
     goto fail;
   }
