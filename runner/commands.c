@@ -16,6 +16,7 @@
 #include "grainpress/alloc.h"
 #include "jobfile.h"
 #include "queue.h"
+#include "store.h"
 #include "worker.h"
 
 #define DEFAULT_DB "grainpress.db"
@@ -817,7 +818,9 @@ int gp_cmd_status(int argc, char **argv) {
            "SELECT id AS job, sweep, worker, printf('%%.0f s', %.3f - heartbeat_at) AS heartbeat, "
            "printf('%%.0f s', lease_expires - %.3f) AS lease_left, attempts, "
            "printf('%%.2f / %%.2f', coalesce(progress_s, 0), s_max) AS \"s / s_max\", "
-           "progress_L AS L, progress_sigma_p AS sigma_p, progress_rate AS \"particle-steps/s\" "
+           "coalesce(printf('%%.2f', progress_L), '-') AS L, "
+           "coalesce(printf('%%.2f', progress_L_direct), '-') AS L_direct, "
+           "progress_sigma_p AS sigma_p, progress_rate AS \"particle-steps/s\" "
            "FROM jobs WHERE state = 'running' ORDER BY id", gp_now(), gp_now());
   if (sqlite3_prepare_v2(gp_queue_db(q), sql, -1, &st, NULL) != SQLITE_OK) {
     code = report((gp_db_error(gp_queue_db(q), &e, "status"), &e));
@@ -891,7 +894,7 @@ static int show_job(const char *db, int64_t id, int with_events) {
                    "datetime(heartbeat_at, 'unixepoch', 'localtime') AS heartbeat, "
                    "datetime(lease_expires, 'unixepoch', 'localtime') AS lease_expires, "
                    "last_error, hash, checkpoint, snapshots, progress_step, progress_s, "
-                   "progress_L, "
+                   "progress_L, progress_L_direct, "
                    "(SELECT count(*) FROM sample_data WHERE job_id = ?1) AS sample_rows, "
                    "(SELECT count(*) FROM profile_data WHERE job_id = ?1) AS profile_rows "
                    "FROM jobs WHERE id = ?1", id, &e) != GP_OK) {
@@ -979,4 +982,90 @@ int gp_cmd_cancel(int argc, char **argv) {
 
 int gp_cmd_retry(int argc, char **argv) {
   return transition("retry", RETRY_HELP, argc, argv, gp_queue_retry);
+}
+
+/* ---- summarize ----------------------------------------------------------- */
+
+static const char SUMMARIZE_HELP[] =
+    "usage: grainpress summarize [--db PATH] (ID... | --all)\n"
+    "Recompute the summary of each done job (or of every done job) from its stored\n"
+    "samples and profiles with this build's analysis, and rewrite its summary row\n"
+    "and the final fronts of its samples (one transaction per job; an event\n"
+    "'summarized' names the build).  For databases made by an older grainpress: a\n"
+    "summary recomputed by the build that ran the job is bitwise the same.\n"
+    "Prints one line per job.  Exit status: 0 all done, 2 bad usage or a job that\n"
+    "is unknown or not done (nothing written for it; the others are still done),\n"
+    "3 database error.\n";
+
+static int summarize_one(gp_queue *q, int64_t id) {
+  gp_summary s;
+  gp_error e;
+  if (gp_store_resummarize(q, id, &s, &e) != GP_OK) return report(&e);
+  printf("job %lld: %d samples, nu_m %.4g, theta %.3g deg, L_direct(s) slope %.3g, K_y %.3g, "
+         "K_z %.3g, K_z fit %.3g (measured sigma_T: %.3g)%s%s\n",
+         (long long)id, s.n_samples, s.nu_m, s.theta_deg, s.Ls_slope, s.Ky, s.Kz, s.Kz_fit,
+         s.Kz_fit_meas, s.note[0] ? "; note: " : "", s.note);
+  return GP_EXIT_OK;
+}
+
+int gp_cmd_summarize(int argc, char **argv) {
+  const char *db = DEFAULT_DB;
+  int all = 0, nids = 0, code = GP_EXIT_OK, r;
+  int64_t *ids = gp_malloc((size_t)(argc > 0 ? argc : 1) * sizeof *ids, "summarize ids");
+  for (int i = 1; i < argc; i++) {
+    const char *v = NULL;
+    int missing = 0;
+    if (is_help(argv[i])) {
+      fputs(SUMMARIZE_HELP, stdout);
+      gp_free(ids);
+      return GP_EXIT_OK;
+    } else if (opt_value(argc, argv, &i, "--db", &v, &missing)) {
+      if (missing) {
+        gp_free(ids);
+        return usage_error("summarize", "%s needs a value", "--db");
+      }
+      db = v;
+    } else if (!strcmp(argv[i], "--all")) {
+      all = 1;
+    } else if (argv[i][0] == '-' && argv[i][1]) {
+      gp_free(ids);
+      return usage_error("summarize", "unexpected argument %s", argv[i]);
+    } else if ((r = parse_id("summarize", argv[i], &ids[nids]))) {
+      gp_free(ids);
+      return r;
+    } else {
+      nids++;
+    }
+  }
+  if (all == (nids > 0)) {
+    gp_free(ids);
+    return usage_error("summarize", "%s", "give job ids or --all (not both)");
+  }
+  gp_queue *q = NULL;
+  if ((r = open_or_report(db, 0, &q))) {
+    gp_free(ids);
+    return r;
+  }
+  if (all) {
+    sqlite3_stmt *st = NULL;
+    gp_error e;
+    if (sqlite3_prepare_v2(gp_queue_db(q), "SELECT id FROM jobs WHERE state = 'done' ORDER BY id",
+                           -1, &st, NULL) != SQLITE_OK) {
+      code = report((gp_db_error(gp_queue_db(q), &e, "summarize"), &e));
+    } else {
+      while (sqlite3_step(st) == SQLITE_ROW) {
+        ids = gp_realloc(ids, (size_t)(nids + 1) * sizeof *ids, "summarize ids");
+        ids[nids++] = sqlite3_column_int64(st, 0);
+      }
+    }
+    sqlite3_finalize(st);
+    if (code == GP_EXIT_OK && nids == 0) printf("no done jobs in %s\n", db);
+  }
+  for (int i = 0; i < nids && code != GP_EXIT_DB; i++) {
+    int c = summarize_one(q, ids[i]);
+    if (c != GP_EXIT_OK && (code == GP_EXIT_OK || c == GP_EXIT_DB)) code = c;
+  }
+  gp_queue_close(q);
+  gp_free(ids);
+  return code;
 }

@@ -18,6 +18,8 @@ static const char HELP[] =
     "  status                                  counts by state, running jobs\n"
     "  show ID                                 one job: parameters, state, summary\n"
     "  cancel ID / retry ID                    cancel a job / re-queue a failed one\n"
+    "  summarize ID... | --all                 recompute done jobs' summaries from\n"
+    "                                          their stored samples and profiles\n"
     "  query [--csv] \"SQL\"                     read-only SQL (views summary, samples,\n"
     "                                          profiles, fig5_gap, fig6_phi0, fig7_inertial)\n"
     "  demo [--jobs N] [FILE]                  enqueue jobs/demo.ini, run 2 workers,\n"
@@ -36,7 +38,7 @@ static const cmd CMDS[] = {
     {"enqueue", gp_cmd_enqueue}, {"work", gp_cmd_work},     {"run", gp_cmd_run},
     {"status", gp_cmd_status},   {"show", gp_cmd_show},     {"cancel", gp_cmd_cancel},
     {"retry", gp_cmd_retry},     {"query", gp_cmd_query},   {"bench", gp_cmd_bench},
-    {"demo", gp_cmd_demo},
+    {"demo", gp_cmd_demo},       {"summarize", gp_cmd_summarize},
 };
 
 int main(int argc, char **argv) {

@@ -441,7 +441,8 @@ gp_rc gp_queue_heartbeat(gp_queue *q, int64_t id, const char *worker, double lea
                          "progress_step = coalesce(?5, progress_step), "
                          "progress_s = coalesce(?6, progress_s), progress_L = ?7, "
                          "progress_sigma_p = coalesce(?8, progress_sigma_p), "
-                         "progress_rate = coalesce(?9, progress_rate) "
+                         "progress_rate = coalesce(?9, progress_rate), "
+                         "progress_L_direct = coalesce(?10, progress_L_direct) "
                          "WHERE id = ?3 AND worker = ?4 AND state = 'running'", -1, &st,
                          NULL) != SQLITE_OK) {
     rc = gp_db_error(q->db, err, "heartbeat");
@@ -457,6 +458,7 @@ gp_rc gp_queue_heartbeat(gp_queue *q, int64_t id, const char *worker, double lea
     bind_opt(st, 7, pr->L);
     bind_opt(st, 8, pr->sigma_p);
     bind_opt(st, 9, pr->rate);
+    bind_opt(st, 10, pr->L_direct);
   }
   if (sqlite3_step(st) != SQLITE_DONE) {
     rc = gp_db_error(q->db, err, "heartbeat");

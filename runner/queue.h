@@ -40,6 +40,7 @@ typedef struct gp_job {
 typedef struct gp_progress {
   int64_t step;
   double s, L, sigma_p, rate;
+  double L_direct; /* the direct plug length (L: the straight-line front's, NaN before a plug) */
 } gp_progress;
 
 /* Open (creating when missing unless readonly) and migrate the database at

@@ -165,9 +165,12 @@ static gp_rc summary_put(sqlite3 *db, int64_t id, const gp_summary *m, gp_error 
                          "phi0_measured, theta_deg, theta_std, n_theta, Ls_slope, Ls_slope_err, "
                          "Ls_predicted, n_Ls, Ky, Ky_std, Kz, Kz_std, n_K, Kz_fit, Kz_fit_err, "
                          "n_fit, sigmaT, sigmaT_std, sigmaT_pred, n_sigmaT, alpha, Z, n_plug, "
-                         "max_overlap, n_samples, engine_version) VALUES (?1, ?2, ?3, ?4, ?5, "
+                         "max_overlap, n_samples, engine_version, Ls_resid, Ls_fit_slope, "
+                         "Ls_fit_slope_err, n_Ls_fit, Kz_fit_meas, Kz_fit_meas_err, Kz_fit_abs, "
+                         "Kz_fit_abs_err, L_direct_max, note) VALUES (?1, ?2, ?3, ?4, ?5, "
                          "?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, "
-                         "?20, ?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28, ?29)",
+                         "?20, ?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28, ?29, ?30, ?31, ?32, ?33, "
+                         "?34, ?35, ?36, ?37, ?38, ?39)",
                          -1, &st, NULL) != SQLITE_OK) {
     rc = gp_db_error(db, err, "write summary");
     goto end;
@@ -201,6 +204,17 @@ static gp_rc summary_put(sqlite3 *db, int64_t id, const gp_summary *m, gp_error 
   bind_d(st, 27, m->max_overlap);
   sqlite3_bind_int(st, 28, m->n_samples);
   sqlite3_bind_text(st, 29, GP_VERSION " " GP_GIT_REVISION, -1, SQLITE_STATIC);
+  bind_d(st, 30, m->Ls_resid);
+  bind_d(st, 31, m->Ls_fit_slope);
+  bind_d(st, 32, m->Ls_fit_slope_err);
+  sqlite3_bind_int(st, 33, m->n_Ls_fit);
+  bind_d(st, 34, m->Kz_fit_meas);
+  bind_d(st, 35, m->Kz_fit_meas_err);
+  bind_d(st, 36, m->Kz_fit_abs);
+  bind_d(st, 37, m->Kz_fit_abs_err);
+  bind_d(st, 38, m->L_direct_max);
+  if (m->note[0]) sqlite3_bind_text(st, 39, m->note, -1, SQLITE_TRANSIENT);
+  else sqlite3_bind_null(st, 39);
   if (sqlite3_step(st) != SQLITE_DONE) rc = gp_db_error(db, err, "write summary");
 end:
   sqlite3_finalize(st);
@@ -259,5 +273,135 @@ gp_rc gp_store_finish(gp_queue *q, int64_t id, const char *worker, const gp_run 
 end:
   if (in_tx) sqlite3_exec(db, "ROLLBACK", NULL, NULL, NULL);
   sqlite3_finalize(st);
+  return rc;
+}
+
+/* Column c of st as a double, NaN for NULL (the store's rule for NaN). */
+static double col_d(sqlite3_stmt *st, int c) {
+  return sqlite3_column_type(st, c) == SQLITE_NULL ? NAN : sqlite3_column_double(st, c);
+}
+
+/* The samples and profiles of job id, read back into o in step order. */
+static gp_rc observer_load(sqlite3 *db, int64_t id, const gp_params *p, gp_observer *o,
+                           gp_error *err) {
+  sqlite3_stmt *ss = NULL, *ps = NULL;
+  gp_profile pr = {0, 0.0, NULL};
+  gp_rc rc = GP_OK;
+  if (sqlite3_prepare_v2(db,
+                         "SELECT step, t, s, sigma_p, sigma_p_now, max_overlap, ekin, "
+                         "n_contacts, top_contact_x FROM sample_data WHERE job_id = ?1 "
+                         "ORDER BY step",
+                         -1, &ss, NULL) != SQLITE_OK) {
+    rc = gp_db_error(db, err, "read samples");
+    goto end;
+  }
+  char sql[1024], cols[768] = "";
+  size_t cl = 0;
+  for (int f = 0; f < GP_NFIELDS; f++)
+    cl += (size_t)snprintf(cols + cl, sizeof cols - cl, ", \"%s\"", gp_field_name((gp_field)f));
+  snprintf(sql, sizeof sql,
+           "SELECT k%s FROM profile_data WHERE job_id = ?1 AND step = ?2 ORDER BY k", cols);
+  if (sqlite3_prepare_v2(db, sql, -1, &ps, NULL) != SQLITE_OK) {
+    rc = gp_db_error(db, err, "read profiles");
+    goto end;
+  }
+  sqlite3_bind_int64(ss, 1, id);
+  int r;
+  while ((r = sqlite3_step(ss)) == SQLITE_ROW) {
+    gp_sample smp;
+    memset(&smp, 0, sizeof smp);
+    smp.step = sqlite3_column_int64(ss, 0);
+    smp.t = col_d(ss, 1);
+    smp.s = col_d(ss, 2);
+    smp.sigma_p = col_d(ss, 3);
+    smp.sigma_p_now = col_d(ss, 4);
+    smp.max_overlap = col_d(ss, 5);
+    smp.ekin = col_d(ss, 6);
+    smp.n_contacts = col_d(ss, 7);
+    smp.top_contact_x = col_d(ss, 8);
+    /* the profile: bins 0 .. n-1 in order, none missing */
+    sqlite3_reset(ps);
+    sqlite3_bind_int64(ps, 1, id);
+    sqlite3_bind_int64(ps, 2, smp.step);
+    size_t nb = 0;
+    while ((r = sqlite3_step(ps)) == SQLITE_ROW) {
+      if (sqlite3_column_int64(ps, 0) != (sqlite3_int64)nb) {
+        rc = gp_error_set(err, GP_ERR_CORRUPT, "job %lld step %lld: profile bin %lld missing",
+                          (long long)id, (long long)smp.step, (long long)nb);
+        goto end;
+      }
+      if (nb == pr.nbins) {
+        size_t want = pr.nbins ? 2 * pr.nbins : 256;
+        gp_profile grown;
+        gp_profile_init(&grown, want, p->cg_dx);
+        if (pr.nbins) memcpy(grown.v, pr.v, pr.nbins * GP_NFIELDS * sizeof(double));
+        gp_profile_free(&pr);
+        pr = grown;
+      }
+      for (int f = 0; f < GP_NFIELDS; f++) pr.v[nb * GP_NFIELDS + (size_t)f] = col_d(ps, f + 1);
+      nb++;
+    }
+    if (r != SQLITE_DONE) {
+      rc = gp_db_error(db, err, "read profiles");
+      goto end;
+    }
+    if (nb == 0) {
+      rc = gp_error_set(err, GP_ERR_CORRUPT, "job %lld step %lld: sample without a profile",
+                        (long long)id, (long long)smp.step);
+      goto end;
+    }
+    gp_profile view = {nb, p->cg_dx, pr.v};
+    if ((rc = gp_observer_restore(o, &smp, &view, err)) != GP_OK) goto end;
+  }
+  if (r != SQLITE_DONE) rc = gp_db_error(db, err, "read samples");
+end:
+  gp_profile_free(&pr);
+  sqlite3_finalize(ss);
+  sqlite3_finalize(ps);
+  return rc;
+}
+
+gp_rc gp_store_resummarize(gp_queue *q, int64_t id, gp_summary *sum, gp_error *err) {
+  sqlite3 *db = gp_queue_db(q);
+  sqlite3_stmt *st = NULL;
+  gp_observer *o = NULL;
+  gp_rc rc = GP_OK;
+  int in_tx = 0, found = 0;
+  gp_job job;
+  if ((rc = gp_queue_exec(q, "BEGIN IMMEDIATE", err)) != GP_OK) goto end;
+  in_tx = 1;
+  if ((rc = gp_queue_get(q, id, &job, &found, err)) != GP_OK) goto end;
+  if (!found) {
+    rc = gp_error_set(err, GP_ERR_INVALID, "job %lld: no such job", (long long)id);
+    goto end;
+  }
+  if (strcmp(job.state, "done") != 0) {
+    rc = gp_error_set(err, GP_ERR_INVALID, "job %lld is %s: only done jobs have a summary",
+                      (long long)id, job.state);
+    goto end;
+  }
+  o = gp_observer_create(&job.p);
+  if ((rc = observer_load(db, id, &job.p, o, err)) != GP_OK) goto end;
+  if ((rc = gp_observer_analyse(o, sum, err)) != GP_OK) goto end;
+  if (sqlite3_prepare_v2(db, SAMPLE_SQL, -1, &st, NULL) != SQLITE_OK) {
+    rc = gp_db_error(db, err, "write sample");
+    goto end;
+  }
+  size_t ns = gp_observer_count(o);
+  for (size_t i = 0; i < ns; i++) {
+    const gp_sample *s = gp_observer_get(o, i);
+    if ((rc = sample_put(db, st, id, i, s, &s->front, 1, err)) != GP_OK) goto end;
+  }
+  if ((rc = summary_put(db, id, sum, err)) != GP_OK) goto end;
+  char detail[600];
+  snprintf(detail, sizeof detail, "%zu samples, by " GP_VERSION " " GP_GIT_REVISION "%s%.500s",
+           ns, sum->note[0] ? "; note: " : "", sum->note);
+  if ((rc = gp_queue_event(q, id, NULL, "summarized", detail, err)) != GP_OK) goto end;
+  rc = gp_queue_exec(q, "COMMIT", err);
+  in_tx = 0;
+end:
+  if (in_tx) sqlite3_exec(db, "ROLLBACK", NULL, NULL, NULL);
+  sqlite3_finalize(st);
+  gp_observer_destroy(o);
   return rc;
 }

@@ -32,4 +32,13 @@ gp_rc gp_store_progress(gp_queue *q, int64_t id, const char *worker, double leas
 gp_rc gp_store_finish(gp_queue *q, int64_t id, const char *worker, const gp_run *run,
                       const gp_summary *sum, int *mine, gp_error *err);
 
+/* Recompute the summary of done job id from its rows with this build's
+ * analysis (gp_observer_analyse on the stored samples and profiles, which
+ * hold every value the analysis reads, bit for bit), and in one
+ * transaction rewrite its sample fronts and summary row and log a
+ * "summarized" event.  The result is *sum.  GP_ERR_INVALID for an unknown
+ * or not-done job, GP_ERR_CORRUPT for missing profile rows; nothing is
+ * written then. */
+gp_rc gp_store_resummarize(gp_queue *q, int64_t id, gp_summary *sum, gp_error *err);
+
 #endif

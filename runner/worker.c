@@ -58,7 +58,7 @@ typedef enum { JOB_DONE, JOB_FAILED, JOB_STOPPED, JOB_LOST } job_outcome;
 typedef struct cb_ctx {
   gp_pending *pend;
   size_t npend, cap;
-  double last_L;
+  double last_L, last_L_direct;
 } cb_ctx;
 
 static int on_sample(void *ctx, const gp_run *run, size_t i) {
@@ -70,6 +70,7 @@ static int on_sample(void *ctx, const gp_run *run, size_t i) {
   c->pend[c->npend].idx = i;
   gp_observer_provisional(gp_run_observer(run), &c->pend[c->npend].front);
   c->last_L = c->pend[c->npend].front.L;
+  c->last_L_direct = c->pend[c->npend].front.L_direct;
   c->npend++;
   return gp_worker_stop != 0;
 }
@@ -277,7 +278,7 @@ static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
   job_outcome out = JOB_FAILED;
   gp_run *run = NULL;
   gp_error e;
-  cb_ctx cb = {NULL, 0, 0, NAN};
+  cb_ctx cb = {NULL, 0, 0, NAN, NAN};
   char dir[1024], ckpt[1100], prev[1200], msg[4096];
   int nckpt = 0, mine = 1;
   snap_plan snaps;
@@ -364,7 +365,8 @@ static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
     int stop = gp_worker_stop != 0;
     int ckpt_due = !done && (stop || t1 - t_ckpt >= o->checkpoint_every);
     if (stop || ckpt_due || done || t1 - t_hb >= hb_every) {
-      gp_progress pr = {gp_sim_step_count(sim), gp_sim_piston_x(sim), cb.last_L, NAN, rate};
+      gp_progress pr = {gp_sim_step_count(sim), gp_sim_piston_x(sim), cb.last_L, NAN, rate,
+                        cb.last_L_direct};
       size_t ns = gp_observer_count(gp_run_observer(run));
       if (ns) pr.sigma_p = gp_observer_get(gp_run_observer(run), ns - 1)->sigma_p;
       if ((*dbrc = gp_store_progress(q, job->id, worker, o->lease_s, run, cb.pend, cb.npend, &pr,
@@ -410,12 +412,13 @@ static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
               sizeof eta);
       size_t ns = gp_observer_count(gp_run_observer(run));
       double sp = ns ? gp_observer_get(gp_run_observer(run), ns - 1)->sigma_p : NAN;
-      char Ls[32] = "-", sps[32] = "-";
+      char Ls[32] = "-", Lds[32] = "-", sps[32] = "-";
       if (isfinite(cb.last_L)) snprintf(Ls, sizeof Ls, "%.2f", cb.last_L);
+      if (isfinite(cb.last_L_direct)) snprintf(Lds, sizeof Lds, "%.2f", cb.last_L_direct);
       if (isfinite(sp)) snprintf(sps, sizeof sps, "%.4g", sp);
-      fprintf(stderr, "\r\033[Kjob %lld  s %.2f / %.2f  L %s  sigma_n^p %s  %.3g "
+      fprintf(stderr, "\r\033[Kjob %lld  s %.2f / %.2f  L %s  L_direct %s  sigma_n^p %s  %.3g "
               "particle-steps/s  ETA %s", (long long)job->id, gp_sim_piston_x(sim),
-              job->p.s_max, Ls, sps, rate, eta);
+              job->p.s_max, Ls, Lds, sps, rate, eta);
       t_line = t1;
     }
   }

@@ -107,7 +107,12 @@ void gp_front_fit(const gp_profile *pr, const gp_params *p, double nu_m, double 
     out->theta_deg = atan(-c1) * 180.0 / M_PI;
     out->resid = sqrt(sumsq / (double)n);
     if (!(out->tan_theta > 0.0)) goto end;
-    out->L = (c0 - D) / out->tan_theta;
+    /* Before a plug exists (phi never reaches 0.9) the straight line's L
+     * means nothing, and a line that meets phi = 1 behind the piston (L < 0)
+     * is no plug either: both stay undefined (NaN, NULL in the database). */
+    double L = (c0 - D) / out->tan_theta;
+    if (!(out->L_direct > 0.0) || !(L >= 0.0)) goto end;
+    out->L = L;
     out->L_undisturbed = (c0 - phi0 * D) / out->tan_theta;
     out->ok = isfinite(out->L);
   }

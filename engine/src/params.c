@@ -29,7 +29,7 @@ static const gp_param_info table[] = {
     {"seed", GP_PT_U64, OFF(seed), 0, 1.8446744073709552e19, 0, 0, 1, "fill RNG seed"},
     {"dt", GP_PT_DOUBLE, OFF(dt), 0, 1, 1, 1, 1, "time step; 0 = 0.8 of the stability bound"},
     {"t_settle", GP_PT_DOUBLE, OFF(t_settle), 0, 1e3, 0, 1, 1, "gravity ramp duration"},
-    {"L_stop", GP_PT_DOUBLE, OFF(L_stop), 0, 1e5, 1, 1, 1, "stop at this plug length; 0 = 10 D"},
+    {"L_stop", GP_PT_DOUBLE, OFF(L_stop), 0, 1e5, 1, 1, 1, "stop at this plug length; 0 = 11 D"},
     {"s_max", GP_PT_DOUBLE, OFF(s_max), 0, 1e5, 1, 1, 1, "stop at this piston travel"},
     {"sample_ds", GP_PT_DOUBLE, OFF(sample_ds), 0, 1e3, 0, 1, 1, "piston travel between samples"},
     {"cg_width", GP_PT_DOUBLE, OFF(cg_width), 0.05, 100, 0, 0, 1, "coarse-graining width"},
@@ -236,7 +236,9 @@ gp_rc gp_params_resolve(gp_params *p, gp_error *err) {
                         "lightest contact (d_min = %g, k_n, gamma_n; docs/physics.md); use "
                         "dt <= %.4g",
                         q.dt, bound, q.d_min, bound);
-  if (q.L_stop == 0 && q.s_max == 0) q.L_stop = 10.0 * q.D;
+  /* 11 D, not 10 D: the summary window 2D <= L <= 10D and the nu_m window
+   * (the plug spanning 5D..10D) stay whole up to the last sample (issue 9) */
+  if (q.L_stop == 0 && q.s_max == 0) q.L_stop = 11.0 * q.D;
   double ratio = q.phi0 / (1.0 - q.phi0); /* L/s without slip (SPEC) */
   if (q.s_max == 0) {
     /* enough travel for the plug to reach L_stop: mass conservation with

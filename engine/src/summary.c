@@ -39,21 +39,37 @@ double gp_model_sigma_p(const gp_params *p, double nu_m, double phi0, double tan
   return a * ((mu * kz * (1.0 + phi0 * phi0 * cos2) / tan_theta + 1.0) * exp(2.0 * mu * kz * L / D) - 1.0);
 }
 
+double gp_model_sigma_p_T(const gp_params *p, double nu_m, double sigma_T, double kz,
+                          double L) {
+  /* The model of gp_model_sigma_p with its first term, the predicted
+   * threshold stress, written as sigma_T:
+   *   sigma(L) = sigma_T e^(a L) + (D rho_p nu_m g / (2 K_z)) (e^(a L) - 1) */
+  if (!(kz > 0.0) || !isfinite(sigma_T)) return NAN;
+  double e = exp(2.0 * p->mu_t * kz * L / p->D);
+  return sigma_T * e + p->D * GP_RHO_P * nu_m * GP_G / (2.0 * kz) * (e - 1.0);
+}
+
 typedef struct gp_kzfit {
   const double *L, *s;
   size_t n;
   const gp_params *p;
-  double nu_m, phi0, tt;
+  double nu_m, sigma_T;
+  double scale; /* 0: relative residuals; else absolute ones divided by this */
 } gp_kzfit;
 
-/* Relative residuals (model - sigma) / sigma with K_z = exp(q): every sample
- * weighs alike across the exponential range, and K_z stays positive. */
+/* Residual i at K_z: (model - sigma) / sigma (relative: every sample weighs
+ * alike across the exponential range), or (model - sigma) / scale with one
+ * scale for all (absolute).  K_z = exp(q) keeps it positive. */
+static double gp_kzfit_resid(const gp_kzfit *d, double kz, size_t i) {
+  double m = gp_model_sigma_p_T(d->p, d->nu_m, d->sigma_T, kz, d->L[i]);
+  return (m - d->s[i]) / (d->scale > 0.0 ? d->scale : d->s[i]);
+}
+
 static int gp_kzfit_f(const gsl_vector *x, void *data, gsl_vector *r) {
   const gp_kzfit *d = data;
   double kz = exp(gsl_vector_get(x, 0));
   for (size_t i = 0; i < d->n; i++) {
-    double m = gp_model_sigma_p(d->p, d->nu_m, d->phi0, d->tt, kz, d->L[i]);
-    double ri = (m - d->s[i]) / d->s[i];
+    double ri = gp_kzfit_resid(d, kz, i);
     gsl_vector_set(r, i, isfinite(ri) ? ri : 1e100);
   }
   return GSL_SUCCESS;
@@ -62,7 +78,7 @@ static int gp_kzfit_f(const gsl_vector *x, void *data, gsl_vector *r) {
 static double gp_kzfit_cost(const gp_kzfit *d, double kz) {
   double c = 0.0;
   for (size_t i = 0; i < d->n; i++) {
-    double ri = (gp_model_sigma_p(d->p, d->nu_m, d->phi0, d->tt, kz, d->L[i]) - d->s[i]) / d->s[i];
+    double ri = gp_kzfit_resid(d, kz, i);
     c += isfinite(ri) ? ri * ri : 1e200;
   }
   return c;
@@ -71,16 +87,28 @@ static double gp_kzfit_cost(const gp_kzfit *d, double kz) {
 gp_rc gp_fit_kz(const double *L, const double *sigma, size_t n, const gp_params *p,
                 double nu_m, double phi0, double tan_theta, double *kz, double *kz_err,
                 gp_error *err) {
+  *kz = NAN;
+  *kz_err = NAN;
+  if (!(tan_theta > 0.0) || !(nu_m > 0.0) || !isfinite(phi0))
+    return gp_error_set(err, GP_ERR_INVALID,
+                        "K_z fit: needs tan(theta) = %g > 0, nu_m = %g > 0, finite phi0 = %g",
+                        tan_theta, nu_m, phi0);
+  return gp_fit_kz_general(L, sigma, n, p, nu_m, gp_sigma_t_pred(p, nu_m, phi0, tan_theta), 0,
+                           kz, kz_err, err);
+}
+
+gp_rc gp_fit_kz_general(const double *L, const double *sigma, size_t n, const gp_params *p,
+                        double nu_m, double sigma_T, int absolute, double *kz,
+                        double *kz_err, gp_error *err) {
   gp_rc rc = GP_OK;
   double *Ls = NULL, *ss = NULL;
   gsl_multifit_nlinear_workspace *w = NULL;
   gsl_matrix *covar = NULL;
   *kz = NAN;
   *kz_err = NAN;
-  if (!(tan_theta > 0.0) || !(nu_m > 0.0) || !isfinite(phi0)) {
-    rc = gp_error_set(err, GP_ERR_INVALID,
-                      "K_z fit: needs tan(theta) = %g > 0, nu_m = %g > 0, finite phi0 = %g",
-                      tan_theta, nu_m, phi0);
+  if (!(nu_m > 0.0) || !isfinite(sigma_T)) {
+    rc = gp_error_set(err, GP_ERR_INVALID, "K_z fit: needs nu_m = %g > 0, finite sigma_T = %g",
+                      nu_m, sigma_T);
     goto end;
   }
   Ls = gp_malloc((n ? n : 1) * sizeof(double), "K_z fit L");
@@ -99,7 +127,9 @@ gp_rc gp_fit_kz(const double *L, const double *sigma, size_t n, const gp_params 
                       2.0 * p->D);
     goto end;
   }
-  gp_kzfit d = {Ls, ss, m, p, nu_m, phi0, tan_theta};
+  double smax = 0.0;
+  for (size_t i = 0; i < m; i++) smax = fmax(smax, ss[i]);
+  gp_kzfit d = {Ls, ss, m, p, nu_m, sigma_T, absolute ? smax : 0.0};
   /* Start from the best of a coarse log scan, K_z in [0.02, 20]. */
   double q0 = log(0.5), c0 = INFINITY;
   for (int j = 0; j <= 60; j++) {
@@ -184,9 +214,58 @@ static double gp_profile_interp(const gp_profile *pr, gp_field f, double x) {
   return (1.0 - t) * gp_profile_at(pr, k, f) + t * gp_profile_at(pr, k + 1, f);
 }
 
-/* In the SPEC's averaging window: a fitted front with 2D <= L <= 10D. */
+/* The plug length the windows rest on: the direct one (docs/physics.md
+ * "Plug length"; the straight-line L lags it on a concave front). */
+static double gp_plug_length(const gp_sample *s) { return s->front.L_direct; }
+
+/* In the SPEC's averaging window: 2D <= L <= 10D. */
 static int gp_in_window(const gp_sample *s, double D) {
-  return s->front.ok && s->front.L >= 2.0 * D && s->front.L <= 10.0 * D;
+  double L = gp_plug_length(s);
+  return L >= 2.0 * D && L <= 10.0 * D;
+}
+
+size_t gp_summary_fit_pairs(const gp_sample *smp, size_t n, double *L, double *sigma) {
+  size_t m = 0;
+  for (size_t i = 1; i < n; i++) {
+    double a = gp_plug_length(&smp[i - 1]), b = gp_plug_length(&smp[i]);
+    if (!isfinite(a) || !isfinite(b) || !isfinite(smp[i].sigma_p)) continue;
+    L[m] = 0.5 * (a + b);
+    sigma[m] = smp[i].sigma_p;
+    m++;
+  }
+  return m;
+}
+
+/* Slope of y(x) by least squares with its standard error and rms residual;
+ * NaN with fewer than 3 points. */
+static void gp_line_slope(const double *x, const double *y, size_t n, double *slope,
+                          double *slope_err, double *resid) {
+  *slope = *slope_err = NAN;
+  if (resid) *resid = NAN;
+  if (n < 3) return;
+  double c0, c1, c00, c01, c11, ss;
+  gp_gsl_quiet();
+  if (gsl_fit_linear(x, 1, y, 1, n, &c0, &c1, &c00, &c01, &c11, &ss) != GSL_SUCCESS) return;
+  *slope = c1;
+  *slope_err = sqrt(c11);
+  if (resid) *resid = sqrt(ss / (double)n);
+}
+
+/* Append "what: why" to the summary's note. */
+static void gp_note(gp_summary *out, const char *what, const char *why) {
+  size_t len = strlen(out->note);
+  snprintf(out->note + len, sizeof out->note - len, "%s%s: %s", len ? "; " : "", what, why);
+}
+
+/* One K_z fit into (*kz, *kz_err), its failure into the note. */
+static void gp_summary_fit(gp_summary *out, const char *what, const double *L,
+                           const double *sigma, size_t n, const gp_params *p, double sigma_T,
+                           int absolute, double *kz, double *kz_err) {
+  gp_error e;
+  if (gp_fit_kz_general(L, sigma, n, p, out->nu_m, sigma_T, absolute, kz, kz_err, &e) != GP_OK) {
+    *kz = *kz_err = NAN;
+    gp_note(out, what, e.msg);
+  }
 }
 
 void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
@@ -202,24 +281,28 @@ void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
   out->n_samples = (int)n;
 
   gp_acc th = {0}, ky = {0}, kz = {0}, st = {0}, al = {0}, zz = {0};
-  double *xs = gp_malloc((n ? n : 1) * sizeof(double), "summary s");
-  double *ys = gp_malloc((n ? n : 1) * sizeof(double), "summary L");
-  double *fl = gp_malloc((n ? n : 1) * sizeof(double), "summary fit L");
-  double *fs = gp_malloc((n ? n : 1) * sizeof(double), "summary fit sigma");
-  size_t nls = 0, nfit = 0;
-  double max_ov = NAN;
+  size_t cap = n ? n : 1;
+  double *xs = gp_malloc(cap * sizeof(double), "summary s");
+  double *ys = gp_malloc(cap * sizeof(double), "summary L");
+  double *xf = gp_malloc(cap * sizeof(double), "summary s (fitted L)");
+  double *yf = gp_malloc(cap * sizeof(double), "summary fitted L");
+  double *fl = gp_malloc(cap * sizeof(double), "summary fit L");
+  double *fs = gp_malloc(cap * sizeof(double), "summary fit sigma");
+  size_t nls = 0, nlf = 0;
+  double max_ov = NAN, L_max = NAN;
   int nplug = 0, nk = 0;
   for (size_t i = 0; i < n; i++) {
     const gp_sample *s = &smp[i];
     if (isfinite(s->max_overlap) && !(s->max_overlap <= max_ov)) max_ov = s->max_overlap;
-    if (s->front.ok && s->front.L >= 2.0 * D && s->sigma_p > 0.0 && isfinite(s->sigma_p)) {
-      fl[nfit] = s->front.L;
-      fs[nfit] = s->sigma_p;
-      nfit++;
-    }
+    double L = gp_plug_length(s);
+    if (isfinite(L) && !(L <= L_max)) L_max = L;
     if (!gp_in_window(s, D)) continue;
-    double L = s->front.L;
-    gp_acc_add(&th, s->front.theta_deg);
+    if (s->front.ok) {
+      gp_acc_add(&th, s->front.theta_deg);
+      xf[nlf] = s->s;
+      yf[nlf] = s->front.L;
+      nlf++;
+    }
     xs[nls] = s->s;
     ys[nls] = L;
     nls++;
@@ -241,24 +324,27 @@ void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
     }
   }
   out->max_overlap = max_ov;
+  out->L_direct_max = L_max;
+  if (nls == 0) {
+    char why[160];
+    snprintf(why, sizeof why, "no sample with 2D <= L_direct <= 10D (D = %g; longest L_direct %.3g)",
+             D, L_max);
+    gp_note(out, "theta, L(s), K_y, K_z, sigma_T, alpha, Z", why);
+  } else if (th.n == 0) {
+    gp_note(out, "theta", "no sample in the window has a fitted front");
+  }
 
   out->theta_deg = gp_acc_mean(&th);
   out->theta_std = gp_acc_std(&th);
   out->n_theta = th.n;
   double tt = tan(out->theta_deg * M_PI / 180.0);
 
-  out->Ls_slope = out->Ls_slope_err = NAN;
   out->Ls_predicted = phi0 < 1.0 ? phi0 / (1.0 - phi0) : NAN;
-  out->n_Ls = 0;
-  if (nls >= 3) {
-    double c0, c1, c00, c01, c11, ss;
-    gp_gsl_quiet();
-    if (gsl_fit_linear(xs, 1, ys, 1, nls, &c0, &c1, &c00, &c01, &c11, &ss) == GSL_SUCCESS) {
-      out->Ls_slope = c1;
-      out->Ls_slope_err = sqrt(c11);
-      out->n_Ls = (int)nls;
-    }
-  }
+  gp_line_slope(xs, ys, nls, &out->Ls_slope, &out->Ls_slope_err, &out->Ls_resid);
+  out->n_Ls = isfinite(out->Ls_slope) ? (int)nls : 0;
+  gp_line_slope(xf, yf, nlf, &out->Ls_fit_slope, &out->Ls_fit_slope_err, NULL);
+  out->n_Ls_fit = isfinite(out->Ls_fit_slope) ? (int)nlf : 0;
+  if (nls > 0 && nls < 3) gp_note(out, "L(s) slope", "fewer than 3 samples in the window");
 
   out->Ky = gp_acc_mean(&ky);
   out->Ky_std = gp_acc_std(&ky);
@@ -271,15 +357,26 @@ void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
   out->n_sigmaT = st.n;
   out->sigmaT_pred = gp_sigma_t_pred(p, nu_m, phi0, tt);
 
-  out->Kz_fit = out->Kz_fit_err = NAN;
-  out->n_fit = (int)nfit;
-  if (nfit >= 2 && tt > 0.0) {
-    gp_error e;
-    if (gp_fit_kz(fl, fs, nfit, p, nu_m, phi0, tt, &out->Kz_fit, &out->Kz_fit_err, &e) != GP_OK) {
-      out->Kz_fit = out->Kz_fit_err = NAN; /* n_fit still says what it was tried on */
-      snprintf(out->note, sizeof out->note, "%.200s", e.msg);
-    }
+  size_t nfit = gp_summary_fit_pairs(smp, n, fl, fs);
+  size_t nfit_used = 0;
+  for (size_t i = 0; i < nfit; i++)
+    if (fl[i] >= 2.0 * D && fs[i] > 0.0) nfit_used++;
+  out->n_fit = (int)nfit_used;
+  out->Kz_fit = out->Kz_fit_err = out->Kz_fit_meas = out->Kz_fit_meas_err = NAN;
+  out->Kz_fit_abs = out->Kz_fit_abs_err = NAN;
+  if (!(tt > 0.0)) {
+    gp_note(out, "K_z fits", "no front angle");
+  } else {
+    gp_summary_fit(out, "K_z fit", fl, fs, nfit, p, out->sigmaT_pred, 0, &out->Kz_fit,
+                   &out->Kz_fit_err);
+    gp_summary_fit(out, "K_z fit (absolute residuals)", fl, fs, nfit, p, out->sigmaT_pred, 1,
+                   &out->Kz_fit_abs, &out->Kz_fit_abs_err);
   }
+  if (isfinite(out->sigmaT))
+    gp_summary_fit(out, "K_z fit (measured sigma_T)", fl, fs, nfit, p, out->sigmaT, 0,
+                   &out->Kz_fit_meas, &out->Kz_fit_meas_err);
+  else if (nls > 0)
+    gp_note(out, "K_z fit (measured sigma_T)", "no measured sigma_T");
 
   out->alpha = gp_acc_mean(&al);
   out->Z = gp_acc_mean(&zz);
@@ -287,6 +384,8 @@ void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
 
   gp_free(xs);
   gp_free(ys);
+  gp_free(xf);
+  gp_free(yf);
   gp_free(fl);
   gp_free(fs);
 }

@@ -67,11 +67,11 @@ static int case_summary(void) {
     smp[i].sigma_p = NAN; /* the in-window samples stay out of the fit */
     smp[i].front.ok = 1;
     smp[i].front.theta_deg = 10.0;
-    smp[i].front.L = 2.0 * p.D + 5.0 * i;
+    smp[i].front.L_direct = smp[i].front.L = 2.0 * p.D + 5.0 * i;
   }
-  smp[4].front.L = 1e300; /* two fronts out of the window, in the fit */
+  smp[4].front.L_direct = 1e300; /* two plugs out of the window, in the fit */
   smp[4].sigma_p = 1;
-  smp[5].front.L = 2e300;
+  smp[5].front.L_direct = 2e300;
   smp[5].sigma_p = 2;
   gp_summary sum;
   gp_summary_compute(smp, pr, N, &p, 0.6, 0, 3, 0.5, 1, &sum);
@@ -81,13 +81,15 @@ static int case_summary(void) {
   if (!ok)
     fprintf(stderr, "summary: Kz_fit %g n_fit %d theta %g n_theta %d note '%s'\n", sum.Kz_fit,
             sum.n_fit, sum.theta_deg, sum.n_theta, sum.note);
-  /* a good fit leaves no note */
-  smp[4].front.L = 12.0;
-  smp[4].sigma_p = gp_model_sigma_p(&p, 0.6, 0.5, tan(10.0 * M_PI / 180.0), 0.6, 12.0);
-  smp[5].front.L = 14.0;
-  smp[5].sigma_p = gp_model_sigma_p(&p, 0.6, 0.5, tan(10.0 * M_PI / 180.0), 0.6, 14.0);
+  /* a good fit leaves no note about itself (sigma_T measured is missing:
+   * these samples have no profiles) */
+  smp[4].front.L_direct = 12.0; /* paired with the middles 18.5 and 13 */
+  smp[4].sigma_p = gp_model_sigma_p(&p, 0.6, 0.5, tan(10.0 * M_PI / 180.0), 0.6, 18.5);
+  smp[5].front.L_direct = 14.0;
+  smp[5].sigma_p = gp_model_sigma_p(&p, 0.6, 0.5, tan(10.0 * M_PI / 180.0), 0.6, 13.0);
   gp_summary_compute(smp, pr, N, &p, 0.6, 0, 3, 0.5, 1, &sum);
-  if (!(fabs(sum.Kz_fit - 0.6) < 1e-6) || sum.note[0]) {
+  if (!(fabs(sum.Kz_fit - 0.6) < 1e-6) || strstr(sum.note, "K_z fit:") ||
+      !strstr(sum.note, "no measured sigma_T")) {
     fprintf(stderr, "summary, good fit: Kz_fit %g note '%s'\n", sum.Kz_fit, sum.note);
     ok = 0;
   }

@@ -1,9 +1,13 @@
 /* test_summary_windows.c: gp_summary_compute picks exactly the samples the
- * SPEC names.  Synthetic samples with fronts set by hand at L around the
- * window edges 2D and 10D (inside, on, just outside), some with failed fits;
- * profiles carry a distinct value of K_y, K_z, alpha, Z per sample inside
- * L/4 <= x <= 3L/4 and a poison value outside, and sigma_xx = 7 + i at
- * x = L.  The expected averages are computed here from the sample list. */
+ * SPEC names, on the direct plug length.  Synthetic samples with direct
+ * plug lengths L set by hand around the window edges 2D and 10D (inside,
+ * on, just outside), a straight-line front that lags them by 2 (so a window
+ * on the fitted L would pick other samples and other bins), some with
+ * failed fits; profiles carry a distinct value of K_y, K_z, alpha, Z per
+ * sample inside L/4 <= x <= 3L/4 and a poison value outside, and
+ * sigma_xx = 7 + i at x = L.  The piston stress of each sample is the model
+ * at the middle of its interval.  The expected averages are computed here
+ * from the sample list. */
 #include <gsl/gsl_math.h>
 #include <math.h>
 #include <string.h>
@@ -33,10 +37,12 @@ int main(void) {
     s->s = Ls[i] * (1.0 - phi0) / phi0; /* L/s = phi0 / (1 - phi0) exactly */
     s->t = s->s;
     s->front.ok = ok[i];
-    s->front.L = Ls[i];
+    s->front.L_direct = Ls[i];
+    s->front.L = ok[i] ? Ls[i] - 2.0 : NAN;
     s->front.theta_deg = 8.0 + (i == 4 ? 2.0 : 0.0) - (i == 7 ? 2.0 : 0.0);
     s->max_overlap = 0.001 * i;
-    s->sigma_p = gp_model_sigma_p(&p, nu_m, phi0, tt, kz_true, Ls[i]);
+    /* the mean over the interval since sample i - 1, paired with its middle */
+    s->sigma_p = i ? gp_model_sigma_p(&p, nu_m, phi0, tt, kz_true, 0.5 * (Ls[i - 1] + Ls[i])) : 1.0;
     gp_profile_init(&pr[i], 160, 0.5);
     for (size_t k = 0; k < 160; k++) {
       double x = (k + 0.5) * 0.5, *b = pr[i].v + k * GP_NFIELDS;
@@ -51,14 +57,17 @@ int main(void) {
   gp_summary sm;
   gp_summary_compute(smp, pr, N, &p, nu_m, 0, 3, phi0, 1, &sm);
 
-  /* expected: ok and 10 <= L <= 50 -> indices 2, 3, 4, 6, 7, 8, 11 */
-  const int win[] = {2, 3, 4, 6, 7, 8, 11};
-  const int nw = 7;
+  /* expected: 10 <= L <= 50 -> indices 2, 3, 4, 5, 6, 7, 8, 11; theta over
+   * those with a fitted front (not 5) */
+  const int win[] = {2, 3, 4, 5, 6, 7, 8, 11};
+  const int nw = 8, nt = 7;
   double th = 0, ky = 0, kz = 0, al = 0, z = 0, st = 0, th2 = 0, ky2 = 0;
   for (int j = 0; j < nw; j++) {
     int i = win[j];
-    th += smp[i].front.theta_deg;
-    th2 += smp[i].front.theta_deg * smp[i].front.theta_deg;
+    if (ok[i]) {
+      th += smp[i].front.theta_deg;
+      th2 += smp[i].front.theta_deg * smp[i].front.theta_deg;
+    }
     ky += 0.6 + 0.01 * i;
     ky2 += (0.6 + 0.01 * i) * (0.6 + 0.01 * i);
     kz += 0.5 + 0.01 * i;
@@ -66,14 +75,14 @@ int main(void) {
     z += 4.0 + 0.1 * i;
     st += 7.0 + i;
   }
-  CHECK(sm.n_theta == nw);
+  CHECK(sm.n_theta == nt);
   CHECK(sm.n_K == nw);
   CHECK(sm.n_sigmaT == nw);
   CHECK(sm.n_plug == nw);
   CHECK(sm.n_Ls == nw);
   CHECK(sm.n_samples == N);
-  CHECK_NEAR(sm.theta_deg, th / nw, 1e-12);
-  CHECK_NEAR(sm.theta_std, sqrt((th2 - th * th / nw) / (nw - 1)), 1e-9);
+  CHECK_NEAR(sm.theta_deg, th / nt, 1e-12);
+  CHECK_NEAR(sm.theta_std, sqrt((th2 - th * th / nt) / (nt - 1)), 1e-9);
   CHECK_NEAR(sm.Ky, ky / nw, 1e-12);
   CHECK_NEAR(sm.Ky_std, sqrt((ky2 - ky * ky / nw) / (nw - 1)), 1e-9);
   CHECK_NEAR(sm.Kz, kz / nw, 1e-12);
@@ -81,22 +90,31 @@ int main(void) {
   CHECK_NEAR(sm.Z, z / nw, 1e-12);
   CHECK_NEAR(sm.sigmaT, st / nw, 1e-12);
   CHECK_NEAR(sm.Ls_slope, phi0 / (1.0 - phi0), 1e-12);
+  CHECK_NEAR(sm.Ls_resid, 0.0, 1e-9);
+  CHECK(sm.n_Ls_fit == nt);
+  CHECK_NEAR(sm.Ls_fit_slope, phi0 / (1.0 - phi0), 1e-12); /* the lagging line, parallel */
+  CHECK_NEAR(sm.L_direct_max, 60.0, 0.0);
   CHECK_NEAR(sm.Ls_predicted, phi0 / (1.0 - phi0), 1e-15);
-  CHECK_REL(sm.sigmaT_pred, gp_sigma_t_pred(&p, nu_m, phi0, tan(th / nw * M_PI / 180.0)), 1e-12);
+  CHECK_REL(sm.sigmaT_pred, gp_sigma_t_pred(&p, nu_m, phi0, tan(th / nt * M_PI / 180.0)), 1e-12);
   CHECK_NEAR(sm.max_overlap, 0.011, 1e-15);
   CHECK(sm.nu_m == nu_m && sm.n_nu_m == 3 && sm.phi0 == phi0 && sm.n_phi0 == 1);
-  /* the fit: ok and L >= 2D, no upper bound -> all ok samples but L = 4, 8 */
+  /* the fit: mid-interval L >= 2D, no upper bound -> i = 3 .. 11 (the
+   * middles 6 and 9 of i = 1, 2 are short of 10) */
   CHECK(sm.n_fit == 9);
   CHECK_NEAR(sm.Kz_fit, kz_true, 1e-6);
+  CHECK_NEAR(sm.Kz_fit_abs, kz_true, 1e-6);
+  CHECK(sm.note[0] == '\0' || strstr(sm.note, "K_z fit:") == NULL);
 
-  /* no sample in the window: NaN with zero counts, never an invented value */
-  for (int i = 0; i < N; i++) smp[i].front.ok = 0;
+  /* no plug in any sample: NaN with zero counts, never an invented value,
+   * and the note says why */
+  for (int i = 0; i < N; i++) smp[i].front.ok = 0, smp[i].front.L_direct = 0.0;
   gp_summary_compute(smp, pr, N, &p, nu_m, 1, 1, phi0, 1, &sm);
   CHECK(sm.n_theta == 0 && isnan(sm.theta_deg));
   CHECK(sm.n_K == 0 && isnan(sm.Ky) && isnan(sm.Kz));
   CHECK(sm.n_fit == 0 && isnan(sm.Kz_fit));
   CHECK(isnan(sm.sigmaT) && isnan(sm.sigmaT_pred));
   CHECK(sm.nu_m_fallback == 1);
+  CHECK(strstr(sm.note, "no sample with 2D <= L_direct <= 10D") != NULL);
   for (int i = 0; i < N; i++) gp_profile_free(&pr[i]);
   TEST_END();
 }

@@ -19,7 +19,7 @@ static const char *const JOB_META[] = {
     "id", "hash", "canonical", "state", "priority", "attempts", "max_attempts", "worker",
     "lease_expires", "heartbeat_at", "checkpoint", "created_at", "started_at", "finished_at",
     "last_error", "progress_step", "progress_s", "progress_L", "progress_sigma_p",
-    "progress_rate", "snapshots", NULL};
+    "progress_rate", "snapshots", "progress_L_direct", NULL};
 
 static int in_list(const char *const *l, const char *s) {
   for (; *l; l++)
@@ -67,7 +67,7 @@ static void check_columns(sqlite3 *db) {
     ncols++;
   }
   sqlite3_finalize(st);
-  CHECK(ncols == (int)np + 21);
+  CHECK(ncols == (int)np + 22);
   /* every profile field has a column */
   for (int f = 0; f < GP_NFIELDS; f++) {
     column_type(db, "profile_data", gp_field_name((gp_field)f), type, sizeof type);

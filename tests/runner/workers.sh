@@ -13,8 +13,8 @@ check_eq "sweep enqueued" "$(wc -l <ids.txt)" $N
 # The first job on a terminal (script(1) gives it one): a live progress line.
 if command -v script >/dev/null; then
   script -qec "'$G' work --db w.db --until-empty --max-jobs 1" /dev/null >tty.log
-  check_match "terminal: a progress line (job, s / s_max, L, sigma_n^p, rate, ETA)" tty.log \
-    $'\r\033\\[Kjob 1  s [0-9.]+ / 2.00  L [-0-9.]+  sigma_n\\^p [-0-9.e+]+  [0-9.e+]+ particle-steps/s  ETA [0-9]+:[0-9]{2}:[0-9]{2}'
+  check_match "terminal: a progress line (job, s / s_max, L, L_direct, sigma_n^p, rate, ETA)" tty.log \
+    $'\r\033\\[Kjob 1  s [0-9.]+ / 2.00  L ([0-9.]+|-)  L_direct ([0-9.]+|-)  sigma_n\\^p [-0-9.e+]+  [0-9.e+]+ particle-steps/s  ETA [0-9]+:[0-9]{2}:[0-9]{2}'
 else
   "$G" work --db w.db --until-empty --max-jobs 1 2>one.log
 fi

@@ -74,7 +74,9 @@ gp_rc gp_cg_compute_arrays(const gp_cg_input *in, gp_profile *out, gp_error *err
 
 /* The front fit of one sample (SPEC "Front"). */
 typedef struct gp_front {
-  int ok;          /* 1 when the fit had >= 3 points and a positive slope */
+  int ok;          /* 1 when the fit had >= 3 points, a positive slope, a
+                      plug exists (L_direct > 0) and L >= 0; L and
+                      L_undisturbed are NaN otherwise */
   int npoints;     /* points with phi0 + 0.1 <= phi <= 0.9 */
   double b, tan_theta, theta_deg;
   double L;        /* (b - D) / tan(theta) */
@@ -111,15 +113,25 @@ typedef struct gp_summary {
   double phi0;       /* measured */
   int n_phi0;        /* 1 (the t = 0 sample), 0 when there is none */
   double theta_deg, theta_std; int n_theta;
-  double Ls_slope, Ls_slope_err, Ls_predicted; int n_Ls;
+  /* Growth of the plug: slope of the direct plug length L_direct(s) over
+   * the window samples, its standard error and rms residual; the slope of
+   * the straight-line front's L over the same samples beside it. */
+  double Ls_slope, Ls_slope_err, Ls_resid, Ls_predicted; int n_Ls;
+  double Ls_fit_slope, Ls_fit_slope_err; int n_Ls_fit;
   double Ky, Ky_std, Kz, Kz_std; int n_K;
+  /* K_z fitted to sigma_n^p(L): with the predicted sigma_T in the model and
+   * relative residuals (the paper's recipe); with the measured sigma_T;
+   * with the predicted sigma_T and absolute residuals. */
   double Kz_fit, Kz_fit_err; int n_fit;
+  double Kz_fit_meas, Kz_fit_meas_err;
+  double Kz_fit_abs, Kz_fit_abs_err;
   double sigmaT, sigmaT_std, sigmaT_pred; int n_sigmaT;
   double alpha, Z; int n_plug;
   double max_overlap;
+  double L_direct_max; /* the longest direct plug length of the run */
   int n_samples;
-  char note[256];    /* why a value that was tried came out NaN (the K_z fit's
-                        GSL error), "" when none: the runner logs it as an event */
+  char note[512];    /* why each value that is NaN is NaN ("" when none): the
+                        runner stores it and logs it as an event */
 } gp_summary;
 
 /* Collects the samples and profiles of one run. */
@@ -155,6 +167,17 @@ double gp_profile_mean(const gp_profile *pr, gp_field f, double a, double b);
 gp_rc gp_fit_kz(const double *L, const double *sigma, size_t n, const gp_params *p,
                 double nu_m, double phi0, double tan_theta, double *kz, double *kz_err,
                 gp_error *err);
+/* The general fit: the model with threshold stress sigma_T (predicted or
+ * measured) at the front, sigma(L) = sigma_T e^(a L) + (D rho_p nu_m g /
+ * (2 K_z)) (e^(a L) - 1), a = 2 mu K_z / D; with the predicted sigma_T it is
+ * gp_model_sigma_p.  absolute = 0: residuals relative to each sigma (the
+ * paper's semilog view, every sample alike); 1: absolute residuals (the
+ * largest stresses dominate).  Pairs with L/D >= 2 and sigma > 0 only. */
+gp_rc gp_fit_kz_general(const double *L, const double *sigma, size_t n, const gp_params *p,
+                        double nu_m, double sigma_T, int absolute, double *kz,
+                        double *kz_err, gp_error *err);
+/* The model with a given threshold stress sigma_T (see gp_fit_kz_general). */
+double gp_model_sigma_p_T(const gp_params *p, double nu_m, double sigma_T, double kz, double L);
 /* sigma_T predicted (SPEC). */
 double gp_sigma_t_pred(const gp_params *p, double nu_m, double phi0, double tan_theta);
 /* The model sigma_xx(x = 0) at plug length L (SPEC). */
@@ -162,14 +185,24 @@ double gp_model_sigma_p(const gp_params *p, double nu_m, double phi0, double tan
                         double kz, double L);
 /* The summary of n samples whose fronts were fitted with nu_m and phi0
  * (the second half of gp_observer_analyse; pr[i] is sample i's profile).
- * Windows (SPEC "Summary averages"): theta, L(s), K, sigma_T, alpha, Z over
- * samples with front.ok and 2D <= L <= 10D; K, alpha, Z of each such sample
- * averaged over L/4 <= x <= 3L/4; the K_z fit over samples with front.ok,
- * L >= 2D and sigma_p > 0.  Fills every field of out except the nu_m and
- * phi0 bookkeeping, which it copies from the arguments. */
+ * The plug length L of every window is the direct one, front.L_direct
+ * (docs/physics.md "Plug length"): windows (SPEC "Summary averages") over
+ * samples with 2D <= L <= 10D, theta of those with a fitted front; K,
+ * alpha, Z of each averaged over L/4 <= x <= 3L/4; sigma_T measured as
+ * sigma_xx at x = L.  The K_z fits pair each sample's sigma_p (the mean
+ * over the interval since the previous sample) with L at the middle of that
+ * interval, the mean of the two samples' L (gp_summary_fit_pairs).  Fills
+ * every field of out except the nu_m and phi0 bookkeeping, which it copies
+ * from the arguments. */
 void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
                         const gp_params *p, double nu_m, int nu_m_fallback, int n_nu_m,
                         double phi0, int n_phi0, gp_summary *out);
+/* The (L, sigma_p) pairs of the K_z fits: for each sample i >= 1 with
+ * finite sigma_p and finite plug lengths at i - 1 and i, L = (L_direct[i-1]
+ * + L_direct[i]) / 2 (the plug length at the middle of the interval sigma_p
+ * is averaged over; L grows linearly over one interval) and sigma =
+ * sigma_p[i].  L and sigma need room for n values; returns the count. */
+size_t gp_summary_fit_pairs(const gp_sample *smp, size_t n, double *L, double *sigma);
 /* |x-component| of the major principal stress eigenvector of a symmetric
  * tensor (xx, yy, zz, xy, xz, yz). */
 double gp_alpha_of(const double s6[6]);
