@@ -14,6 +14,8 @@
 #include <unistd.h>
 
 #include "grainpress/alloc.h"
+#include "grainpress/run.h"
+#include "grainpress/sim.h"
 #include "jobfile.h"
 #include "queue.h"
 #include "store.h"
@@ -324,6 +326,85 @@ int gp_cmd_enqueue(int argc, char **argv) {
 end:
   batch_free(&b);
   cmd_args_free(&a);
+  return code;
+}
+
+/* ---- cost ------------------------------------------------------------- */
+
+static const char COST_HELP[] =
+    "usage: grainpress cost [--rate R] FILE... | --set NAME=VALUE [--set ...]\n"
+    "The cost of each job of job files or --set parameters, before running them:\n"
+    "grains N (the job's own fill), steps to s_max at its dt, particle-steps, and\n"
+    "with --rate R (particle-steps per second of one job, from `grainpress bench`\n"
+    "on this machine) the hours it takes.  A job with L_stop may stop earlier:\n"
+    "the figures are for the full travel.  Writes nothing; no database.\n"
+    "  --rate R   particle-steps per second per job, > 0\n";
+
+int gp_cmd_cost(int argc, char **argv) {
+  double rate = NAN;
+  int code = GP_EXIT_OK;
+  /* --rate is this command's own; the rest is the job input of enqueue */
+  char **rest = gp_calloc((size_t)argc + 1, sizeof *rest, "cost args");
+  int nrest = 0;
+  for (int i = 0; i < argc; i++) {
+    const char *v = NULL;
+    int missing = 0;
+    if (i > 0 && opt_value(argc, argv, &i, "--rate", &v, &missing)) {
+      if (missing || parse_double(v, &rate) || !(rate > 0) || !isfinite(rate)) {
+        gp_free(rest);
+        return usage_error("cost", "--rate %s: must be particle-steps per second > 0",
+                           v ? v : "");
+      }
+    } else {
+      rest[nrest++] = argv[i];
+    }
+  }
+  cmd_args a;
+  batch b;
+  gp_error e;
+  memset(&b, 0, sizeof b);
+  if (cmd_args_get("cost", COST_HELP, ARG_JOBS_IN, nrest, rest, DEFAULT_DB, 1, &a, &code))
+    goto end;
+  if (!a.nfiles && !a.nsets) {
+    code = usage_error("cost", "%s", "give job files or --set NAME=VALUE");
+    goto end;
+  }
+  if (batch_parse(&b, &a, &e) != GP_OK) {
+    fprintf(stderr, "grainpress cost: %s\n", e.msg);
+    code = e.rc == GP_ERR_IO ? GP_EXIT_USAGE : gp_exit_code(e.rc);
+    goto end;
+  }
+  printf("%6s %6s %5s %6s %8s %10s %8s %10s", "D", "W", "phi0", "I", "N", "steps", "X",
+         "p-steps");
+  if (isfinite(rate)) printf(" %8s", "hours");
+  printf("  job\n");
+  double total = 0.0;
+  for (size_t i = 0; i < b.l.n; i++) {
+    const gp_params *p = &b.l.v[i].p;
+    gp_run *r = NULL;
+    if (gp_run_create(p, 1, &r, &e) != GP_OK) {
+      fprintf(stderr, "grainpress cost: %s: %s\n", b.l.v[i].origin, e.msg);
+      code = gp_exit_code(e.rc);
+      goto end;
+    }
+    gp_particles pa;
+    gp_sim_particles(gp_run_sim(r), &pa);
+    int64_t steps = gp_run_last_step(r);
+    double ps = (double)steps * (double)pa.n;
+    gp_run_destroy(r);
+    total += ps;
+    printf("%6g %6.4g %5g %6g %8zu %10lld %8g %10.3g", p->D, p->W, p->phi0, p->I, pa.n,
+           (long long)steps, p->X, ps);
+    if (isfinite(rate)) printf(" %8.3g", ps / rate / 3600.0);
+    printf("  %s\n", b.l.v[i].origin);
+  }
+  printf("total %zu job(s): %.3g particle-steps", b.l.n, total);
+  if (isfinite(rate)) printf(", %.3g hours at %.3g particle-steps/s", total / rate / 3600.0, rate);
+  printf("\n");
+end:
+  batch_free(&b);
+  cmd_args_free(&a);
+  gp_free(rest);
   return code;
 }
 

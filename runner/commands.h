@@ -27,6 +27,8 @@ int gp_cmd_show(int argc, char **argv);
 int gp_cmd_cancel(int argc, char **argv);
 int gp_cmd_retry(int argc, char **argv);
 int gp_cmd_query(int argc, char **argv);
+/* the cost of jobs (grains, steps, particle-steps) before running them */
+int gp_cmd_cost(int argc, char **argv);
 /* recompute the summaries of done jobs from their stored rows */
 int gp_cmd_summarize(int argc, char **argv);
 /* enqueue jobs/demo.ini, run 2 workers until empty, print the summary table */

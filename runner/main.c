@@ -13,6 +13,7 @@ static const char HELP[] =
     "studies through an SQLite job queue (default database ./grainpress.db).\n"
     "\n"
     "  enqueue FILE... | --set NAME=VALUE...   add jobs (job files in jobs/)\n"
+    "  cost [--rate R] FILE... | --set ...     grains, steps, hours of jobs, before running\n"
     "  work [--jobs N] [--until-empty] ...     run queued jobs\n"
     "  run --set NAME=VALUE...                 enqueue one job and run it here\n"
     "  status                                  counts by state, running jobs\n"
@@ -39,6 +40,7 @@ static const cmd CMDS[] = {
     {"status", gp_cmd_status},   {"show", gp_cmd_show},     {"cancel", gp_cmd_cancel},
     {"retry", gp_cmd_retry},     {"query", gp_cmd_query},   {"bench", gp_cmd_bench},
     {"demo", gp_cmd_demo},       {"summarize", gp_cmd_summarize},
+    {"cost", gp_cmd_cost},
 };
 
 int main(int argc, char **argv) {
