@@ -1,0 +1,40 @@
+# long_base_case.sh (ctest label "long", not in CI; ~1 h of one core):
+# the reduced base case of the validation campaign (jobs/validation.ini,
+# [job val-base]: D = 5, W = 5, phi0 = 0.5, I = 0.01, s_max = 30) through
+# the real queue, and its headline numbers against bands around the
+# committed validation run of the same job (docs/validation/validation.db,
+# found by the job's parameter hash):
+#   sigma_n^p at s = 15, 22.5 and 30 within 10%;
+#   the L_direct(s) slope within 0.1; nu_m within 0.01;
+#   K_y and K_z within 0.05.
+# A change of the physics or of the analysis that moves any of them fails.
+source "$(dirname "$0")/lib.sh" "$1" "$2" runner_long_base_case
+REF="$SRC/docs/validation/validation.db"
+check "the committed validation database exists" [ -f "$REF" ]
+JOB=(--set D=5 --set W=5 --set phi0=0.5 --set I=0.01 --set s_max=30)
+"$G" enqueue --db b.db "${JOB[@]}" >/dev/null 2>&1
+"$G" work --db b.db --until-empty >work.log 2>&1
+check_eq "the base case ran" "$?" 0
+hash=$(q b.db "SELECT hash FROM jobs WHERE id = 1")
+ref=$(q "$REF" "SELECT id FROM jobs WHERE hash = '$hash' AND state = 'done'")
+check "the committed run of the same job (hash $hash)" [ -n "$ref" ]
+within() { # DESCRIPTION SQL_NEW SQL_REF KIND(rel|abs) TOL
+  local a b
+  a=$(q b.db "$2")
+  b=$(q "$REF" "$3")
+  check_eq "$1: $a against $b (${4} ${5})" \
+    "$(awk -v a="$a" -v b="$b" -v k="$4" -v t="$5" 'BEGIN {
+        if (a == "" || b == "") { print 0; exit }
+        d = a - b; if (d < 0) d = -d; if (k == "rel") d = d / (b < 0 ? -b : b);
+        print (d <= t) }')" 1
+}
+for s in 15 22.5 30; do
+  sql="SELECT sigma_p FROM sample_data WHERE job_id = %s ORDER BY abs(s - $s) LIMIT 1"
+  # shellcheck disable=SC2059
+  within "sigma_n^p at s = $s" "$(printf "$sql" 1)" "$(printf "$sql" "$ref")" rel 0.10
+done
+for c in Ls_slope:0.1 nu_m:0.01 Ky:0.05 Kz:0.05; do
+  within "${c%%:*}" "SELECT ${c%%:*} FROM summaries WHERE job_id = 1" \
+    "SELECT ${c%%:*} FROM summaries WHERE job_id = $ref" abs "${c#*:}"
+done
+finish
