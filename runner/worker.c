@@ -194,11 +194,11 @@ static int snap_plan_init(snap_plan *sp, gp_queue *q, const gp_job *job, const g
   gp_error e;
   memset(sp, 0, sizeof *sp);
   snprintf(sp->path, sizeof sp->path, "%s/snapshots.h5", dir);
-  if (gp_snapshot_list_parse(job->p.snapshot_s, job->p.s_max, sp->s, GP_SNAPSHOT_MAX, &sp->n,
-                             &e) != GP_OK) {
-    snprintf(msg, nmsg, "snapshot_s: %s", e.msg);
-    return -1;
-  }
+  /* the displacements as gp_params_resolve parsed them when the run was
+   * made (or loaded): snapshot_s is parsed once, by the engine */
+  const gp_params *rp = gp_sim_params(gp_run_sim(run));
+  sp->n = rp->n_snapshot;
+  memcpy(sp->s, rp->snapshot, sp->n * sizeof *sp->s);
   if (sp->n == 0) return 0;
   for (size_t k = 0; k < sp->n; k++) sp->step[k] = gp_snapshot_step(run, sp->s[k]);
   if (file_exists(sp->path)) {

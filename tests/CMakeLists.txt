@@ -7,7 +7,8 @@ function(gp_add_test_program area src)
   set(name ${area}_${base})
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests
-                             ${CMAKE_SOURCE_DIR}/engine/src ${HDF5_INCLUDE_DIRS})
+                             ${CMAKE_SOURCE_DIR}/engine/src ${CMAKE_SOURCE_DIR}/engine/src/model
+                             ${CMAKE_SOURCE_DIR}/engine/src/io ${HDF5_INCLUDE_DIRS})
   target_link_libraries(${name} PRIVATE grainpress_engine)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

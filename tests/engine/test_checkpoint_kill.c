@@ -22,7 +22,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "checkpoint_h5.h"
+#include "h5.h"
 #include "test_checkpoint_util.h"
 
 #define PATH "kill.h5"

@@ -12,7 +12,7 @@
 #include "gp_test.h"
 #include "grainpress/checkpoint.h"
 #include "run_impl.h"
-#include "sim_impl.h"
+#include "state.h"
 
 /* D = 3, W = 4, a 10 long cell, a short settle and a fast piston, so that
  * a few hundred steps span neighbour rebuilds, samples and piston motion. */

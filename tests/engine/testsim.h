@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "grainpress/sim.h"
-#include "sim_impl.h"
+#include "state.h"
 
 /* Params of a cell D x W x X with the piston practically still, s_max 1. */
 static inline void ts_params(gp_params *p, double D, double W, double X) {

@@ -51,15 +51,11 @@ gp_rc gp_snapshot_append(const gp_run *r, const char *path, gp_error *err);
 gp_rc gp_snapshot_frames(const char *path, int64_t *steps, size_t max, size_t *n,
                          gp_error *err);
 
-/* Snapshots at chosen piston displacements (the paper's Figures 1 and 4).
- * Parse a list such as "5, 10, 20" into s[0..*n-1] (at most max entries):
- * each a finite number in (0, s_max], strictly increasing; "" is an empty
- * list.  Errors name the list, the bad entry and the allowed range; on
- * error *n is 0. */
-gp_rc gp_snapshot_list_parse(const char *text, double s_max, double *s, size_t max,
-                             size_t *n, gp_error *err);
-
-/* The first step at which r's piston displacement is >= s (s >= 0).  To
+/* Snapshots at chosen piston displacements (the paper's Figures 1 and 4):
+ * the list snapshot_s is parsed by gp_params_resolve (grainpress/params.h,
+ * gp_snapshot_list_parse) into gp_params.snapshot.
+ *
+ * The first step at which r's piston displacement is >= s (s >= 0).  To
  * take a snapshot there: gp_run_advance(r, step - current step, ...), then
  * gp_snapshot_append.  Splitting an advance this way does not change the
  * run (tests/engine/test_checkpoint_snapshot.c). */

@@ -48,6 +48,11 @@ typedef struct gp_params {
    * ("5, 10, 20"; "" for none): each in (0, s_max], increasing.  Not part of
    * the job hash: snapshots change no result (docs/cli.md). */
   char snapshot_s[GP_SNAPSHOT_TEXT_MAX];
+  /* derived, not in the table: snapshot_s parsed by gp_params_resolve
+   * (n_snapshot displacements, increasing, each in (0, s_max]); 0 entries
+   * until the params are resolved */
+  size_t n_snapshot;
+  double snapshot[GP_SNAPSHOT_MAX];
 } gp_params;
 
 typedef enum gp_param_type { GP_PT_DOUBLE, GP_PT_U64, GP_PT_STRING } gp_param_type;
@@ -89,6 +94,14 @@ gp_rc gp_params_resolve(gp_params *p, gp_error *err);
 size_t gp_params_canonical(const gp_params *p, char *buf, size_t n);
 /* 16 hex digits of the FNV-1a 64-bit hash of the canonical text, into hex[17]. */
 void gp_params_hash(const gp_params *p, char hex[17]);
+
+/* The snapshot list of snapshot_s (the paper's Figures 1 and 4), which
+ * gp_params_resolve parses into gp_params.snapshot.  Parse a list such as
+ * "5, 10, 20" into s[0..*n-1] (at most max entries): each a finite number in (0, s_max], strictly increasing; "" is an empty
+ * list.  Errors name the list, the bad entry and the allowed range; on
+ * error *n is 0. */
+gp_rc gp_snapshot_list_parse(const char *text, double s_max, double *s, size_t max,
+                             size_t *n, gp_error *err);
 
 /* Value of a parameter as a double (U64 converted), for tables and attributes. */
 double gp_params_get(const gp_params *p, const gp_param_info *info);

@@ -1,4 +1,4 @@
-/* neighbors.c: cell lists, the Verlet pair list with a skin, re-sorting of
+/* model/neighbors.c: cell lists, the Verlet pair list with a skin, re-sorting of
  * the grains by cell, and the transfer of contact history by grain ids
  * across rebuilds (LAMMPS fix_neigh_history does the same).
  *
@@ -11,21 +11,7 @@
 #include <string.h>
 
 #include "grainpress/alloc.h"
-#include "sim_impl.h"
-
-void gp_nlist_init(gp_nlist *nl) { memset(nl, 0, sizeof *nl); }
-
-void gp_nlist_free(gp_nlist *nl) {
-  if (!nl) return;
-  gp_free(nl->pair);
-  gp_free(nl->hist);
-  gp_free(nl->touching);
-  gp_free(nl->xref);
-  gp_free(nl->cell_head);
-  gp_free(nl->cell_next);
-  gp_free(nl->order);
-  memset(nl, 0, sizeof *nl);
-}
+#include "model/state.h"
 
 /* ---- history hash: (id_a, id_b) -> record index, open addressing ---- */
 

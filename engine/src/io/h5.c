@@ -1,10 +1,10 @@
-/* checkpoint_h5.c: HDF5 helpers (checksummed datasets, digested attributes,
+/* io/h5.c: HDF5 helpers (checksummed datasets, digested attributes,
  * error-stack text) and POSIX durability (fsync, atomic replace) for the
  * checkpoint and snapshot writers.  No knowledge of gp_sim here: this file
  * moves arrays and scalars, checkpoint.c decides which. */
 #define _POSIX_C_SOURCE 200809L
 
-#include "checkpoint_h5.h"
+#include "io/h5.h"
 
 #include <errno.h>
 #include <fcntl.h>

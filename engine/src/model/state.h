@@ -1,25 +1,23 @@
-/* sim_impl.h: the inside of gp_sim, shared by the engine's own modules
- * (integrate, neighbours, forces, checkpoint).  Not installed, not for the
- * runner.
+/* model/state.h: the inside of gp_sim (the struct, its neighbour list and
+ * force buffers), the kinematics of the walls (gravity ramp, piston) and the
+ * allocation of the grain arrays (model/state.c), and the prototypes of the
+ * steps model/sim.c drives: neighbours (neighbors.c), forces (forces.c),
+ * fill (fill.c).  Shared by the engine's own modules; not installed, not for
+ * the runner.
  *
  * Primary state (what a checkpoint saves): params, step, the grain arrays,
  * wall history, pair history (keyed by grain ids), the neighbour list's
  * reference positions and build state (so a loaded run rebuilds exactly the
  * list the uninterrupted run holds), the piston-force running sum.
  * Everything else here is derived and rebuilt on load. */
-#ifndef GP_SIM_IMPL_H
-#define GP_SIM_IMPL_H
+#ifndef GP_MODEL_STATE_H
+#define GP_MODEL_STATE_H
 
 #include <math.h>
 #include <stdint.h>
 
 #include "grainpress/sim.h"
-
-/* History of one contact: sliding spring xi_t and rolling spring xi_r. */
-typedef struct gp_hist {
-  double t[3];
-  double r[3];
-} gp_hist;
+#include "model/contact.h"
 
 /* Verlet pair list with the pair history in the same order.  Pairs are
  * (i, j) array indices with id[i] < id[j]; built from xref. */
@@ -97,9 +95,11 @@ struct gp_sim {
   size_t nrec, caprec;
 };
 
-/* The steps of one Verlet step, in the files that own them. */
+/* The list's lifetime (state.c). */
 void gp_nlist_init(gp_nlist *nl);
 void gp_nlist_free(gp_nlist *nl);
+
+/* The steps of one Verlet step, in the files that own them. */
 /* Rebuild the list if any grain moved more than skin/2 since the last
  * build (or the list is invalid); sorts grains by cell on rebuild. */
 void gp_nlist_update(gp_sim *s);
@@ -128,39 +128,22 @@ void gp_forces_compute(gp_sim *s);
  * region).  step_end: also the closing half kick of the step and the
  * piston-force running sum (gp_sim_step), saving the step loop a pass. */
 int gp_forces_in_region(gp_sim *s, int64_t step, int step_end);
-/* Gravity ramp g(t) and piston position / velocity at step k. */
+/* Gravity ramp g(t) and piston position / velocity at step k (state.c). */
 double gp_sim_gravity_at(const gp_sim *s, int64_t k);
 double gp_sim_piston_at(const gp_sim *s, int64_t k);
 double gp_sim_piston_speed_at(const gp_sim *s, int64_t k);
 
-/* (Re)allocate the per-thread force buffers for s->threads and s->n. */
+/* (Re)allocate the per-thread force buffers for s->threads and s->n (state.c). */
 void gp_sim_prepare_threads(gp_sim *s);
-/* Allocate the per-grain arrays for n grains (zeroed). */
+/* Allocate the per-grain arrays for n grains (zeroed) (state.c). */
 void gp_sim_alloc_grains(gp_sim *s, size_t n);
+/* Free the grain arrays, the neighbour list and the thread buffers (state.c). */
+void gp_sim_free_arrays(gp_sim *s);
 /* A bare sim with params resolved and derived fields set, no grains (sim.c);
  * the checkpoint loader fills grains and history into it. */
 gp_rc gp_sim_create_empty(const gp_params *p, gp_sim **out, gp_error *err);
 /* Fill the cell (fill.c). */
 gp_rc gp_fill(gp_sim *s, gp_error *err);
-
-/* Sites of the hexagonal fill lattice of spacing a in an X by W by D cell (fill.c). */
-size_t gp_fill_capacity(double X, double W, double D, double a);
-/* The fill's lattice spacing for resolved params q: 1 when that lattice holds
- * the requested volume with 5% to spare, else the largest spacing down to
- * GP_FILL_A_MIN that does (fill.c). */
-double gp_fill_spacing(const gp_params *q);
-#define GP_FILL_A_MIN 0.75
-/* Volume margin of gp_fill_spacing: the lattice must hold 5% more than asked. */
-#define GP_FILL_MARGIN 1.05
-/* Fastest growth of the radius cap (per unit time): the over-damped contacts
- * then overlap by about gamma_n rate / k_n = 1e-3 while grains make room. */
-#define GP_GROW_RATE 0.1
-/* Steps of the growth phase for resolved params q and spacing a: 30% of the
- * settling, or longer when that would grow faster than GP_GROW_RATE; 0 when
- * a = 1 (no growth). */
-int64_t gp_fill_grow_steps(const gp_params *q, double a);
-/* Expected grain volume for diameters uniform in [d_min, 1]. */
-double gp_fill_mean_volume(double d_min);
 
 /* The radius cap of the growth phase at step k (INFINITY when none). */
 static inline double gp_sim_radius_cap_at(const gp_sim *s, int64_t k) {

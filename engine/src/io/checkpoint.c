@@ -1,7 +1,7 @@
-/* checkpoint.c: save and load the whole primary state of a gp_run to one
+/* io/checkpoint.c: save and load the whole primary state of a gp_run to one
  * HDF5 file in the H5MD layout (docs/formats.md), and verify such a file.
  *
- * What is saved is exactly what the next step reads (sim_impl.h "Primary
+ * What is saved is exactly what the next step reads (model/state.h "Primary
  * state"), in the current array order, so that a loaded run continues
  * bitwise as the run that never stopped: grain arrays including the forces
  * and torques of the last evaluation (the next half kick uses them), wall
@@ -11,8 +11,8 @@
  * piston-force running sum and the observer's samples and profiles.
  * Cells and the pair list itself are derived and rebuilt on load.
  *
- * Not here: snapshots for pictures (checkpoint_snapshot.c), the XDMF text
- * (xdmf.c), HDF5 plumbing (checkpoint_h5.c). */
+ * Not here: snapshots for pictures (io/snapshot.c), the XDMF text
+ * (io/xdmf.c), HDF5 plumbing (io/h5.c). */
 #define _POSIX_C_SOURCE 200809L
 
 #include "grainpress/checkpoint.h"
@@ -26,10 +26,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "checkpoint_h5.h"
 #include "grainpress/alloc.h"
+#include "io/h5.h"
+#include "model/state.h"
 #include "run_impl.h"
-#include "sim_impl.h"
 
 _Static_assert(sizeof(gp_hist) == 6 * sizeof(double), "gp_hist must be 6 packed doubles");
 

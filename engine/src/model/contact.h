@@ -1,4 +1,4 @@
-/* contact.h: the contact law of SPEC.md ("Contact laws"), Luding (2008) as
+/* model/contact.h: the contact law of SPEC.md ("Contact laws"), Luding (2008) as
  * MercuryDPM's LinearViscoelasticFrictionSpecies implements it: linear
  * normal spring-dashpot (not clamped), sliding spring with a first-order
  * rotation and a Coulomb cap, rolling spring with lever 2 R_eff and a cap.
@@ -20,7 +20,13 @@
 
 #include <math.h>
 
-#include "sim_impl.h"
+/* History of one contact: sliding spring xi_t and rolling spring xi_r.
+ * Kept per pair in the neighbour list and per grain and wall in the sim
+ * (model/state.h); the law reads and updates it and nothing else. */
+typedef struct gp_hist {
+  double t[3];
+  double r[3];
+} gp_hist;
 
 #if defined(__GNUC__)
 #define GP_HOT_INLINE static inline __attribute__((always_inline))

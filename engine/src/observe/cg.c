@@ -1,4 +1,4 @@
-/* cg.c: one-dimensional coarse graining along x (SPEC.md "Coarse graining";
+/* observe/cg.c: one-dimensional coarse graining along x (SPEC.md "Coarse graining";
  * Goldhirsch 2010, Granular Matter 12:239; Weinhart et al. 2012, 2013).
  *
  * Fields on bins centred at x_k = (k + 1/2) dx from the piston face, each a

@@ -1,4 +1,4 @@
-/* summary.c: the run summary (SPEC.md "Observables", "Summary averages"):
+/* observe/summary.c: the run summary (SPEC.md "Observables", "Summary averages"):
  * window averages of theta, K_y, K_z, sigma_T, alpha and Z, the slope of
  * L(s), the threshold stress predicted by limit equilibrium (paper eq.
  * "threshold") and K_z fitted to the piston stress with the paper's model

@@ -1,8 +1,8 @@
-/* fill.c: the initial state.  Grains with diameters uniform in [d_min, 1]
+/* model/fill.c: the initial state.  Grains with diameters uniform in [d_min, 1]
  * (GSL mt19937 seeded with the job's seed) on a hexagonal close-packed
  * lattice of spacing a (1 when that holds the requested volume: diameter-1
  * grains would touch; smaller for dense fills, the grains then grow to
- * their diameters during the first 30% of the settling, see sim_impl.h
+ * their diameters during the first 30% of the settling, see model/state.h
  * gp_sim_radius_cap_at), in whichever of two
  * orientations holds more sites in the cell: close-packed layers parallel
  * to the plates (best for a gap of one or two diameters), or close-packed
@@ -10,7 +10,7 @@
  * wider gaps).  Sites are filled level by level from the bottom until the
  * grains' volume reaches phi0 * nu_ref * W D X; the last level is thinned
  * evenly along x (spread_along_x)
- * (docs/physics.md "Fill"). */
+ * (docs/physics.md "Fill").  The lattice itself is model/lattice.c. */
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 #include <math.h>
@@ -18,94 +18,14 @@
 #include <string.h>
 
 #include "grainpress/alloc.h"
-#include "sim_impl.h"
+#include "model/lattice.h"
+#include "model/state.h"
 
 typedef struct site {
   double x[3];
   size_t order;
   double key; /* thinning order within a level */
 } site;
-
-/* Even count of lattice lines across a periodic width W with spacing >= a. */
-static int periodic_count(double W, double a) {
-  int n = (int)floor(W / a + 1e-9);
-  if (n % 2) n--;
-  return n;
-}
-
-/* Sites of one orientation; returns the count, and the sites when out != NULL. */
-static size_t lattice(double X, double W, double D, int upright, site *out) {
-  const double s3 = sqrt(3.0), s23 = sqrt(2.0 / 3.0);
-  size_t n = 0;
-  if (!upright) {
-    int nr = periodic_count(W, s3 / 2);
-    if (nr < 2) return 0;
-    double dy = W / nr;
-    for (int L = 0; 0.5 + L * s23 <= D - 0.5 + 1e-9; L++)
-      for (int r = 0; r < nr; r++)
-        for (double x = 0.5 + fmod(0.5 * (r % 2) + 0.5 * (L % 2), 1.0); x <= X - 0.5; x += 1) {
-          if (out) {
-            out[n].x[0] = x;
-            out[n].x[1] = (r + (L % 2) / 3.0) * dy;
-            out[n].x[2] = 0.5 + L * s23;
-            out[n].order = n;
-          }
-          n++;
-        }
-  } else {
-    int nq = periodic_count(W, s23);
-    if (nq < 2) return 0;
-    double ey = W / nq;
-    for (int q = 0; q < nq; q++)
-      for (int k = 0; 0.5 + (q % 2) * s3 / 6 + k * s3 / 2 <= D - 0.5 + 1e-9; k++)
-        for (double x = 0.5 + fmod(0.5 * (k % 2) + 0.5 * (q % 2), 1.0); x <= X - 0.5; x += 1) {
-          if (out) {
-            out[n].x[0] = x;
-            out[n].x[1] = q * ey;
-            out[n].x[2] = 0.5 + (q % 2) * s3 / 6 + k * s3 / 2;
-            out[n].order = n;
-          }
-          n++;
-        }
-  }
-  return n;
-}
-
-/* Sites of spacing a: the unit lattice of the cell scaled by 1/a. */
-static size_t lattice_a(double X, double W, double D, double a, int upright, site *out) {
-  size_t n = lattice(X / a, W / a, D / a, upright, out);
-  if (out)
-    for (size_t k = 0; k < n; k++)
-      for (int c = 0; c < 3; c++) out[k].x[c] *= a;
-  return n;
-}
-
-size_t gp_fill_capacity(double X, double W, double D, double a) {
-  size_t p = lattice_a(X, W, D, a, 0, NULL), q = lattice_a(X, W, D, a, 1, NULL);
-  return p > q ? p : q;
-}
-
-double gp_fill_mean_volume(double d_min) {
-  /* E[d^3] for d uniform in [d_min, 1] */
-  double e3 = d_min >= 1.0 ? 1.0 : (1.0 - pow(d_min, 4)) / (4.0 * (1.0 - d_min));
-  return GP_PI / 6.0 * e3;
-}
-
-int64_t gp_fill_grow_steps(const gp_params *q, double a) {
-  if (a >= 1.0) return 0;
-  double t = fmax(0.3 * q->t_settle, 0.5 * (1.0 - a) / GP_GROW_RATE);
-  int64_t k = (int64_t)llround(t / q->dt);
-  return k < 1 ? 1 : k;
-}
-
-double gp_fill_spacing(const gp_params *q) {
-  double need = GP_FILL_MARGIN * q->phi0 * q->nu_ref * q->W * q->D * q->X / gp_fill_mean_volume(q->d_min);
-  for (int k = 100; k >= (int)lround(100 * GP_FILL_A_MIN); k--) {
-    double a = k / 100.0;
-    if ((double)gp_fill_capacity(q->X, q->W, q->D, a) >= need) return a;
-  }
-  return GP_FILL_A_MIN;
-}
 
 static int by_level(const void *pa, const void *pb) {
   const site *a = pa, *b = pb;
@@ -147,10 +67,19 @@ gp_rc gp_fill(gp_sim *s, gp_error *err) {
   const gp_params *p = &s->p;
   const double X = s->box[0], W = s->box[1], D = s->box[2];
   const double la = s->fill_a;
-  int upright = lattice_a(X, W, D, la, 1, NULL) > lattice_a(X, W, D, la, 0, NULL);
-  size_t ns = lattice_a(X, W, D, la, upright, NULL);
+  int upright = gp_lattice_upright(X, W, D, la);
+  size_t ns = gp_lattice_sites(X, W, D, la, upright, NULL);
   site *sites = gp_malloc((ns ? ns : 1) * sizeof *sites, "fill sites");
-  lattice_a(X, W, D, la, upright, sites);
+  {
+    double (*pos)[3] = gp_malloc((ns ? ns : 1) * sizeof *pos, "fill lattice");
+    gp_lattice_sites(X, W, D, la, upright, pos);
+    for (size_t k = 0; k < ns; k++) {
+      memcpy(sites[k].x, pos[k], sizeof sites[k].x);
+      sites[k].order = k;
+      sites[k].key = 0;
+    }
+    gp_free(pos);
+  }
   qsort(sites, ns, sizeof *sites, by_level);
   double *diam = gp_malloc((ns ? ns : 1) * sizeof *diam, "fill diameters");
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);

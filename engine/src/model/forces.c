@@ -1,4 +1,4 @@
-/* forces.c: the fast force loop.  Pairs from the Verlet list are split in
+/* model/forces.c: the fast force loop.  Pairs from the Verlet list are split in
  * contiguous chunks, one per thread, each thread summing into its own
  * buffer; the per-grain pass then adds the buffers in thread order, the
  * plate, piston and far-wall contacts and gravity.  The summation order is
@@ -7,9 +7,9 @@
 #include <omp.h>
 #include <string.h>
 
-#include "contact.h"
 #include "grainpress/alloc.h"
-#include "sim_impl.h"
+#include "model/contact.h"
+#include "model/state.h"
 
 static void law_of(const gp_params *p, gp_law *l) {
   l->k_n = p->k_n;
@@ -47,23 +47,6 @@ static void push_record(gp_tbuf *tb, uint32_t i, uint32_t j, int kind, double ov
 #else
 #define GP_CLONES
 #endif
-void gp_sim_prepare_threads(gp_sim *s) {
-  if (s->ntb == s->threads && s->tb && s->tb_n == s->n) return;
-  for (int t = 0; t < s->ntb; t++) {
-    gp_free(s->tb[t].f);
-    gp_free(s->tb[t].tq);
-    gp_free(s->tb[t].rec);
-  }
-  gp_free(s->tb);
-  s->ntb = s->threads;
-  s->tb_n = s->n;
-  s->tb = gp_calloc((size_t)s->ntb, sizeof *s->tb, "thread buffers");
-  for (int t = 0; t < s->ntb; t++) {
-    s->tb[t].f = gp_calloc(s->n ? s->n : 1, sizeof *s->tb[t].f, "thread forces");
-    s->tb[t].tq = gp_calloc(s->n ? s->n : 1, sizeof *s->tb[t].tq, "thread torques");
-  }
-}
-
 /* One wall contact of grain i, called when the grain reaches the wall
  * (h < r) or was touching it: plane with unit normal nw (into the cell),
  * signed distance h of the centre from the plane, wall velocity vw, r the

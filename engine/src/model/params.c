@@ -1,9 +1,9 @@
-/* params.c: the parameter table, defaults, parsing, derivation and the
- * canonical form.  The rules for derived values are written in
+/* model/params.c: the parameter table, defaults, parsing, derivation and
+ * the canonical form, and the snapshot list (snapshot_s) that resolving
+ * parses.  The rules for derived values are written in
  * docs/physics.md ("Parameters"). */
 #include "grainpress/params.h"
-#include "grainpress/checkpoint.h"
-#include "sim_impl.h"
+#include "model/lattice.h"
 
 #include <errno.h>
 #include <inttypes.h>
@@ -211,6 +211,46 @@ double gp_params_phi0_max(const gp_params *p) {
   return nu / p->nu_ref;
 }
 
+gp_rc gp_snapshot_list_parse(const char *text, double s_max, double *s, size_t max,
+                             size_t *n, gp_error *err) {
+  size_t k = 0;
+  const char *p = text ? text : "";
+  *n = 0;
+  while (*p == ' ' || *p == '\t') p++;
+  if (!*p) return GP_OK;
+  for (;;) {
+    char *end;
+    errno = 0;
+    double v = strtod(p, &end);
+    const char *e = end;
+    while (*e == ' ' || *e == '\t') e++;
+    if (end == p || errno == ERANGE || (*e && *e != ',') || !isfinite(v)) {
+      size_t len = strcspn(p, ",");
+      return gp_error_set(err, GP_ERR_INVALID,
+                          "snapshot displacements \"%s\": \"%.*s\" is not a number (a comma "
+                          "list such as 5, 10, 20)",
+                          text, (int)len, p);
+    }
+    if (!(v > 0 && v <= s_max))
+      return gp_error_set(err, GP_ERR_INVALID,
+                          "snapshot displacements \"%s\": %g is outside (0, s_max = %g]", text, v,
+                          s_max);
+    if (k > 0 && !(v > s[k - 1]))
+      return gp_error_set(err, GP_ERR_INVALID,
+                          "snapshot displacements \"%s\": %g after %g, they must increase", text,
+                          v, s[k - 1]);
+    if (k == max)
+      return gp_error_set(err, GP_ERR_INVALID,
+                          "snapshot displacements \"%s\": more than %zu entries", text, max);
+    s[k++] = v;
+    if (!*e) break;
+    p = e + 1;
+    while (*p == ' ' || *p == '\t') p++;
+  }
+  *n = k;
+  return GP_OK;
+}
+
 gp_rc gp_params_resolve(gp_params *p, gp_error *err) {
   gp_params q = *p;
   size_t n;
@@ -285,13 +325,12 @@ gp_rc gp_params_resolve(gp_params *p, gp_error *err) {
     return gp_error_set(err, GP_ERR_INVALID, "cg_dx = %g: must be <= X/4 = %g", q.cg_dx,
                         q.X / 4);
   {
-    /* snapshot_s against the resolved s_max; the message starts "snapshot_s = "
-     * like every one-parameter error (the job file reader points at its line) */
-    double snap[GP_SNAPSHOT_MAX];
-    size_t nsnap;
+    /* snapshot_s against the resolved s_max, parsed here once into
+     * q.snapshot; the message starts "snapshot_s = " like every
+     * one-parameter error (the job file reader points at its line) */
     gp_error e;
-    if (gp_snapshot_list_parse(q.snapshot_s, q.s_max, snap, GP_SNAPSHOT_MAX, &nsnap, &e) !=
-        GP_OK) {
+    if (gp_snapshot_list_parse(q.snapshot_s, q.s_max, q.snapshot, GP_SNAPSHOT_MAX,
+                               &q.n_snapshot, &e) != GP_OK) {
       char pre[GP_SNAPSHOT_TEXT_MAX + 40];
       snprintf(pre, sizeof pre, "snapshot displacements \"%s\": ", q.snapshot_s);
       size_t lp = strlen(pre);

@@ -1,4 +1,4 @@
-/* xdmf.c: the XDMF (version 3) companion of an H5MD particle file, so that
+/* io/xdmf.c: the XDMF (version 3) companion of an H5MD particle file, so that
  * ParaView (and VisIt) open a checkpoint or a snapshot series as points
  * with Radius, Velocity and Id.  The .xmf holds no data, only the layout:
  * every DataItem points into the .h5 next to it (docs/formats.md).
@@ -10,7 +10,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "checkpoint_h5.h"
+#include "io/h5.h"
 #include "grainpress/alloc.h"
 
 /* Frame k of a (nframes, n, c) time series, as an XDMF hyperslab of n x c. */

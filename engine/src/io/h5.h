@@ -1,5 +1,5 @@
-/* checkpoint_h5.h: the small HDF5 and POSIX toolkit shared by the checkpoint
- * writer/loader (checkpoint.c), the snapshot writer (checkpoint_snapshot.c)
+/* io/h5.h: the small HDF5 and POSIX toolkit shared by the checkpoint
+ * writer/loader (checkpoint.c), the snapshot writer (snapshot.c)
  * and the XDMF companion (xdmf.c).  Not installed, not for the runner.
  *
  * What it adds to raw HDF5: datasets are always chunked with the Fletcher32

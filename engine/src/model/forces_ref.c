@@ -1,12 +1,12 @@
-/* forces_ref.c: the O(N^2) reference contact search and force loop, kept
+/* model/forces_ref.c: the O(N^2) reference contact search and force loop, kept
  * for tests of the fast loop (SWIFT keeps _naive kernels the same way).
  * Same contact law, independent search: every pair, minimum image in y. */
 #include <math.h>
 #include <string.h>
 
-#include "contact.h"
 #include "grainpress/alloc.h"
-#include "sim_impl.h"
+#include "model/contact.h"
+#include "model/state.h"
 
 static void ref_wall(const gp_sim *s, const gp_law *law, size_t i, int kind, const double nw[3],
                      double h, const double vw[3], double f[3], double t[3]) {

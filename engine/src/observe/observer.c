@@ -1,4 +1,4 @@
-/* observer.c: the samples and profiles of one run, and its final analysis.
+/* observe/observer.c: the samples and profiles of one run, and its final analysis.
  * gp_observer_sample reads the sim (scalars, contacts, coarse-grained
  * profile); gp_observer_provisional gives a cheap front of the latest sample
  * for progress lines and the stop criterion; gp_observer_analyse chooses

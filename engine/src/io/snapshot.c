@@ -1,4 +1,4 @@
-/* checkpoint_snapshot.c: particle snapshots for pictures and ParaView (the
+/* io/snapshot.c: particle snapshots for pictures and ParaView (the
  * paper's Figures 1 and 4): an H5MD time series of positions and velocities
  * with radii and ids, one frame per call, and the XDMF companion listing
  * every frame.  Frames are stored in id order (row k is grain id k), so a
@@ -20,11 +20,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "checkpoint_h5.h"
 #include "grainpress/alloc.h"
 #include "grainpress/checkpoint.h"
+#include "io/h5.h"
+#include "model/state.h"
 #include "run_impl.h"
-#include "sim_impl.h"
 
 static const char *const SNAP_SERIES[2] = {"position", "velocity"};
 
@@ -266,46 +266,6 @@ end:
   gp_free(times);
   gp_free(xmf);
   return rc;
-}
-
-gp_rc gp_snapshot_list_parse(const char *text, double s_max, double *s, size_t max,
-                             size_t *n, gp_error *err) {
-  size_t k = 0;
-  const char *p = text ? text : "";
-  *n = 0;
-  while (*p == ' ' || *p == '\t') p++;
-  if (!*p) return GP_OK;
-  for (;;) {
-    char *end;
-    errno = 0;
-    double v = strtod(p, &end);
-    const char *e = end;
-    while (*e == ' ' || *e == '\t') e++;
-    if (end == p || errno == ERANGE || (*e && *e != ',') || !isfinite(v)) {
-      size_t len = strcspn(p, ",");
-      return gp_error_set(err, GP_ERR_INVALID,
-                          "snapshot displacements \"%s\": \"%.*s\" is not a number (a comma "
-                          "list such as 5, 10, 20)",
-                          text, (int)len, p);
-    }
-    if (!(v > 0 && v <= s_max))
-      return gp_error_set(err, GP_ERR_INVALID,
-                          "snapshot displacements \"%s\": %g is outside (0, s_max = %g]", text, v,
-                          s_max);
-    if (k > 0 && !(v > s[k - 1]))
-      return gp_error_set(err, GP_ERR_INVALID,
-                          "snapshot displacements \"%s\": %g after %g, they must increase", text,
-                          v, s[k - 1]);
-    if (k == max)
-      return gp_error_set(err, GP_ERR_INVALID,
-                          "snapshot displacements \"%s\": more than %zu entries", text, max);
-    s[k++] = v;
-    if (!*e) break;
-    p = e + 1;
-    while (*p == ' ' || *p == '\t') p++;
-  }
-  *n = k;
-  return GP_OK;
 }
 
 int64_t gp_snapshot_step(const gp_run *r, double s) {

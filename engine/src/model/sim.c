@@ -1,51 +1,19 @@
-/* sim.c: the simulation handle: creation, the velocity-Verlet step loop
+/* model/sim.c: the simulation handle: creation, the velocity-Verlet step loop
  * with its health checks, and the accessors.
  *
  * One step (SPEC "Integration"): half kick with the last forces, drift,
  * step counter + 1, neighbour list update, forces at the new positions with
  * the half-step velocities (so dashpots and spring rates see v(n + 1/2)),
- * half kick.  The piston is kinematic: x = u max(t, 0). */
+ * half kick.  The piston is kinematic: x = u max(t, 0) (model/state.c).
+ * sim drives the other parts of model/: fill.c, neighbors.c, forces.c. */
 #include <math.h>
 #include <omp.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "grainpress/alloc.h"
-#include "sim_impl.h"
-
-double gp_sim_gravity_at(const gp_sim *s, int64_t k) {
-  double t = (double)k * s->dt - s->p.t_settle;
-  if (t >= 0) return 1.0;
-  double g = (t + s->p.t_settle) / s->p.t_settle;
-  return g < 0 ? 0 : g;
-}
-
-double gp_sim_piston_at(const gp_sim *s, int64_t k) {
-  return k > s->settle_steps ? s->u * (double)(k - s->settle_steps) * s->dt : 0.0;
-}
-
-double gp_sim_piston_speed_at(const gp_sim *s, int64_t k) {
-  return k >= s->settle_steps ? s->u : 0.0;
-}
-
-void gp_sim_alloc_grains(gp_sim *s, size_t n) {
-  size_t m = n ? n : 1;
-  s->n = n;
-  s->id = gp_calloc(m, sizeof *s->id, "grain ids");
-  s->x = gp_calloc(m, sizeof *s->x, "grain positions");
-  s->v = gp_calloc(m, sizeof *s->v, "grain velocities");
-  s->w = gp_calloc(m, sizeof *s->w, "grain angular velocities");
-  s->f = gp_calloc(m, sizeof *s->f, "grain forces");
-  s->tq = gp_calloc(m, sizeof *s->tq, "grain torques");
-  s->r = gp_calloc(m, sizeof *s->r, "grain radii");
-  s->m = gp_calloc(m, sizeof *s->m, "grain masses");
-  s->inv_m = gp_calloc(m, sizeof *s->inv_m, "grain inverse masses");
-  s->inv_I = gp_calloc(m, sizeof *s->inv_I, "grain inverse inertia");
-  s->wall = gp_calloc(m, sizeof *s->wall, "wall history");
-  s->wall_touch = gp_calloc(m, sizeof *s->wall_touch, "wall touching");
-  s->nl.xref = gp_calloc(m, sizeof *s->nl.xref, "reference positions");
-  s->nl.order = gp_calloc(m, sizeof *s->nl.order, "sort order");
-}
+#include "model/lattice.h"
+#include "model/state.h"
 
 gp_rc gp_sim_create_empty(const gp_params *p, gp_sim **out, gp_error *err) {
   *out = NULL;
@@ -89,26 +57,7 @@ fail:
 
 void gp_sim_destroy(gp_sim *s) {
   if (!s) return;
-  gp_free(s->id);
-  gp_free(s->x);
-  gp_free(s->v);
-  gp_free(s->w);
-  gp_free(s->f);
-  gp_free(s->tq);
-  gp_free(s->r);
-  gp_free(s->m);
-  gp_free(s->inv_m);
-  gp_free(s->inv_I);
-  gp_free(s->wall);
-  gp_free(s->wall_touch);
-  gp_nlist_free(&s->nl);
-  for (int t = 0; t < s->ntb; t++) {
-    gp_free(s->tb[t].f);
-    gp_free(s->tb[t].tq);
-    gp_free(s->tb[t].rec);
-  }
-  gp_free(s->tb);
-  gp_free(s->rec);
+  gp_sim_free_arrays(s);
   gp_free(s);
 }
 
@@ -137,7 +86,6 @@ int64_t gp_sim_step_count(const gp_sim *s) { return s->step; }
 double gp_sim_dt(const gp_sim *s) { return s->dt; }
 double gp_sim_time(const gp_sim *s) { return (double)s->step * s->dt - s->p.t_settle; }
 int64_t gp_sim_settle_steps(const gp_sim *s) { return s->settle_steps; }
-double gp_sim_piston_x(const gp_sim *s) { return gp_sim_piston_at(s, s->step); }
 double gp_sim_gravity(const gp_sim *s) { return gp_sim_gravity_at(s, s->step); }
 double gp_sim_piston_force(const gp_sim *s) { return s->piston_fx; }
 
