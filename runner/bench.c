@@ -34,6 +34,7 @@
 #include "grainpress/observe.h"
 #include "grainpress/run.h"
 #include "grainpress/sim.h"
+#include "args.h"
 #include "files.h"
 
 /* The standard problem (issue 2). */
@@ -62,155 +63,73 @@ typedef struct bench_opts {
   int64_t samples;     /* sampled steps timed after the plain ones (0: none) */
 } bench_opts;
 
-static void bench_usage(FILE *out) {
-  fprintf(out,
-          "usage: grainpress bench [--threads T] [--steps N] [--dt DT]\n"
-          "                        [--settle-time T] [--cache DIR | --no-cache]\n"
-          "                        [--seed S] [--write-lammps FILE]\n"
-          "\n"
-          "Times N steps (default %d) of the standard problem: D = 5, W = 10,\n"
-          "cell length 60, the densest hexagonal fill (about 3,550 grains),\n"
-          "piston at I = 0.01, dt = 5e-5.  The bed is settled first (gravity ramp\n"
-          "over --settle-time, default the engine's t_settle = 10) and the settled\n"
-          "state is cached in DIR (default $XDG_CACHE_HOME/grainpress or\n"
-          "~/.cache/grainpress) as bench-settled-<params hash>.h5; settling and\n"
-          "loading are not timed.\n"
-          "\n"
-          "  --threads T        OpenMP threads of the force loop (default 1)\n"
-          "  --steps N          timed steps, N >= 1 (default %d)\n"
-          "  --dt DT            time step (default 5e-5; must be below the engine's bound)\n"
-          "  --settle-time T    settling time before the piston starts (> 0)\n"
-          "  --cache DIR        where settled states are kept\n"
-          "  --no-cache         settle every time, write no cache\n"
-          "  --seed S           fill seed (default 1)\n"
-          "  --write-lammps F   write the state at t = 0 as a LIGGGHTS data file\n"
-          "                     (bench/liggghts/in.bench reads it)\n"
-          "  --samples K        after the timed steps, time K sampled steps (contacts\n"
-          "                     recorded, coarse graining, front, observer) and report\n"
-          "                     sampling's share of a run that samples every sample_ds\n"
-          "\n"
-          "Output: one 'key: value' line each; the last is particle_steps_per_s.\n"
-          "Exit status: 0 done, 1 the simulation or a file failed, 2 bad usage.\n",
-          BENCH_STEPS, BENCH_STEPS);
-}
+static const char BENCH_HELP[] =
+    "usage: grainpress bench [--threads T] [--steps N] [--dt DT]\n"
+    "                        [--settle-time T] [--cache DIR | --no-cache]\n"
+    "                        [--seed S] [--write-lammps FILE]\n"
+    "\n"
+    "Times N steps (default 2000) of the standard problem: D = 5, W = 10,\n"
+    "cell length 60, the densest hexagonal fill (about 3,550 grains),\n"
+    "piston at I = 0.01, dt = 5e-5.  The bed is settled first (gravity ramp\n"
+    "over --settle-time, default the engine's t_settle = 10) and the settled\n"
+    "state is cached in DIR (default $XDG_CACHE_HOME/grainpress or\n"
+    "~/.cache/grainpress) as bench-settled-<params hash>.h5; settling and\n"
+    "loading are not timed.\n"
+    "\n"
+    "  --threads T        OpenMP threads of the force loop (default 1)\n"
+    "  --steps N          timed steps, N >= 1 (default 2000)\n"
+    "  --dt DT            time step (default 5e-5; must be below the engine's bound)\n"
+    "  --settle-time T    settling time before the piston starts (> 0)\n"
+    "  --cache DIR        where settled states are kept\n"
+    "  --no-cache         settle every time, write no cache\n"
+    "  --seed S           fill seed (default 1)\n"
+    "  --write-lammps F   write the state at t = 0 as a LIGGGHTS data file\n"
+    "                     (bench/liggghts/in.bench reads it)\n"
+    "  --samples K        after the timed steps, time K sampled steps (contacts\n"
+    "                     recorded, coarse graining, front, observer) and report\n"
+    "                     sampling's share of a run that samples every sample_ds\n"
+    "\n"
+    "Output: one 'key: value' line each; the last is particle_steps_per_s.\n"
+    "Exit status: 0 done, 1 the simulation or a file failed, 2 bad usage.\n";
 
-/* Strict integer parse of an option value: the whole text, in [lo, hi]. */
-static int bench_parse_i64(const char *opt, const char *s, int64_t lo, int64_t hi,
-                           int64_t *out) {
-  char *end = NULL;
-  errno = 0;
-  long long v = strtoll(s, &end, 10);
-  if (s[0] == '\0' || *end != '\0' || errno == ERANGE) {
-    fprintf(stderr, "grainpress bench: %s '%s' is not an integer\n", opt, s);
-    return 0;
-  }
-  if (v < lo || v > hi) {
-    fprintf(stderr, "grainpress bench: %s %lld must be in [%" PRId64 ", %" PRId64 "]\n", opt,
-            v, lo, hi);
-    return 0;
-  }
-  *out = (int64_t)v;
-  return 1;
-}
-
-/* Strict parse of a positive finite number. */
-static int bench_parse_pos(const char *opt, const char *s, double *out) {
-  char *end = NULL;
-  errno = 0;
-  double v = strtod(s, &end);
-  if (s[0] == '\0' || *end != '\0' || errno == ERANGE || !isfinite(v)) {
-    fprintf(stderr, "grainpress bench: %s '%s' is not a finite number\n", opt, s);
-    return 0;
-  }
-  if (!(v > 0.0)) {
-    fprintf(stderr, "grainpress bench: %s %s must be > 0\n", opt, s);
-    return 0;
-  }
-  *out = v;
-  return 1;
-}
-
-/* Parse argv into o.  Returns 0 to go on, 1 when --help was printed, 2 on
- * bad usage (message already on stderr). */
-static int bench_parse(int argc, char **argv, bench_opts *o) {
+/* Parse argv into o (the one option parser, args.c).  Returns 0 to go on,
+ * else the command ends with *code (0 after --help, 2 on bad usage, the
+ * message already on stderr). */
+static int bench_parse(int argc, char **argv, bench_opts *o, int *code) {
   memset(o, 0, sizeof *o);
-  o->threads = 1;
-  o->steps = BENCH_STEPS;
-  o->dt = 0.0;
-  o->settle_time = -1.0;
   o->use_cache = 1;
-  o->seed = 1;
-  for (int i = 1; i < argc; i++) {
-    const char *a = argv[i];
-    if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-      bench_usage(stdout);
-      return 1;
-    }
-    if (strcmp(a, "--no-cache") == 0) {
-      o->use_cache = 0;
-      continue;
-    }
-    /* options with a value: "--opt value" or "--opt=value" */
-    static const char *const with_value[] = {"--threads", "--steps",  "--dt",
-                                             "--settle-time", "--cache", "--seed",
-                                             "--write-lammps", "--samples"};
-    const char *name = NULL, *val = NULL;
-    char namebuf[32];
-    for (size_t k = 0; k < sizeof with_value / sizeof with_value[0]; k++) {
-      size_t len = strlen(with_value[k]);
-      if (strcmp(a, with_value[k]) == 0) {
-        name = with_value[k];
-        if (i + 1 >= argc) {
-          fprintf(stderr, "grainpress bench: %s needs a value\n", name);
-          return 2;
-        }
-        val = argv[++i];
-        break;
-      }
-      if (strncmp(a, with_value[k], len) == 0 && a[len] == '=') {
-        name = with_value[k];
-        val = a + len + 1;
-        break;
-      }
-    }
-    if (!name) {
-      fprintf(stderr, "grainpress bench: unknown option '%s' (see grainpress bench --help)\n",
-              a);
-      return 2;
-    }
-    snprintf(namebuf, sizeof namebuf, "%s", name);
-    int64_t iv = 0;
-    if (strcmp(name, "--threads") == 0) {
-      if (!bench_parse_i64(namebuf, val, 1, 1024, &iv)) return 2;
-      o->threads = (int)iv;
-    } else if (strcmp(name, "--steps") == 0) {
-      if (!bench_parse_i64(namebuf, val, 1, INT64_MAX / 2, &iv)) return 2;
-      o->steps = iv;
-    } else if (strcmp(name, "--dt") == 0) {
-      if (!bench_parse_pos(namebuf, val, &o->dt)) return 2;
-    } else if (strcmp(name, "--settle-time") == 0) {
-      if (!bench_parse_pos(namebuf, val, &o->settle_time)) return 2;
-    } else if (strcmp(name, "--samples") == 0) {
-      if (!bench_parse_i64(namebuf, val, 1, 1000, &iv)) return 2;
-      o->samples = iv;
-    } else if (strcmp(name, "--seed") == 0) {
-      if (!bench_parse_i64(namebuf, val, 0, INT64_MAX, &iv)) return 2;
-      o->seed = (uint64_t)iv;
-    } else if (strcmp(name, "--cache") == 0) {
-      if (val[0] == '\0' || strlen(val) >= sizeof o->cache_dir - 64) {
-        fprintf(stderr, "grainpress bench: --cache '%s' must be a directory path of 1 to %zu "
-                        "characters\n", val, sizeof o->cache_dir - 65);
-        return 2;
-      }
-      snprintf(o->cache_dir, sizeof o->cache_dir, "%s", val);
-    } else { /* --write-lammps */
-      if (val[0] == '\0') {
-        fprintf(stderr, "grainpress bench: --write-lammps needs a file name\n");
-        return 2;
-      }
-      o->write_lammps = val;
-    }
-  }
+  const char *cache = NULL;
+  long long threads = 1, steps = BENCH_STEPS, seed = 1, samples = 0;
+  double settle = -1.0;
+  const gp_opt opts[] = {
+      {.name = "--threads", .kind = GP_OPT_INT, .out = &threads,
+       .rule = "must be an integer in 1..1024", .ilo = 1, .ihi = 1024},
+      {.name = "--steps", .kind = GP_OPT_INT, .out = &steps, .rule = "must be an integer >= 1",
+       .ilo = 1, .ihi = INT64_MAX / 2},
+      {.name = "--dt", .kind = GP_OPT_REAL, .out = &o->dt, .rule = "must be a number > 0",
+       .lo = 0, .hi = INFINITY, .lo_open = 1},
+      {.name = "--settle-time", .kind = GP_OPT_REAL, .out = &settle,
+       .rule = "must be a number > 0", .lo = 0, .hi = INFINITY, .lo_open = 1},
+      {.name = "--cache", .kind = GP_OPT_TEXT, .out = &cache,
+       .rule = "must be a directory path of 1 to 4031 characters",
+       .max_len = sizeof o->cache_dir - 65},
+      {.name = "--no-cache", .kind = GP_OPT_FLAG, .out = &o->use_cache, .set_to = 0},
+      {.name = "--seed", .kind = GP_OPT_INT, .out = &seed, .rule = "must be an integer >= 0",
+       .ilo = 0, .ihi = INT64_MAX},
+      {.name = "--write-lammps", .kind = GP_OPT_TEXT, .out = &o->write_lammps,
+       .rule = "must be a file name", .max_len = BENCH_PATH_MAX},
+      {.name = "--samples", .kind = GP_OPT_INT, .out = &samples,
+       .rule = "must be an integer in 1..1000", .ilo = 1, .ihi = 1000},
+  };
+  gp_cmdline cl = {.cmd = "bench", .help = BENCH_HELP, .opts = opts,
+                   .nopts = sizeof opts / sizeof opts[0]};
+  if (gp_args_done(gp_args_parse(&cl, argc, argv), code)) return 1;
+  o->threads = (int)threads;
+  o->steps = steps;
+  o->seed = (uint64_t)seed;
+  o->samples = samples;
+  o->settle_time = settle;
+  if (cache) snprintf(o->cache_dir, sizeof o->cache_dir, "%s", cache);
   return 0;
 }
 
@@ -388,9 +307,9 @@ static gp_rc bench_settled(const bench_opts *o, const gp_params *p, gp_run **out
   if (path[0]) {
     gp_error serr = {0};
     gp_provenance prov = {"grainpress bench settled state"};
-    if (gp_mkdir_p(dir) != 0)
+    if (gp_mkdir_p(dir, &serr) != GP_OK)
       fprintf(stderr, "grainpress bench: cache directory %s: %s; not caching\n", dir,
-              strerror(errno));
+              serr.msg);
     else if (gp_checkpoint_save(run, path, &prov, &serr) != GP_OK)
       fprintf(stderr, "grainpress bench: caching the settled state in %s failed: %s\n", path,
               serr.msg);
@@ -414,9 +333,8 @@ int gp_cmd_bench(int argc, char **argv) {
   gp_params p;
   char how[2 * BENCH_PATH_MAX];
 
-  int prc = bench_parse(argc, argv, &o);
-  if (prc == 1) return 0;
-  if (prc == 2) return 2;
+  int code;
+  if (bench_parse(argc, argv, &o, &code)) return code;
 
   gp_gsl_quiet();
   if (bench_params(&o, &p, &err) != GP_OK) {

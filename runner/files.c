@@ -8,7 +8,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-int gp_mkdir_p(const char *dir) {
+static int mkdir_p(const char *dir) {
   char buf[4096];
   if (snprintf(buf, sizeof buf, "%s", dir) >= (int)sizeof buf) {
     errno = ENAMETOOLONG;
@@ -28,4 +28,9 @@ int gp_mkdir_p(const char *dir) {
     return -1;
   }
   return 0;
+}
+
+gp_rc gp_mkdir_p(const char *dir, gp_error *err) {
+  if (mkdir_p(dir) == 0) return GP_OK;
+  return gp_error_set(err, GP_ERR_IO, "%s", strerror(errno));
 }

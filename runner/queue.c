@@ -28,7 +28,7 @@ double gp_now(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-gp_rc gp_db_error(sqlite3 *db, gp_error *err, const char *what) {
+static gp_rc gp_db_error(sqlite3 *db, gp_error *err, const char *what) {
   return gp_error_set(err, GP_ERR_DB, "database: %s: %s", what,
                       db ? sqlite3_errmsg(db) : "out of memory");
 }
@@ -42,6 +42,46 @@ void gp_queue_job_dir(const gp_queue *q, int64_t id, char *buf, size_t n) {
 
 gp_rc gp_queue_exec(gp_queue *q, const char *sql, gp_error *err) {
   if (sqlite3_exec(q->db, sql, NULL, NULL, NULL) != SQLITE_OK) return gp_db_error(q->db, err, sql);
+  return GP_OK;
+}
+
+gp_rc gp_queue_error(const gp_queue *q, gp_error *err, const char *what) {
+  return gp_db_error(q->db, err, what);
+}
+
+int gp_queue_changes(const gp_queue *q) { return sqlite3_changes(q->db); }
+
+gp_rc gp_queue_prepare(gp_queue *q, const char *sql, sqlite3_stmt **st, const char *what,
+                       gp_error *err) {
+  *st = NULL;
+  if (sqlite3_prepare_v2(q->db, sql, -1, st, NULL) != SQLITE_OK) return gp_db_error(q->db, err, what);
+  return GP_OK;
+}
+
+gp_rc gp_queue_step_done(gp_queue *q, sqlite3_stmt *st, const char *what, gp_error *err) {
+  if (sqlite3_step(st) != SQLITE_DONE) return gp_db_error(q->db, err, what);
+  return GP_OK;
+}
+
+gp_rc gp_queue_begin(gp_queue *q, gp_error *err) { return gp_queue_exec(q, "BEGIN IMMEDIATE", err); }
+
+gp_rc gp_queue_end(gp_queue *q, gp_rc rc, gp_error *err) {
+  if (rc == GP_OK && (rc = gp_queue_exec(q, "COMMIT", err)) == GP_OK) return GP_OK;
+  sqlite3_exec(q->db, "ROLLBACK", NULL, NULL, NULL);
+  return rc;
+}
+
+gp_rc gp_queue_prepare_query(gp_queue *q, const char *sql, sqlite3_stmt **st, gp_error *err) {
+  const char *tail = NULL;
+  *st = NULL;
+  if (sqlite3_prepare_v2(q->db, sql, -1, st, &tail) != SQLITE_OK)
+    return gp_error_set(err, GP_ERR_INVALID, "query: %s", sqlite3_errmsg(q->db));
+  if (!*st) return gp_error_set(err, GP_ERR_INVALID, "query: no SQL statement given");
+  if (tail && tail[strspn(tail, " \t\r\n;")])
+    return gp_error_set(err, GP_ERR_INVALID, "query: one statement at a time (extra: %.60s)",
+                        tail);
+  if (!sqlite3_stmt_readonly(*st))
+    return gp_error_set(err, GP_ERR_INVALID, "query: read-only statements only");
   return GP_OK;
 }
 
@@ -341,7 +381,7 @@ gp_rc gp_queue_claim(gp_queue *q, const char *worker, double lease_s, int64_t on
   sqlite3_stmt *sel = NULL, *upd = NULL, *giveup = NULL;
   int in_tx = 0;
   *got = 0;
-  if ((rc = gp_queue_exec(q, "BEGIN IMMEDIATE", err)) != GP_OK) goto end;
+  if ((rc = gp_queue_begin(q, err)) != GP_OK) goto end;
   in_tx = 1;
   if (sqlite3_prepare_v2(q->db,
                          "SELECT id, state, attempts, max_attempts, worker FROM jobs "
@@ -414,10 +454,8 @@ gp_rc gp_queue_claim(gp_queue *q, const char *worker, double lease_s, int64_t on
     *got = found;
     break;
   }
-  rc = gp_queue_exec(q, "COMMIT", err);
-  in_tx = 0;
 end:
-  if (in_tx) sqlite3_exec(q->db, "ROLLBACK", NULL, NULL, NULL);
+  if (in_tx) rc = gp_queue_end(q, rc, err);
   if (rc != GP_OK) *got = 0;
   sqlite3_finalize(sel);
   sqlite3_finalize(upd);
@@ -470,34 +508,43 @@ end:
   return rc;
 }
 
-/* One UPDATE of a job still held by worker, plus its event, in a transaction. */
-static gp_rc owned_update(gp_queue *q, int64_t id, const char *worker, const char *sql,
-                          const char *text, const char *event, gp_error *err) {
-  gp_rc rc = GP_OK;
+/* One UPDATE of job id still held by worker (sql binds ?1 id, ?2 worker,
+ * ?3 now, ?4 text); *changed 1 when it was still the worker's.  No
+ * transaction of its own. */
+static gp_rc owned_stmt(gp_queue *q, int64_t id, const char *worker, const char *sql,
+                        const char *text, const char *what, int *changed, gp_error *err) {
   sqlite3_stmt *st = NULL;
-  int in_tx = 0;
-  if ((rc = gp_queue_exec(q, "BEGIN IMMEDIATE", err)) != GP_OK) goto end;
-  in_tx = 1;
-  if (sqlite3_prepare_v2(q->db, sql, -1, &st, NULL) != SQLITE_OK) {
-    rc = gp_db_error(q->db, err, event);
-    goto end;
-  }
+  gp_rc rc = gp_queue_prepare(q, sql, &st, what, err);
+  *changed = 0;
+  if (rc != GP_OK) goto end;
   sqlite3_bind_int64(st, 1, id);
   sqlite3_bind_text(st, 2, worker, -1, SQLITE_TRANSIENT);
   sqlite3_bind_double(st, 3, gp_now());
   sqlite3_bind_text(st, 4, text, -1, SQLITE_TRANSIENT);
-  if (sqlite3_step(st) != SQLITE_DONE) {
-    rc = gp_db_error(q->db, err, event);
-    goto end;
-  }
-  if (sqlite3_changes(q->db) > 0 && (rc = gp_queue_event(q, id, worker, event, text, err)) != GP_OK)
-    goto end;
-  rc = gp_queue_exec(q, "COMMIT", err);
-  in_tx = 0;
+  if ((rc = gp_queue_step_done(q, st, what, err)) != GP_OK) goto end;
+  *changed = sqlite3_changes(q->db) > 0;
 end:
-  if (in_tx) sqlite3_exec(q->db, "ROLLBACK", NULL, NULL, NULL);
   sqlite3_finalize(st);
   return rc;
+}
+
+/* owned_stmt plus its event (when it changed the job), in a transaction. */
+static gp_rc owned_update(gp_queue *q, int64_t id, const char *worker, const char *sql,
+                          const char *text, const char *event, gp_error *err) {
+  int changed = 0;
+  gp_rc rc = gp_queue_begin(q, err);
+  if (rc != GP_OK) return rc;
+  rc = owned_stmt(q, id, worker, sql, text, event, &changed, err);
+  if (rc == GP_OK && changed) rc = gp_queue_event(q, id, worker, event, text, err);
+  return gp_queue_end(q, rc, err);
+}
+
+gp_rc gp_queue_finish(gp_queue *q, int64_t id, const char *worker, int *mine, gp_error *err) {
+  return owned_stmt(q, id, worker,
+                    "UPDATE jobs SET state = 'done', worker = NULL, lease_expires = NULL, "
+                    "finished_at = ?3, heartbeat_at = ?3, last_error = NULL "
+                    "WHERE id = ?1 AND worker = ?2 AND state = 'running'",
+                    NULL, "job update", mine, err);
 }
 
 gp_rc gp_queue_release(gp_queue *q, int64_t id, const char *worker, const char *why,
@@ -553,7 +600,7 @@ static gp_rc user_transition(gp_queue *q, int64_t id, const char *sql, const cha
   int in_tx = 0;
   gp_job job;
   int found = 0;
-  if ((rc = gp_queue_exec(q, "BEGIN IMMEDIATE", err)) != GP_OK) goto end;
+  if ((rc = gp_queue_begin(q, err)) != GP_OK) goto end;
   in_tx = 1;
   if ((rc = job_read(q, id, &job, &found, err)) != GP_OK) goto end;
   if (!found) {
@@ -578,10 +625,8 @@ static gp_rc user_transition(gp_queue *q, int64_t id, const char *sql, const cha
   char detail[64];
   snprintf(detail, sizeof detail, "was %s", job.state);
   if ((rc = gp_queue_event(q, id, NULL, event, detail, err)) != GP_OK) goto end;
-  rc = gp_queue_exec(q, "COMMIT", err);
-  in_tx = 0;
 end:
-  if (in_tx) sqlite3_exec(q->db, "ROLLBACK", NULL, NULL, NULL);
+  if (in_tx) rc = gp_queue_end(q, rc, err);
   sqlite3_finalize(st);
   return rc;
 }

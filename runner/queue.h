@@ -1,6 +1,7 @@
 /* queue.h: the job queue in SQLite.  Opening migrates the schema
  * (schema/NNN_*.sql, PRAGMA user_version); enqueue, claim, heartbeat,
- * release, fail, cancel and retry are each one short transaction.
+ * release, fail, cancel and retry are each one short transaction; finish
+ * (running -> done) runs inside the store's.
  *
  * Concurrency: WAL mode, a busy timeout, claims inside BEGIN IMMEDIATE.
  * A claimed job is the claiming worker's while its lease lasts; every
@@ -52,6 +53,8 @@ gp_rc gp_queue_open(const char *path, int readonly, gp_queue **out, gp_error *er
 /* Close; NULL is a no-op. */
 void gp_queue_close(gp_queue *q);
 
+/* The connection itself, for the tests that poke the schema; the runner's
+ * own code goes through the functions below. */
 sqlite3 *gp_queue_db(const gp_queue *q);
 const char *gp_queue_path(const gp_queue *q);
 /* The directory of job id's files: <dir of the database>/<its name less
@@ -64,6 +67,25 @@ gp_rc gp_queue_migrate(sqlite3 *db, const char *path, gp_error *err);
 
 /* Run one statement without results ("BEGIN IMMEDIATE", "COMMIT", ...). */
 gp_rc gp_queue_exec(gp_queue *q, const char *sql, gp_error *err);
+
+/* One transaction: gp_queue_begin (BEGIN IMMEDIATE), the work, then
+ * rc = gp_queue_end(q, rc, err): COMMIT when rc is GP_OK, else (or when the
+ * COMMIT fails) ROLLBACK; returns the first error. */
+gp_rc gp_queue_begin(gp_queue *q, gp_error *err);
+gp_rc gp_queue_end(gp_queue *q, gp_rc rc, gp_error *err);
+
+/* The small statement helpers the store and the inspection commands use,
+ * so that they never hold the connection: prepare sql into *st (NULL on
+ * error), step st to its end, rows changed by the last statement, and
+ * err set from the connection's last error ("database: WHAT: ..."). */
+gp_rc gp_queue_prepare(gp_queue *q, const char *sql, sqlite3_stmt **st, const char *what,
+                       gp_error *err);
+gp_rc gp_queue_step_done(gp_queue *q, sqlite3_stmt *st, const char *what, gp_error *err);
+int gp_queue_changes(const gp_queue *q);
+gp_rc gp_queue_error(const gp_queue *q, gp_error *err, const char *what);
+/* A user's statement (grainpress query): exactly one, read-only;
+ * GP_ERR_INVALID saying why not ("query: ..."). *st NULL on error. */
+gp_rc gp_queue_prepare_query(gp_queue *q, const char *sql, sqlite3_stmt **st, gp_error *err);
 
 /* Insert the resolved params p as a queued job unless a job with the same
  * hash exists.  *id gets the job's id, *added 1 when it is new; state (16
@@ -86,6 +108,11 @@ gp_rc gp_queue_heartbeat(gp_queue *q, int64_t id, const char *worker, double lea
 /* Give job id back to the queue (a clean stop: attempts not counted). */
 gp_rc gp_queue_release(gp_queue *q, int64_t id, const char *worker, const char *why,
                        gp_error *err);
+
+/* running -> done: mark job id done when it is still worker's (*mine 1),
+ * else change nothing (*mine 0).  No transaction of its own: the store
+ * calls it inside the one that writes the job's results (gp_store_finish). */
+gp_rc gp_queue_finish(gp_queue *q, int64_t id, const char *worker, int *mine, gp_error *err);
 
 /* Mark job id failed with message msg (when it is still worker's). */
 gp_rc gp_queue_fail(gp_queue *q, int64_t id, const char *worker, const char *msg,
@@ -118,7 +145,5 @@ gp_rc gp_queue_get(gp_queue *q, int64_t id, gp_job *job, int *found, gp_error *e
 /* Unix time in seconds. */
 double gp_now(void);
 
-/* Error helper: set err from the database's last error, naming what. */
-gp_rc gp_db_error(sqlite3 *db, gp_error *err, const char *what);
 
 #endif

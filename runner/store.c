@@ -28,7 +28,7 @@ static const char SAMPLE_SQL[] =
     "resid = excluded.resid, L_direct = excluded.L_direct, L_top = excluded.L_top, "
     "final = excluded.final";
 
-static gp_rc sample_put(sqlite3 *db, sqlite3_stmt *st, int64_t id, size_t idx,
+static gp_rc sample_put(gp_queue *q, sqlite3_stmt *st, int64_t id, size_t idx,
                         const gp_sample *s, const gp_front *f, int final, gp_error *err) {
   sqlite3_reset(st);
   sqlite3_bind_int64(st, 1, id);
@@ -53,65 +53,31 @@ static gp_rc sample_put(sqlite3 *db, sqlite3_stmt *st, int64_t id, size_t idx,
   bind_d(st, 20, f->L_direct);
   bind_d(st, 21, f->L_top);
   sqlite3_bind_int(st, 22, final);
-  if (sqlite3_step(st) != SQLITE_DONE) return gp_db_error(db, err, "write sample");
-  return GP_OK;
-}
-
-/* UPDATE ... WHERE id AND worker AND running; *mine from changes(). */
-static gp_rc owned(sqlite3 *db, const char *sql, int64_t id, const char *worker, double a,
-                   double b, int *mine, gp_error *err) {
-  sqlite3_stmt *st = NULL;
-  gp_rc rc = GP_OK;
-  if (sqlite3_prepare_v2(db, sql, -1, &st, NULL) != SQLITE_OK) {
-    rc = gp_db_error(db, err, "job update");
-    goto end;
-  }
-  sqlite3_bind_int64(st, 1, id);
-  sqlite3_bind_text(st, 2, worker, -1, SQLITE_TRANSIENT);
-  sqlite3_bind_double(st, 3, a);
-  sqlite3_bind_double(st, 4, b);
-  if (sqlite3_step(st) != SQLITE_DONE) {
-    rc = gp_db_error(db, err, "job update");
-    goto end;
-  }
-  *mine = sqlite3_changes(db) > 0;
-end:
-  sqlite3_finalize(st);
-  return rc;
+  return gp_queue_step_done(q, st, "write sample", err);
 }
 
 gp_rc gp_store_progress(gp_queue *q, int64_t id, const char *worker, double lease_s,
                         const gp_run *run, const gp_pending *pend, size_t n,
                         const gp_progress *pr, int *mine, gp_error *err) {
-  sqlite3 *db = gp_queue_db(q);
   sqlite3_stmt *st = NULL;
-  gp_rc rc = GP_OK;
-  int in_tx = 0;
   *mine = 0;
-  if ((rc = gp_queue_exec(q, "BEGIN IMMEDIATE", err)) != GP_OK) goto end;
-  in_tx = 1;
-  if ((rc = gp_queue_heartbeat(q, id, worker, lease_s, pr, mine, err)) != GP_OK) goto end;
-  if (!*mine) goto end;
-  if (n) {
-    if (sqlite3_prepare_v2(db, SAMPLE_SQL, -1, &st, NULL) != SQLITE_OK) {
-      rc = gp_db_error(db, err, "write sample");
+  gp_rc rc = gp_queue_begin(q, err);
+  if (rc != GP_OK) return rc;
+  if ((rc = gp_queue_heartbeat(q, id, worker, lease_s, pr, mine, err)) != GP_OK || !*mine ||
+      !n)
+    goto end;
+  if ((rc = gp_queue_prepare(q, SAMPLE_SQL, &st, "write sample", err)) != GP_OK) goto end;
+  const gp_observer *o = gp_run_observer(run);
+  for (size_t i = 0; i < n; i++)
+    if ((rc = sample_put(q, st, id, pend[i].idx, gp_observer_get(o, pend[i].idx),
+                         &pend[i].front, 0, err)) != GP_OK)
       goto end;
-    }
-    const gp_observer *o = gp_run_observer(run);
-    for (size_t i = 0; i < n; i++)
-      if ((rc = sample_put(db, st, id, pend[i].idx, gp_observer_get(o, pend[i].idx),
-                           &pend[i].front, 0, err)) != GP_OK)
-        goto end;
-  }
-  rc = gp_queue_exec(q, "COMMIT", err);
-  in_tx = 0;
 end:
-  if (in_tx) sqlite3_exec(db, "ROLLBACK", NULL, NULL, NULL);
   sqlite3_finalize(st);
-  return rc;
+  return gp_queue_end(q, rc, err);
 }
 
-static gp_rc profiles_put(sqlite3 *db, int64_t id, const gp_observer *o, gp_error *err) {
+static gp_rc profiles_put(gp_queue *q, int64_t id, const gp_observer *o, gp_error *err) {
   sqlite3_stmt *st = NULL, *del = NULL;
   gp_rc rc = GP_OK;
   char sql[2048], cols[1024] = "", marks[512] = "";
@@ -122,17 +88,12 @@ static gp_rc profiles_put(sqlite3 *db, int64_t id, const gp_observer *o, gp_erro
   }
   snprintf(sql, sizeof sql, "INSERT INTO profile_data (job_id, step, k, x%s) "
            "VALUES (?1, ?2, ?3, ?4%s)", cols, marks);
-  if (sqlite3_prepare_v2(db, "DELETE FROM profile_data WHERE job_id = ?", -1, &del, NULL) !=
-          SQLITE_OK ||
-      sqlite3_prepare_v2(db, sql, -1, &st, NULL) != SQLITE_OK) {
-    rc = gp_db_error(db, err, "write profiles");
+  if ((rc = gp_queue_prepare(q, "DELETE FROM profile_data WHERE job_id = ?", &del,
+                             "write profiles", err)) != GP_OK ||
+      (rc = gp_queue_prepare(q, sql, &st, "write profiles", err)) != GP_OK)
     goto end;
-  }
   sqlite3_bind_int64(del, 1, id);
-  if (sqlite3_step(del) != SQLITE_DONE) {
-    rc = gp_db_error(db, err, "write profiles");
-    goto end;
-  }
+  if ((rc = gp_queue_step_done(q, del, "write profiles", err)) != GP_OK) goto end;
   size_t ns = gp_observer_count(o);
   for (size_t i = 0; i < ns; i++) {
     const gp_sample *s = gp_observer_get(o, i);
@@ -145,10 +106,7 @@ static gp_rc profiles_put(sqlite3 *db, int64_t id, const gp_observer *o, gp_erro
       sqlite3_bind_int64(st, 3, (sqlite3_int64)k);
       sqlite3_bind_double(st, 4, ((double)k + 0.5) * pr->dx);
       for (int f = 0; f < GP_NFIELDS; f++) bind_d(st, f + 5, gp_profile_at(pr, k, (gp_field)f));
-      if (sqlite3_step(st) != SQLITE_DONE) {
-        rc = gp_db_error(db, err, "write profiles");
-        goto end;
-      }
+      if ((rc = gp_queue_step_done(q, st, "write profiles", err)) != GP_OK) goto end;
     }
   }
 end:
@@ -157,10 +115,10 @@ end:
   return rc;
 }
 
-static gp_rc summary_put(sqlite3 *db, int64_t id, const gp_summary *m, gp_error *err) {
+static gp_rc summary_put(gp_queue *q, int64_t id, const gp_summary *m, gp_error *err) {
   sqlite3_stmt *st = NULL;
   gp_rc rc = GP_OK;
-  if (sqlite3_prepare_v2(db,
+  if ((rc = gp_queue_prepare(q,
                          "INSERT OR REPLACE INTO summaries (job_id, nu_m, nu_m_fallback, "
                          "phi0_measured, theta_deg, theta_std, n_theta, Ls_slope, Ls_slope_err, "
                          "Ls_predicted, n_Ls, Ky, Ky_std, Kz, Kz_std, n_K, Kz_fit, Kz_fit_err, "
@@ -171,10 +129,8 @@ static gp_rc summary_put(sqlite3 *db, int64_t id, const gp_summary *m, gp_error 
                          "?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, "
                          "?20, ?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28, ?29, ?30, ?31, ?32, ?33, "
                          "?34, ?35, ?36, ?37, ?38, ?39)",
-                         -1, &st, NULL) != SQLITE_OK) {
-    rc = gp_db_error(db, err, "write summary");
+                         &st, "write summary", err)) != GP_OK)
     goto end;
-  }
   sqlite3_bind_int64(st, 1, id);
   bind_d(st, 2, m->nu_m);
   sqlite3_bind_int(st, 3, m->nu_m_fallback);
@@ -215,7 +171,7 @@ static gp_rc summary_put(sqlite3 *db, int64_t id, const gp_summary *m, gp_error 
   bind_d(st, 38, m->L_direct_max);
   if (m->note[0]) sqlite3_bind_text(st, 39, m->note, -1, SQLITE_TRANSIENT);
   else sqlite3_bind_null(st, 39);
-  if (sqlite3_step(st) != SQLITE_DONE) rc = gp_db_error(db, err, "write summary");
+  rc = gp_queue_step_done(q, st, "write summary", err);
 end:
   sqlite3_finalize(st);
   return rc;
@@ -223,57 +179,33 @@ end:
 
 gp_rc gp_store_finish(gp_queue *q, int64_t id, const char *worker, const gp_run *run,
                       const gp_summary *sum, int *mine, gp_error *err) {
-  sqlite3 *db = gp_queue_db(q);
-  sqlite3_stmt *st = NULL;
-  gp_rc rc = GP_OK;
-  int in_tx = 0;
-  double now = gp_now();
+  sqlite3_stmt *st = NULL, *d = NULL;
   *mine = 0;
-  if ((rc = gp_queue_exec(q, "BEGIN IMMEDIATE", err)) != GP_OK) goto end;
-  in_tx = 1;
-  if ((rc = owned(db,
-                  "UPDATE jobs SET state = 'done', worker = NULL, lease_expires = NULL, "
-                  "finished_at = ?3, heartbeat_at = ?4, last_error = NULL "
-                  "WHERE id = ?1 AND worker = ?2 AND state = 'running'",
-                  id, worker, now, now, mine, err)) != GP_OK || !*mine)
-    goto end;
-  if (sqlite3_prepare_v2(db, SAMPLE_SQL, -1, &st, NULL) != SQLITE_OK) {
-    rc = gp_db_error(db, err, "write sample");
-    goto end;
-  }
+  gp_rc rc = gp_queue_begin(q, err);
+  if (rc != GP_OK) return rc;
+  if ((rc = gp_queue_finish(q, id, worker, mine, err)) != GP_OK || !*mine) goto end;
+  if ((rc = gp_queue_prepare(q, SAMPLE_SQL, &st, "write sample", err)) != GP_OK) goto end;
   const gp_observer *o = gp_run_observer(run);
   size_t ns = gp_observer_count(o);
   for (size_t i = 0; i < ns; i++) {
     const gp_sample *s = gp_observer_get(o, i);
-    if ((rc = sample_put(db, st, id, i, s, &s->front, 1, err)) != GP_OK) goto end;
+    if ((rc = sample_put(q, st, id, i, s, &s->front, 1, err)) != GP_OK) goto end;
   }
   /* Rows of steps this run does not have (none unless the run changed). */
-  {
-    sqlite3_stmt *d = NULL;
-    if (sqlite3_prepare_v2(db, "DELETE FROM sample_data WHERE job_id = ? AND final = 0", -1,
-                           &d, NULL) != SQLITE_OK) {
-      rc = gp_db_error(db, err, "clean samples");
-      goto end;
-    }
-    sqlite3_bind_int64(d, 1, id);
-    int r = sqlite3_step(d);
-    sqlite3_finalize(d);
-    if (r != SQLITE_DONE) {
-      rc = gp_db_error(db, err, "clean samples");
-      goto end;
-    }
-  }
-  if ((rc = profiles_put(db, id, o, err)) != GP_OK) goto end;
-  if ((rc = summary_put(db, id, sum, err)) != GP_OK) goto end;
+  if ((rc = gp_queue_prepare(q, "DELETE FROM sample_data WHERE job_id = ? AND final = 0", &d,
+                             "clean samples", err)) != GP_OK)
+    goto end;
+  sqlite3_bind_int64(d, 1, id);
+  if ((rc = gp_queue_step_done(q, d, "clean samples", err)) != GP_OK) goto end;
+  if ((rc = profiles_put(q, id, o, err)) != GP_OK) goto end;
+  if ((rc = summary_put(q, id, sum, err)) != GP_OK) goto end;
   char detail[128];
   snprintf(detail, sizeof detail, "%zu samples", ns);
-  if ((rc = gp_queue_event(q, id, worker, "finished", detail, err)) != GP_OK) goto end;
-  rc = gp_queue_exec(q, "COMMIT", err);
-  in_tx = 0;
+  rc = gp_queue_event(q, id, worker, "finished", detail, err);
 end:
-  if (in_tx) sqlite3_exec(db, "ROLLBACK", NULL, NULL, NULL);
   sqlite3_finalize(st);
-  return rc;
+  sqlite3_finalize(d);
+  return gp_queue_end(q, rc, err);
 }
 
 /* Column c of st as a double, NaN for NULL (the store's rule for NaN). */
@@ -282,29 +214,24 @@ static double col_d(sqlite3_stmt *st, int c) {
 }
 
 /* The samples and profiles of job id, read back into o in step order. */
-static gp_rc observer_load(sqlite3 *db, int64_t id, const gp_params *p, gp_observer *o,
+static gp_rc observer_load(gp_queue *q, int64_t id, const gp_params *p, gp_observer *o,
                            gp_error *err) {
   sqlite3_stmt *ss = NULL, *ps = NULL;
   gp_profile pr = {0, 0.0, NULL};
   gp_rc rc = GP_OK;
-  if (sqlite3_prepare_v2(db,
-                         "SELECT step, t, s, sigma_p, sigma_p_now, max_overlap, ekin, "
-                         "n_contacts, top_contact_x FROM sample_data WHERE job_id = ?1 "
-                         "ORDER BY step",
-                         -1, &ss, NULL) != SQLITE_OK) {
-    rc = gp_db_error(db, err, "read samples");
+  if ((rc = gp_queue_prepare(q,
+                             "SELECT step, t, s, sigma_p, sigma_p_now, max_overlap, ekin, "
+                             "n_contacts, top_contact_x FROM sample_data WHERE job_id = ?1 "
+                             "ORDER BY step",
+                             &ss, "read samples", err)) != GP_OK)
     goto end;
-  }
   char sql[1024], cols[768] = "";
   size_t cl = 0;
   for (int f = 0; f < GP_NFIELDS; f++)
     cl += (size_t)snprintf(cols + cl, sizeof cols - cl, ", \"%s\"", gp_field_name((gp_field)f));
   snprintf(sql, sizeof sql,
            "SELECT k%s FROM profile_data WHERE job_id = ?1 AND step = ?2 ORDER BY k", cols);
-  if (sqlite3_prepare_v2(db, sql, -1, &ps, NULL) != SQLITE_OK) {
-    rc = gp_db_error(db, err, "read profiles");
-    goto end;
-  }
+  if ((rc = gp_queue_prepare(q, sql, &ps, "read profiles", err)) != GP_OK) goto end;
   sqlite3_bind_int64(ss, 1, id);
   int r;
   while ((r = sqlite3_step(ss)) == SQLITE_ROW) {
@@ -342,7 +269,7 @@ static gp_rc observer_load(sqlite3 *db, int64_t id, const gp_params *p, gp_obser
       nb++;
     }
     if (r != SQLITE_DONE) {
-      rc = gp_db_error(db, err, "read profiles");
+      rc = gp_queue_error(q, err, "read profiles");
       goto end;
     }
     if (nb == 0) {
@@ -353,7 +280,7 @@ static gp_rc observer_load(sqlite3 *db, int64_t id, const gp_params *p, gp_obser
     gp_profile view = {nb, p->cg_dx, pr.v};
     if ((rc = gp_observer_restore(o, &smp, &view, err)) != GP_OK) goto end;
   }
-  if (r != SQLITE_DONE) rc = gp_db_error(db, err, "read samples");
+  if (r != SQLITE_DONE) rc = gp_queue_error(q, err, "read samples");
 end:
   gp_profile_free(&pr);
   sqlite3_finalize(ss);
@@ -362,14 +289,12 @@ end:
 }
 
 gp_rc gp_store_resummarize(gp_queue *q, int64_t id, gp_summary *sum, gp_error *err) {
-  sqlite3 *db = gp_queue_db(q);
   sqlite3_stmt *st = NULL;
   gp_observer *o = NULL;
-  gp_rc rc = GP_OK;
-  int in_tx = 0, found = 0;
+  int found = 0;
   gp_job job;
-  if ((rc = gp_queue_exec(q, "BEGIN IMMEDIATE", err)) != GP_OK) goto end;
-  in_tx = 1;
+  gp_rc rc = gp_queue_begin(q, err);
+  if (rc != GP_OK) return rc;
   if ((rc = gp_queue_get(q, id, &job, &found, err)) != GP_OK) goto end;
   if (!found) {
     rc = gp_error_set(err, GP_ERR_INVALID, "job %lld: no such job", (long long)id);
@@ -381,27 +306,21 @@ gp_rc gp_store_resummarize(gp_queue *q, int64_t id, gp_summary *sum, gp_error *e
     goto end;
   }
   o = gp_observer_create(&job.p);
-  if ((rc = observer_load(db, id, &job.p, o, err)) != GP_OK) goto end;
+  if ((rc = observer_load(q, id, &job.p, o, err)) != GP_OK) goto end;
   if ((rc = gp_observer_analyse(o, sum, err)) != GP_OK) goto end;
-  if (sqlite3_prepare_v2(db, SAMPLE_SQL, -1, &st, NULL) != SQLITE_OK) {
-    rc = gp_db_error(db, err, "write sample");
-    goto end;
-  }
+  if ((rc = gp_queue_prepare(q, SAMPLE_SQL, &st, "write sample", err)) != GP_OK) goto end;
   size_t ns = gp_observer_count(o);
   for (size_t i = 0; i < ns; i++) {
     const gp_sample *s = gp_observer_get(o, i);
-    if ((rc = sample_put(db, st, id, i, s, &s->front, 1, err)) != GP_OK) goto end;
+    if ((rc = sample_put(q, st, id, i, s, &s->front, 1, err)) != GP_OK) goto end;
   }
-  if ((rc = summary_put(db, id, sum, err)) != GP_OK) goto end;
+  if ((rc = summary_put(q, id, sum, err)) != GP_OK) goto end;
   char detail[600];
   snprintf(detail, sizeof detail, "%zu samples, by " GP_VERSION " " GP_GIT_REVISION "%s%.500s",
            ns, sum->note[0] ? "; note: " : "", sum->note);
-  if ((rc = gp_queue_event(q, id, NULL, "summarized", detail, err)) != GP_OK) goto end;
-  rc = gp_queue_exec(q, "COMMIT", err);
-  in_tx = 0;
+  rc = gp_queue_event(q, id, NULL, "summarized", detail, err);
 end:
-  if (in_tx) sqlite3_exec(db, "ROLLBACK", NULL, NULL, NULL);
   sqlite3_finalize(st);
   gp_observer_destroy(o);
-  return rc;
+  return gp_queue_end(q, rc, err);
 }

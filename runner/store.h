@@ -26,9 +26,9 @@ gp_rc gp_store_progress(gp_queue *q, int64_t id, const char *worker, double leas
                         const gp_run *run, const gp_pending *pend, size_t n,
                         const gp_progress *pr, int *mine, gp_error *err);
 
-/* In one transaction: mark job id done (if still worker's), upsert every
- * sample row of run with its final front, replace the job's profile rows
- * and write its summary.  *mine as above. */
+/* In one transaction: mark job id done (gp_queue_finish, if still
+ * worker's), upsert every sample row of run with its final front, replace
+ * the job's profile rows and write its summary.  *mine as above. */
 gp_rc gp_store_finish(gp_queue *q, int64_t id, const char *worker, const gp_run *run,
                       const gp_summary *sum, int *mine, gp_error *err);
 

@@ -187,10 +187,10 @@ static void snap_skip(snap_plan *sp) {
  * resumed).  A snapshot file that cannot be read is moved aside to
  * snapshots.h5.refused (kept for inspection) and a new one started; a
  * displacement behind the current step that the file lacks is reported as
- * missed.  Returns 0, or -1 with msg set when the plan cannot be made. */
-static int snap_plan_init(snap_plan *sp, gp_queue *q, const gp_job *job, const gp_run *run,
-                          const char *dir, const char *worker, const gp_worker_opts *o,
-                          char *msg, size_t nmsg) {
+ * missed.  GP_ERR_IO (err says why) when the plan cannot be made. */
+static gp_rc snap_plan_init(snap_plan *sp, gp_queue *q, const gp_job *job, const gp_run *run,
+                            const char *dir, const char *worker, const gp_worker_opts *o,
+                            gp_error *err) {
   gp_error e;
   memset(sp, 0, sizeof *sp);
   snprintf(sp->path, sizeof sp->path, "%s/snapshots.h5", dir);
@@ -199,7 +199,7 @@ static int snap_plan_init(snap_plan *sp, gp_queue *q, const gp_job *job, const g
   const gp_params *rp = gp_sim_params(gp_run_sim(run));
   sp->n = rp->n_snapshot;
   memcpy(sp->s, rp->snapshot, sp->n * sizeof *sp->s);
-  if (sp->n == 0) return 0;
+  if (sp->n == 0) return GP_OK;
   for (size_t k = 0; k < sp->n; k++) sp->step[k] = gp_snapshot_step(run, sp->s[k]);
   if (file_exists(sp->path)) {
     int64_t steps[GP_SNAPSHOT_MAX];
@@ -209,11 +209,10 @@ static int snap_plan_init(snap_plan *sp, gp_queue *q, const gp_job *job, const g
       snprintf(aside, sizeof aside, "%s.refused", sp->path);
       log_line(o, worker, "job %lld: %s; moved to %s, starting a new snapshot file",
                (long long)job->id, e.msg, aside);
-      if (rename(sp->path, aside) != 0) {
-        snprintf(msg, nmsg, "snapshot file %s refused (%s) and cannot be moved aside: %s",
-                 sp->path, e.msg, strerror(errno));
-        return -1;
-      }
+      if (rename(sp->path, aside) != 0)
+        return gp_error_set(err, GP_ERR_IO,
+                            "snapshot file %s refused (%s) and cannot be moved aside: %s",
+                            sp->path, e.msg, strerror(errno));
       gp_queue_event(q, job->id, worker, "snapshots_refused", e.msg, NULL);
       nf = 0;
     }
@@ -233,7 +232,7 @@ static int snap_plan_init(snap_plan *sp, gp_queue *q, const gp_job *job, const g
     }
     sp->next++;
   }
-  return 0;
+  return GP_OK;
 }
 
 /* Steps the run may go before the next snapshot (INT64_MAX when none is left). */
@@ -242,19 +241,17 @@ static int64_t snap_room(const snap_plan *sp, const gp_run *run) {
   return sp->step[sp->next] - gp_sim_step_count(gp_run_sim(run));
 }
 
-/* Take the snapshot due at the run's current step, if any.  Returns 0, or
- * -1 with msg set when a frame cannot be written (the job then fails, and
- * a retry resumes from the checkpoint before it and takes it again). */
-static int snap_take(snap_plan *sp, gp_queue *q, const gp_job *job, const gp_run *run,
-                     const char *worker, const gp_worker_opts *o, char *msg, size_t nmsg) {
+/* Take the snapshot due at the run's current step, if any.  An error (err
+ * set) when a frame cannot be written: the job then fails, and a retry
+ * resumes from the checkpoint before it and takes it again. */
+static gp_rc snap_take(snap_plan *sp, gp_queue *q, const gp_job *job, const gp_run *run,
+                       const char *worker, const gp_worker_opts *o, gp_error *err) {
   gp_error e;
   const gp_sim *sim = gp_run_sim(run);
   while (sp->next < sp->n && sp->step[sp->next] == gp_sim_step_count(sim)) {
-    if (gp_snapshot_append(run, sp->path, &e) != GP_OK) {
-      snprintf(msg, nmsg, "snapshot at s = %g (step %lld): %s", sp->s[sp->next],
-               (long long)sp->step[sp->next], e.msg);
-      return -1;
-    }
+    if (gp_snapshot_append(run, sp->path, &e) != GP_OK)
+      return gp_error_set(err, e.rc, "snapshot at s = %g (step %lld): %s", sp->s[sp->next],
+                          (long long)sp->step[sp->next], e.msg);
     sp->nframes++;
     int kind, nth;
     fault_config(&kind, &nth);
@@ -269,7 +266,7 @@ static int snap_take(snap_plan *sp, gp_queue *q, const gp_job *job, const gp_run
     sp->next++;
     snap_skip(sp);
   }
-  return 0;
+  return GP_OK;
 }
 
 /* Run one claimed job to an outcome. */
@@ -287,8 +284,8 @@ static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
   gp_queue_job_dir(q, job->id, dir, sizeof dir);
   snprintf(ckpt, sizeof ckpt, "%s/checkpoint.h5", dir);
   snprintf(prev, sizeof prev, "%s.prev", ckpt);
-  if (gp_mkdir_p(dir) != 0) {
-    snprintf(msg, sizeof msg, "run directory %s: cannot create: %s", dir, strerror(errno));
+  if (gp_mkdir_p(dir, &e) != GP_OK) {
+    snprintf(msg, sizeof msg, "run directory %s: cannot create: %s", dir, e.msg);
     goto fail;
   }
   if ((*dbrc = gp_queue_set_checkpoint(q, job->id, ckpt, err)) != GP_OK) goto end;
@@ -325,9 +322,9 @@ static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
   const gp_sim *sim = gp_run_sim(run);
   gp_particles parts;
   gp_sim_particles(sim, &parts);
-  if (snap_plan_init(&snaps, q, job, run, dir, worker, o, msg, sizeof msg) != 0) goto fail;
+  if (snap_plan_init(&snaps, q, job, run, dir, worker, o, &e) != GP_OK) goto fail_e;
   if (snaps.n && (*dbrc = gp_queue_set_snapshots(q, job->id, snaps.path, err)) != GP_OK) goto end;
-  if (snap_take(&snaps, q, job, run, worker, o, msg, sizeof msg) != 0) goto fail;
+  if (snap_take(&snaps, q, job, run, worker, o, &e) != GP_OK) goto fail_e;
   int64_t last_step = gp_run_last_step(run);
   /* Chunks of about `target` seconds, so heartbeats (every lease/3, at most 5 s) and
    * signals are seen in time.  The chunk at most doubles from one to the
@@ -354,7 +351,7 @@ static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
       snprintf(msg, sizeof msg, "step %lld: %s", (long long)gp_sim_step_count(sim), e.msg);
       goto fail;
     }
-    if (snap_take(&snaps, q, job, run, worker, o, msg, sizeof msg) != 0) goto fail;
+    if (snap_take(&snaps, q, job, run, worker, o, &e) != GP_OK) goto fail_e;
     if (steps > 0 && t1 > t0) {
       double sps = (double)steps / (t1 - t0);
       rate = (double)parts.n * sps;
@@ -453,6 +450,8 @@ static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
     out = JOB_DONE;
   }
   goto end;
+fail_e:
+  snprintf(msg, sizeof msg, "%s", e.msg);
 fail:
   log_line(o, worker, "job %lld failed: %s", (long long)job->id, msg);
   *dbrc = gp_queue_fail(q, job->id, worker, msg, err);
