@@ -20,18 +20,37 @@ endforeach()
 string(APPEND GP_SCHEMA_C "};\nconst int gp_schema_count = ${GP_SCHEMA_N};\n")
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/schema_sql.c CONTENT "${GP_SCHEMA_C}")
 
+# As in the engine, two builds of the library from one set of objects:
+# grainpress_runner (the grainpress binary) and grainpress_runner_fault with
+# worker.c's GP_FAULT hooks, linked into the test-only binary
+# grainpress-fault (EXCLUDE_FROM_ALL: built because the tests use it).
 file(GLOB GP_RUNNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
-list(FILTER GP_RUNNER_SOURCES EXCLUDE REGEX ".*/main\\.c$")
-add_library(grainpress_runner STATIC ${GP_RUNNER_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/schema_sql.c)
-target_include_directories(grainpress_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(grainpress_runner PRIVATE
-  GP_VERSION="${PROJECT_VERSION}" GP_GIT_REVISION="${GP_GIT_REVISION}"
-  GP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(grainpress_runner PUBLIC grainpress_engine SQLite::SQLite3 PkgConfig::INIH)
+list(FILTER GP_RUNNER_SOURCES EXCLUDE REGEX ".*/(main|worker)\\.c$")
+add_library(grainpress_runner_objects OBJECT ${GP_RUNNER_SOURCES}
+            ${CMAKE_CURRENT_BINARY_DIR}/schema_sql.c)
+function(gp_runner_settings target engine)
+  target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE
+    GP_VERSION="${PROJECT_VERSION}" GP_GIT_REVISION="${GP_GIT_REVISION}"
+    GP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_link_libraries(${target} PUBLIC ${engine} SQLite::SQLite3 PkgConfig::INIH)
+endfunction()
+gp_runner_settings(grainpress_runner_objects grainpress_engine)
+add_library(grainpress_runner STATIC $<TARGET_OBJECTS:grainpress_runner_objects>
+            ${CMAKE_CURRENT_SOURCE_DIR}/worker.c)
+gp_runner_settings(grainpress_runner grainpress_engine)
+add_library(grainpress_runner_fault STATIC EXCLUDE_FROM_ALL
+            $<TARGET_OBJECTS:grainpress_runner_objects> ${CMAKE_CURRENT_SOURCE_DIR}/worker.c)
+gp_runner_settings(grainpress_runner_fault grainpress_engine_fault)
+target_compile_definitions(grainpress_runner_fault PRIVATE GP_FAULT_INJECTION=1)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.c)
   add_executable(grainpress main.c)
   target_link_libraries(grainpress PRIVATE grainpress_runner)
-  target_compile_definitions(grainpress PRIVATE GP_VERSION="${PROJECT_VERSION}"
-    GP_GIT_REVISION="${GP_GIT_REVISION}")
-  set_target_properties(grainpress PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  add_executable(grainpress-fault EXCLUDE_FROM_ALL main.c)
+  target_link_libraries(grainpress-fault PRIVATE grainpress_runner_fault)
+  foreach(t grainpress grainpress-fault)
+    target_compile_definitions(${t} PRIVATE GP_VERSION="${PROJECT_VERSION}"
+      GP_GIT_REVISION="${GP_GIT_REVISION}")
+    set_target_properties(${t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  endforeach()
 endif()

@@ -3,7 +3,9 @@
  * this process can die at any instruction and another worker picks the
  * job up from the newest checkpoint once the lease expires.
  *
- * Test hook (never set in production): GP_FAULT=ckpt-kill:N dies by
+ * Test hooks, compiled only into the test build (GP_FAULT_INJECTION: the
+ * grainpress-fault binary the kill, failure and snapshot tests run, not
+ * the grainpress users run): GP_FAULT=ckpt-kill:N dies by
  * SIGKILL in the middle of writing the Nth checkpoint (a half-written
  * checkpoint.h5.tmp is left behind); GP_FAULT=ckpt-torn:N writes the Nth
  * checkpoint, tears checkpoint.h5 to half its size and dies, so the next
@@ -96,6 +98,9 @@ static void log_line(const gp_worker_opts *o, const char *worker, const char *fm
   fprintf(stderr, "%s%s [%s] %s\n", o->progress ? "\r\033[K" : "", ts, worker, msg);
 }
 
+#ifdef GP_FAULT_INJECTION
+/* ---- fault hooks (the test build only: grainpress-fault) ------------------ */
+
 /* Parse GP_FAULT ("ckpt-kill:N" / "ckpt-torn:N" / "snap-kill:N"). */
 static void fault_config(int *kind, int *nth) {
   const char *f = getenv("GP_FAULT");
@@ -148,6 +153,26 @@ static gp_rc checkpoint_save(const gp_run *run, const char *path, int64_t id, in
   }
   return rc;
 }
+
+/* After the snapshot append that makes sp->appended frames: snap-kill:N. */
+static void snap_fault(int appended) {
+  int kind, nth;
+  fault_config(&kind, &nth);
+  if (kind == 3 && appended == nth) raise(SIGKILL);
+}
+#else
+/* Save the checkpoint of job id (count: checkpoints so far, for the test
+ * build's fault hooks). */
+static gp_rc checkpoint_save(const gp_run *run, const char *path, int64_t id, int *count,
+                             gp_error *err) {
+  char what[64];
+  snprintf(what, sizeof what, "job %lld", (long long)id);
+  gp_provenance prov = {what};
+  (*count)++;
+  return gp_checkpoint_save(run, path, &prov, err);
+}
+#define snap_fault(appended) ((void)(appended))
+#endif
 
 static void fmt_eta(double s, char *buf, size_t n) {
   if (!isfinite(s) || s < 0) {
@@ -253,9 +278,7 @@ static gp_rc snap_take(snap_plan *sp, gp_queue *q, const gp_job *job, const gp_r
       return gp_error_set(err, e.rc, "snapshot at s = %g (step %lld): %s", sp->s[sp->next],
                           (long long)sp->step[sp->next], e.msg);
     sp->nframes++;
-    int kind, nth;
-    fault_config(&kind, &nth);
-    if (kind == 3 && ++sp->appended == nth) raise(SIGKILL);
+    snap_fault(++sp->appended);
     char d[1300];
     snprintf(d, sizeof d, "s = %g (step %lld, piston at %.6g): frame %zu of %s",
              sp->s[sp->next], (long long)sp->step[sp->next], gp_sim_piston_x(sim), sp->nframes,

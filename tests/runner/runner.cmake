@@ -15,12 +15,18 @@ endif()
 find_program(GP_BASH bash)
 find_program(GP_SQLITE3 sqlite3)
 if(GP_BASH AND GP_SQLITE3)
+  # kill.sh and failures.sh set GP_FAULT: they run grainpress-fault, the
+  # test build with the worker's fault hooks (runner/CMakeLists.txt).
   foreach(name enqueue_cli workers kill resume_signal smoke priority_cancel failures summarize cost)
     if(NOT EXISTS ${CMAKE_CURRENT_LIST_DIR}/${name}.sh)
       continue()
     endif()
+    set(bin grainpress)
+    if(name STREQUAL "kill" OR name STREQUAL "failures")
+      set(bin grainpress-fault)
+    endif()
     add_test(NAME runner_${name}
-             COMMAND ${GP_BASH} ${CMAKE_CURRENT_LIST_DIR}/${name}.sh $<TARGET_FILE:grainpress>
+             COMMAND ${GP_BASH} ${CMAKE_CURRENT_LIST_DIR}/${name}.sh $<TARGET_FILE:${bin}>
                      ${CMAKE_SOURCE_DIR})
     set_tests_properties(runner_${name} PROPERTIES LABELS runner TIMEOUT 600
                          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -277,7 +277,7 @@ static gp_rc write_file(const gp_run *r, const char *fname, const char *label,
                       strerror(errno));
     goto end;
   }
-  {
+  if (gp_h5_fault_hook) {
     char point[640];
     snprintf(point, sizeof point, "create %s", fname);
     if ((rc = gp_h5_fault(err, point))) goto end;

@@ -32,6 +32,7 @@
  * one chunk (one checksum, one I/O), small enough for any chunk cache. */
 #define GP_H5_CHUNK_BYTES (4u << 20)
 
+#ifdef GP_FAULT_INJECTION
 int (*gp_h5_fault_hook)(const char *point) = NULL;
 
 gp_rc gp_h5_fault(gp_error *err, const char *point) {
@@ -39,6 +40,7 @@ gp_rc gp_h5_fault(gp_error *err, const char *point) {
     return gp_error_set(err, GP_ERR_IO, "injected failure at %s", point);
   return GP_OK;
 }
+#endif
 
 void gp_h5_quiet(void) { H5Eset_auto2(H5E_DEFAULT, NULL, NULL); }
 

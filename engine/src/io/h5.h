@@ -27,16 +27,29 @@ typedef struct gp_h5 {
 
 #define GP_H5_FNV_OFFSET 0xcbf29ce484222325ULL
 
-/* Fault injection for tests (SQLite's test6.c idea): when set, called at
- * each named point of a write, e.g. "create /path/x.h5.tmp", "dataset
- * /particles/grains/position/value", "fsynced /path/x.h5.tmp", "removed
- * prev", "linked prev", "renamed".  A non-zero return makes the write fail
- * there (GP_ERR_IO "injected failure at POINT"); the hook may also kill the
- * process, to leave the files as a crash at that point would.  NULL (the
- * default) in every program but the fault tests; not thread-safe. */
+/* Fault injection for tests (SQLite's test6.c idea), compiled only into
+ * the test build of the engine (GP_FAULT_INJECTION, the library
+ * grainpress_engine_fault that the tests link); in the library users get
+ * the hook is the constant NULL and every fault point compiles away.
+ * When set, called at each named point of a write, e.g. "create
+ * /path/x.h5.tmp", "dataset /particles/grains/position/value", "fsynced
+ * /path/x.h5.tmp", "removed prev", "linked prev", "renamed".  A non-zero
+ * return makes the write fail there (GP_ERR_IO "injected failure at
+ * POINT"); the hook may also kill the process, to leave the files as a
+ * crash at that point would.  NULL (the default) in every program but the
+ * fault tests; not thread-safe. */
+#ifdef GP_FAULT_INJECTION
 extern int (*gp_h5_fault_hook)(const char *point);
 /* GP_OK, or the injected failure at point (err set). */
 gp_rc gp_h5_fault(gp_error *err, const char *point);
+#else
+#define gp_h5_fault_hook ((int (*)(const char *))0)
+static inline gp_rc gp_h5_fault(gp_error *err, const char *point) {
+  (void)err;
+  (void)point;
+  return GP_OK;
+}
+#endif
 
 /* Silence HDF5's automatic error printing (we write our own messages). */
 void gp_h5_quiet(void);
