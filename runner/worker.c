@@ -292,196 +292,292 @@ static gp_rc snap_take(snap_plan *sp, gp_queue *q, const gp_job *job, const gp_r
   return GP_OK;
 }
 
-/* Run one claimed job to an outcome. */
-static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
-                           const gp_worker_opts *o, gp_error *err, gp_rc *dbrc) {
-  job_outcome out = JOB_FAILED;
-  gp_run *run = NULL;
-  gp_error e;
-  cb_ctx cb = {NULL, 0, 0, NAN, NAN};
-  char dir[1024], ckpt[1100], prev[1200], msg[4096];
-  int nckpt = 0, mine = 1;
+/* ---- one job, in named steps -------------------------------------------
+ * job_run: job_open (run directory, resume or start) -> job_snapshots_plan
+ * -> job_chunk, job_report and job_checkpoint until done or stopped ->
+ * job_finish.  Each step returns a gp_rc: GP_ERR_DB is a database error
+ * (in err; the worker stops), any other error fails the job with the
+ * message in c->msg. */
+
+/* One claimed job while it runs. */
+typedef struct job_ctx {
+  gp_queue *q;
+  const gp_job *job;
+  const char *worker;
+  const gp_worker_opts *o;
+  char dir[1024], ckpt[1100], prev[1200];
+  char msg[4096]; /* why the job failed */
+  gp_run *run;
+  size_t n;       /* grains */
+  cb_ctx cb;
   snap_plan snaps;
-  memset(&snaps, 0, sizeof snaps);
-  *dbrc = GP_OK;
-  gp_queue_job_dir(q, job->id, dir, sizeof dir);
-  snprintf(ckpt, sizeof ckpt, "%s/checkpoint.h5", dir);
-  snprintf(prev, sizeof prev, "%s.prev", ckpt);
-  if (gp_mkdir_p(dir, &e) != GP_OK) {
-    snprintf(msg, sizeof msg, "run directory %s: cannot create: %s", dir, e.msg);
-    goto fail;
-  }
-  if ((*dbrc = gp_queue_set_checkpoint(q, job->id, ckpt, err)) != GP_OK) goto end;
-
-  if (file_exists(ckpt) || file_exists(prev)) {
-    int used_prev = 0;
-    if (gp_checkpoint_load(ckpt, o->threads, &run, &used_prev, &e) != GP_OK) {
-      snprintf(msg, sizeof msg, "checkpoint %s unreadable and no usable older one: %s", ckpt,
-               e.msg);
-      goto fail;
-    }
-    char hex[17];
-    gp_params_hash(gp_sim_params(gp_run_sim(run)), hex);
-    if (strcmp(hex, job->hash) != 0) {
-      snprintf(msg, sizeof msg, "checkpoint %s holds parameters with hash %s, the job's is %s",
-               ckpt, hex, job->hash);
-      goto fail;
-    }
-    log_line(o, worker, "job %lld: resuming from %s at step %lld%s%s", (long long)job->id,
-             used_prev ? "checkpoint.h5.prev" : "checkpoint.h5",
-             (long long)gp_sim_step_count(gp_run_sim(run)), used_prev ? " (newest refused: " : "",
-             used_prev ? "see show)" : "");
-    if (used_prev) {
-      gp_error_prefix(&e, "checkpoint.h5 refused, resumed from .prev: ");
-      gp_queue_event(q, job->id, worker, "resumed_prev", e.msg, NULL);
-    }
-  } else {
-    if (gp_run_create(&job->p, o->threads, &run, &e) != GP_OK) {
-      snprintf(msg, sizeof msg, "%s", e.msg);
-      goto fail;
-    }
-  }
-
-  const gp_sim *sim = gp_run_sim(run);
-  gp_particles parts;
-  gp_sim_particles(sim, &parts);
-  if (snap_plan_init(&snaps, q, job, run, dir, worker, o, &e) != GP_OK) goto fail_e;
-  if (snaps.n && (*dbrc = gp_queue_set_snapshots(q, job->id, snaps.path, err)) != GP_OK) goto end;
-  if (snap_take(&snaps, q, job, run, worker, o, &e) != GP_OK) goto fail_e;
-  int64_t last_step = gp_run_last_step(run);
-  /* Chunks of about `target` seconds, so heartbeats (every lease/3, at most 5 s) and
-   * signals are seen in time.  The chunk at most doubles from one to the
-   * next: the free fall of the settling costs far less per step than the
-   * packed bed does, and a rate measured there would overshoot.  t_hb = 0
-   * renews the lease after the first chunk: the fill or the load may have
-   * taken a good part of the lease the claim started. */
-  int64_t chunk = 50;
-  double target = fmin(0.25, o->lease_s / 20.0);
-  double t_hb = 0, t_ckpt = gp_now(), t_line = 0, rate = NAN;
+  int nckpt;
+  /* Chunks of about `target` seconds, so heartbeats (every lease/3, at most
+   * 5 s) and signals are seen in time.  The chunk at most doubles from one
+   * to the next: the free fall of the settling costs far less per step than
+   * the packed bed does, and a rate measured there would overshoot.
+   * t_hb = 0 renews the lease after the first chunk: the fill or the load
+   * may have taken a good part of the lease the claim started. */
+  int64_t chunk;
+  double target, t_hb, t_ckpt, t_line, rate;
   /* Heartbeat (lease, progress and the new sample rows) every third of the
    * lease, and at least every 5 s so that status and queries stay current. */
-  double hb_every = fmin(o->lease_s / 3.0, 5.0);
-  int done = gp_run_done(run);
-  while (!done) {
-    int64_t s0 = gp_sim_step_count(sim);
-    double t0 = gp_now();
-    /* stop exactly at the next snapshot's step */
-    int64_t room = snap_room(&snaps, run);
-    gp_rc rc = gp_run_advance(run, room < chunk ? room : chunk, on_sample, &cb, &done, &e);
-    double t1 = gp_now();
-    int64_t steps = gp_sim_step_count(sim) - s0;
-    if (rc != GP_OK) {
-      snprintf(msg, sizeof msg, "step %lld: %s", (long long)gp_sim_step_count(sim), e.msg);
-      goto fail;
-    }
-    if (snap_take(&snaps, q, job, run, worker, o, &e) != GP_OK) goto fail_e;
-    if (steps > 0 && t1 > t0) {
-      double sps = (double)steps / (t1 - t0);
-      rate = (double)parts.n * sps;
-      int64_t want = (int64_t)(sps * target);
-      if (want > 2 * chunk) want = 2 * chunk;
-      chunk = want < 10 ? 10 : want > 1000000 ? 1000000 : want;
-    }
-    int stop = gp_worker_stop != 0;
-    int ckpt_due = !done && (stop || t1 - t_ckpt >= o->checkpoint_every);
-    if (stop || ckpt_due || done || t1 - t_hb >= hb_every) {
-      gp_progress pr = {gp_sim_step_count(sim), gp_sim_piston_x(sim), cb.last_L, NAN, rate,
-                        cb.last_L_direct};
-      size_t ns = gp_observer_count(gp_run_observer(run));
-      if (ns) pr.sigma_p = gp_observer_get(gp_run_observer(run), ns - 1)->sigma_p;
-      if ((*dbrc = gp_store_progress(q, job->id, worker, o->lease_s, run, cb.pend, cb.npend, &pr,
-                                     &mine, err)) != GP_OK)
-        goto end;
-      if (!mine) {
-        /* Cancelled (grainpress cancel) or taken over after the lease ran
-         * out: either way not this worker's to write.  The last checkpoint
-         * stays for whoever runs the job next (retry resumes from it). */
-        gp_job now;
-        int found = 0;
-        if (gp_queue_get(q, job->id, &now, &found, NULL) != GP_OK || !found)
-          snprintf(now.state, sizeof now.state, "?");
-        log_line(o, worker, "job %lld: no longer this worker's (%s); dropping it at step %lld, "
-                 "its last checkpoint kept", (long long)job->id,
-                 !strcmp(now.state, "cancelled") ? "cancelled" : "lease lost or taken over",
-                 (long long)gp_sim_step_count(sim));
-        out = JOB_LOST;
-        goto end;
-      }
-      cb.npend = 0;
-      t_hb = t1;
-    }
-    if (ckpt_due) {
-      if (checkpoint_save(run, ckpt, job->id, &nckpt, &e) != GP_OK) {
-        /* A job whose checkpoints cannot be written cannot be interrupted safely. */
-        snprintf(msg, sizeof msg, "writing checkpoint %s: %s", ckpt, e.msg);
-        goto fail;
-      }
-      t_ckpt = gp_now();
-    }
-    if (stop) {
-      if ((*dbrc = gp_queue_release(q, job->id, worker, "signal", err)) != GP_OK) goto end;
-      log_line(o, worker, "job %lld: signal %d: checkpointed at step %lld and released",
-               (long long)job->id, (int)gp_worker_stop, (long long)gp_sim_step_count(sim));
-      out = JOB_STOPPED;
-      goto end;
-    }
-    if (o->progress && t1 - t_line >= 0.5) {
-      char eta[32];
-      int64_t step = gp_sim_step_count(sim);
-      fmt_eta(rate > 0 ? (double)(last_step - step) * (double)parts.n / rate : NAN, eta,
-              sizeof eta);
-      size_t ns = gp_observer_count(gp_run_observer(run));
-      double sp = ns ? gp_observer_get(gp_run_observer(run), ns - 1)->sigma_p : NAN;
-      char Ls[32] = "-", Lds[32] = "-", sps[32] = "-";
-      if (isfinite(cb.last_L)) snprintf(Ls, sizeof Ls, "%.2f", cb.last_L);
-      if (isfinite(cb.last_L_direct)) snprintf(Lds, sizeof Lds, "%.2f", cb.last_L_direct);
-      if (isfinite(sp)) snprintf(sps, sizeof sps, "%.4g", sp);
-      fprintf(stderr, "\r\033[Kjob %lld  s %.2f / %.2f  L %s  L_direct %s  sigma_n^p %s  %.3g "
-              "particle-steps/s  ETA %s", (long long)job->id, gp_sim_piston_x(sim),
-              job->p.s_max, Ls, Lds, sps, rate, eta);
-      t_line = t1;
-    }
+  double hb_every;
+} job_ctx;
+
+/* The job fails with the message fmt (into c->msg); returns GP_ERR_IO
+ * (any error but GP_ERR_DB would do: the job fails, the worker goes on). */
+static gp_rc job_fail(job_ctx *c, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static gp_rc job_fail(job_ctx *c, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(c->msg, sizeof c->msg, fmt, ap);
+  va_end(ap);
+  return GP_ERR_IO;
+}
+
+/* Resume the job from its checkpoint (or the one before it). */
+static gp_rc job_resume(job_ctx *c) {
+  gp_error e;
+  int used_prev = 0;
+  if (gp_checkpoint_load(c->ckpt, c->o->threads, &c->run, &used_prev, &e) != GP_OK)
+    return job_fail(c, "checkpoint %s unreadable and no usable older one: %s", c->ckpt, e.msg);
+  char hex[17];
+  gp_params_hash(gp_sim_params(gp_run_sim(c->run)), hex);
+  if (strcmp(hex, c->job->hash) != 0)
+    return job_fail(c, "checkpoint %s holds parameters with hash %s, the job's is %s", c->ckpt,
+                    hex, c->job->hash);
+  log_line(c->o, c->worker, "job %lld: resuming from %s at step %lld%s%s",
+           (long long)c->job->id, used_prev ? "checkpoint.h5.prev" : "checkpoint.h5",
+           (long long)gp_sim_step_count(gp_run_sim(c->run)),
+           used_prev ? " (newest refused: " : "", used_prev ? "see show)" : "");
+  if (used_prev) {
+    gp_error_prefix(&e, "checkpoint.h5 refused, resumed from .prev: ");
+    gp_queue_event(c->q, c->job->id, c->worker, "resumed_prev", e.msg, NULL);
   }
-  if (snaps.next < snaps.n) {
+  return GP_OK;
+}
+
+/* The run directory, the checkpoint path in the job row, and the run:
+ * resumed when a checkpoint is there, else started. */
+static gp_rc job_open(job_ctx *c, gp_error *err) {
+  gp_error e;
+  gp_rc rc;
+  gp_queue_job_dir(c->q, c->job->id, c->dir, sizeof c->dir);
+  snprintf(c->ckpt, sizeof c->ckpt, "%s/checkpoint.h5", c->dir);
+  snprintf(c->prev, sizeof c->prev, "%s.prev", c->ckpt);
+  if (gp_mkdir_p(c->dir, &e) != GP_OK)
+    return job_fail(c, "run directory %s: cannot create: %s", c->dir, e.msg);
+  if ((rc = gp_queue_set_checkpoint(c->q, c->job->id, c->ckpt, err)) != GP_OK) return rc;
+  if (file_exists(c->ckpt) || file_exists(c->prev)) return job_resume(c);
+  if (gp_run_create(&c->job->p, c->o->threads, &c->run, &e) != GP_OK)
+    return job_fail(c, "%s", e.msg);
+  return GP_OK;
+}
+
+/* Plan the snapshots, record the file in the job row, take one due now. */
+static gp_rc job_snapshots_plan(job_ctx *c, gp_error *err) {
+  gp_error e;
+  gp_rc rc;
+  if (snap_plan_init(&c->snaps, c->q, c->job, c->run, c->dir, c->worker, c->o, &e) != GP_OK)
+    return job_fail(c, "%s", e.msg);
+  if (c->snaps.n &&
+      (rc = gp_queue_set_snapshots(c->q, c->job->id, c->snaps.path, err)) != GP_OK)
+    return rc;
+  if (snap_take(&c->snaps, c->q, c->job, c->run, c->worker, c->o, &e) != GP_OK)
+    return job_fail(c, "%s", e.msg);
+  return GP_OK;
+}
+
+/* Advance one chunk (stopping exactly at the next snapshot's step), take
+ * the snapshot due, and size the next chunk from this one's rate.  *t1 is
+ * the time the advance ended. */
+static gp_rc job_chunk(job_ctx *c, int *done, double *t1) {
+  gp_error e;
+  const gp_sim *sim = gp_run_sim(c->run);
+  int64_t s0 = gp_sim_step_count(sim);
+  double t0 = gp_now();
+  int64_t room = snap_room(&c->snaps, c->run);
+  gp_rc rc = gp_run_advance(c->run, room < c->chunk ? room : c->chunk, on_sample, &c->cb, done,
+                            &e);
+  *t1 = gp_now();
+  int64_t steps = gp_sim_step_count(sim) - s0;
+  if (rc != GP_OK)
+    return job_fail(c, "step %lld: %s", (long long)gp_sim_step_count(sim), e.msg);
+  if (snap_take(&c->snaps, c->q, c->job, c->run, c->worker, c->o, &e) != GP_OK)
+    return job_fail(c, "%s", e.msg);
+  if (steps > 0 && *t1 > t0) {
+    double sps = (double)steps / (*t1 - t0);
+    c->rate = (double)c->n * sps;
+    int64_t want = (int64_t)(sps * c->target);
+    if (want > 2 * c->chunk) want = 2 * c->chunk;
+    c->chunk = want < 10 ? 10 : want > 1000000 ? 1000000 : want;
+  }
+  return GP_OK;
+}
+
+/* The heartbeat: lease, progress and the pending sample rows.  *mine 0:
+ * the job is no longer this worker's (logged here). */
+static gp_rc job_heartbeat(job_ctx *c, double t1, int *mine, gp_error *err) {
+  const gp_sim *sim = gp_run_sim(c->run);
+  const gp_observer *obs = gp_run_observer(c->run);
+  gp_progress pr = {gp_sim_step_count(sim), gp_sim_piston_x(sim), c->cb.last_L, NAN, c->rate,
+                    c->cb.last_L_direct};
+  size_t ns = gp_observer_count(obs);
+  if (ns) pr.sigma_p = gp_observer_get(obs, ns - 1)->sigma_p;
+  gp_rc rc = gp_store_progress(c->q, c->job->id, c->worker, c->o->lease_s, c->run, c->cb.pend,
+                               c->cb.npend, &pr, mine, err);
+  if (rc != GP_OK) return rc;
+  if (!*mine) {
+    /* Cancelled (grainpress cancel) or taken over after the lease ran
+     * out: either way not this worker's to write.  The last checkpoint
+     * stays for whoever runs the job next (retry resumes from it). */
+    gp_job now;
+    int found = 0;
+    if (gp_queue_get(c->q, c->job->id, &now, &found, NULL) != GP_OK || !found)
+      snprintf(now.state, sizeof now.state, "?");
+    log_line(c->o, c->worker,
+             "job %lld: no longer this worker's (%s); dropping it at step %lld, "
+             "its last checkpoint kept", (long long)c->job->id,
+             !strcmp(now.state, "cancelled") ? "cancelled" : "lease lost or taken over",
+             (long long)gp_sim_step_count(sim));
+    return GP_OK;
+  }
+  c->cb.npend = 0;
+  c->t_hb = t1;
+  return GP_OK;
+}
+
+/* Write the checkpoint (the wall-clock cadence or a signal is due). */
+static gp_rc job_checkpoint(job_ctx *c) {
+  gp_error e;
+  if (checkpoint_save(c->run, c->ckpt, c->job->id, &c->nckpt, &e) != GP_OK)
+    /* A job whose checkpoints cannot be written cannot be interrupted safely. */
+    return job_fail(c, "writing checkpoint %s: %s", c->ckpt, e.msg);
+  c->t_ckpt = gp_now();
+  return GP_OK;
+}
+
+/* The live progress line on the terminal (--progress), at most twice a second. */
+static void job_progress_line(job_ctx *c, double t1) {
+  if (!c->o->progress || t1 - c->t_line < 0.5) return;
+  const gp_sim *sim = gp_run_sim(c->run);
+  const gp_observer *obs = gp_run_observer(c->run);
+  char eta[32];
+  int64_t step = gp_sim_step_count(sim);
+  fmt_eta(c->rate > 0 ? (double)(gp_run_last_step(c->run) - step) * (double)c->n / c->rate
+                      : NAN,
+          eta, sizeof eta);
+  size_t ns = gp_observer_count(obs);
+  double sp = ns ? gp_observer_get(obs, ns - 1)->sigma_p : NAN;
+  char Ls[32] = "-", Lds[32] = "-", sps[32] = "-";
+  if (isfinite(c->cb.last_L)) snprintf(Ls, sizeof Ls, "%.2f", c->cb.last_L);
+  if (isfinite(c->cb.last_L_direct)) snprintf(Lds, sizeof Lds, "%.2f", c->cb.last_L_direct);
+  if (isfinite(sp)) snprintf(sps, sizeof sps, "%.4g", sp);
+  fprintf(stderr, "\r\033[Kjob %lld  s %.2f / %.2f  L %s  L_direct %s  sigma_n^p %s  %.3g "
+          "particle-steps/s  ETA %s", (long long)c->job->id, gp_sim_piston_x(sim),
+          c->job->p.s_max, Ls, Lds, sps, c->rate, eta);
+  c->t_line = t1;
+}
+
+/* The run is done: note the snapshots it stopped before, analyse, and
+ * write the results with running -> done in one transaction.  *out
+ * JOB_DONE, or JOB_LOST when the job is no longer this worker's. */
+static gp_rc job_finish(job_ctx *c, job_outcome *out, gp_error *err) {
+  const gp_sim *sim = gp_run_sim(c->run);
+  const snap_plan *sp = &c->snaps;
+  const char *w = c->worker;
+  long long id = (long long)c->job->id;
+  gp_error e;
+  gp_rc rc;
+  int mine = 1;
+  if (sp->next < sp->n) {
     /* the stop criterion (L_stop) came before these displacements */
     char d[300];
     snprintf(d, sizeof d, "%zu of %zu not taken: the run stopped at s = %.6g, before s = %g",
-             snaps.n - snaps.next, snaps.n, gp_sim_piston_x(sim), snaps.s[snaps.next]);
-    log_line(o, worker, "job %lld: snapshots: %s", (long long)job->id, d);
-    gp_queue_event(q, job->id, worker, "snapshot_missed", d, NULL);
+             sp->n - sp->next, sp->n, gp_sim_piston_x(sim), sp->s[sp->next]);
+    log_line(c->o, w, "job %lld: snapshots: %s", id, d);
+    gp_queue_event(c->q, c->job->id, w, "snapshot_missed", d, NULL);
   }
-  {
-    gp_summary sum;
-    if (gp_observer_analyse(gp_run_observer(run), &sum, &e) != GP_OK) {
-      snprintf(msg, sizeof msg, "analysis: %s", e.msg);
-      goto fail;
+  gp_summary sum;
+  if (gp_observer_analyse(gp_run_observer(c->run), &sum, &e) != GP_OK)
+    return job_fail(c, "analysis: %s", e.msg);
+  if ((rc = gp_store_finish(c->q, c->job->id, w, c->run, &sum, &mine, err)) != GP_OK) return rc;
+  if (!mine) {
+    log_line(c->o, w, "job %lld: finished but no longer this worker's; results dropped", id);
+    *out = JOB_LOST;
+    return GP_OK;
+  }
+  log_line(c->o, w, "job %lld done: %d samples, nu_m %.4g, theta %.3g deg, Kz %.3g", id,
+           sum.n_samples, sum.nu_m, sum.theta_deg, sum.Kz);
+  if (sum.note[0]) { /* a value left NaN by a failed fit (a GSL error, not an abort) */
+    log_line(c->o, w, "job %lld: note: %s", id, sum.note);
+    if ((rc = gp_queue_event(c->q, c->job->id, w, "note", sum.note, err)) != GP_OK) return rc;
+  }
+  *out = JOB_DONE;
+  return GP_OK;
+}
+
+/* Run one claimed job to an outcome.  *dbrc: a database error (in err),
+ * which stops the worker. */
+static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
+                           const gp_worker_opts *o, gp_error *err, gp_rc *dbrc) {
+  job_outcome out = JOB_FAILED;
+  job_ctx *c = gp_calloc(1, sizeof *c, "job context");
+  c->q = q;
+  c->job = job;
+  c->worker = worker;
+  c->o = o;
+  c->cb.last_L = NAN;
+  c->cb.last_L_direct = NAN;
+  c->chunk = 50;
+  c->target = fmin(0.25, o->lease_s / 20.0);
+  c->rate = NAN;
+  c->hb_every = fmin(o->lease_s / 3.0, 5.0);
+  gp_rc rc = job_open(c, err);
+  if (rc == GP_OK) {
+    gp_particles parts;
+    gp_sim_particles(gp_run_sim(c->run), &parts);
+    c->n = parts.n;
+    rc = job_snapshots_plan(c, err);
+  }
+  c->t_ckpt = gp_now();
+  int done = rc == GP_OK ? gp_run_done(c->run) : 0;
+  while (rc == GP_OK && !done) {
+    double t1;
+    if ((rc = job_chunk(c, &done, &t1)) != GP_OK) break;
+    int stop = gp_worker_stop != 0;
+    int ckpt_due = !done && (stop || t1 - c->t_ckpt >= o->checkpoint_every);
+    if (stop || ckpt_due || done || t1 - c->t_hb >= c->hb_every) {
+      int mine = 1;
+      if ((rc = job_heartbeat(c, t1, &mine, err)) != GP_OK) break;
+      if (!mine) {
+        out = JOB_LOST;
+        goto end;
+      }
     }
-    if ((*dbrc = gp_store_finish(q, job->id, worker, run, &sum, &mine, err)) != GP_OK) goto end;
-    if (!mine) {
-      log_line(o, worker, "job %lld: finished but no longer this worker's; results dropped",
-               (long long)job->id);
-      out = JOB_LOST;
+    if (ckpt_due && (rc = job_checkpoint(c)) != GP_OK) break;
+    if (stop) {
+      if ((rc = gp_queue_release(q, job->id, worker, "signal", err)) != GP_OK) break;
+      log_line(o, worker, "job %lld: signal %d: checkpointed at step %lld and released",
+               (long long)job->id, (int)gp_worker_stop,
+               (long long)gp_sim_step_count(gp_run_sim(c->run)));
+      out = JOB_STOPPED;
       goto end;
     }
-    log_line(o, worker, "job %lld done: %d samples, nu_m %.4g, theta %.3g deg, Kz %.3g",
-             (long long)job->id, sum.n_samples, sum.nu_m, sum.theta_deg, sum.Kz);
-    if (sum.note[0]) { /* a value left NaN by a failed fit (a GSL error, not an abort) */
-      log_line(o, worker, "job %lld: note: %s", (long long)job->id, sum.note);
-      if ((*dbrc = gp_queue_event(q, job->id, worker, "note", sum.note, err)) != GP_OK)
-        goto end;
-    }
-    out = JOB_DONE;
+    job_progress_line(c, t1);
   }
-  goto end;
-fail_e:
-  snprintf(msg, sizeof msg, "%s", e.msg);
-fail:
-  log_line(o, worker, "job %lld failed: %s", (long long)job->id, msg);
-  *dbrc = gp_queue_fail(q, job->id, worker, msg, err);
-  out = JOB_FAILED;
+  if (rc == GP_OK) rc = job_finish(c, &out, err);
+  if (rc != GP_OK && rc != GP_ERR_DB) {
+    log_line(o, worker, "job %lld failed: %s", (long long)job->id, c->msg);
+    rc = gp_queue_fail(q, job->id, worker, c->msg, err);
+    out = JOB_FAILED;
+  }
 end:
-  gp_run_destroy(run);
-  gp_free(cb.pend);
+  *dbrc = rc;
+  gp_run_destroy(c->run);
+  gp_free(c->cb.pend);
+  gp_free(c);
   return out;
 }
 
