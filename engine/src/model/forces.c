@@ -95,39 +95,46 @@ static __attribute__((noinline)) void wall_contact(const gp_sim *s, const gp_law
   }
 }
 
-GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
-  const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
-  gp_tbuf *tb = &s->tb[tid];
-  const size_t n = s->n;
-  const double W = s->box[1], halfW = 0.5 * W, dt = s->dt, mu_r = s->p.mu_r;
-  gp_law law;
-  law_of(&s->p, &law);
-  double (*restrict tf)[3] = tb->f, (*restrict tt)[3] = tb->tq;
-  memset(tf, 0, n * sizeof *tf);
-  memset(tt, 0, n * sizeof *tt);
+/* What one thread's share of the pairs found: the largest overlap (and its
+ * grains) and the number of touching pairs. */
+typedef struct pair_result {
+  double max_ov;
+  uint32_t ov_i, ov_j;
+  size_t ncontacts;
+} pair_result;
+
+/* Step 1: zero the thread's force and torque buffers and its scalars. */
+GP_HOT_INLINE void tbuf_reset(gp_tbuf *tb, size_t n) {
+  memset(tb->f, 0, n * sizeof *tb->f);
+  memset(tb->tq, 0, n * sizeof *tb->tq);
   tb->nrec = 0;
   tb->piston_fx = 0;
   tb->max_overlap = 0;
   tb->ncontacts = 0;
   tb->bad = -1;
+}
 
+/* Step 2: the thread's share lo..hi-1 of the pair list into its buffers.
+ * A law the block kernel takes (gp_law_blockable) gathers the touching
+ * pairs into a block, runs the law on the block and scatters in pair
+ * order; any other law goes pair by pair through gp_contact_law. */
+GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t lo,
+                               size_t hi, gp_tbuf *tb, pair_result *o) {
+  const double W = s->box[1], halfW = 0.5 * W, dt = s->dt, mu_r = s->p.mu_r;
+  double (*restrict tf)[3] = tb->f, (*restrict tt)[3] = tb->tq;
   const double (*restrict x)[3] = (const double (*)[3])s->x;
   const double *restrict r = s->r;
-  const double rcap = gp_sim_radius_cap_at(s, step); /* growth phase of the fill */
-  gp_nlist *nl = &s->nl;
-  size_t np = nl->npairs;
-  size_t lo = np * (size_t)tid / (size_t)nth, hi = np * (size_t)(tid + 1) / (size_t)nth;
+  const int record = s->record;
+  const uint32_t (*restrict pair)[2] = (const uint32_t (*)[2])s->nl.pair;
+  unsigned char *restrict touching = s->nl.touching;
+  gp_hist *restrict hist = s->nl.hist;
+  const double (*restrict v)[3] = (const double (*)[3])s->v;
+  const double (*restrict w)[3] = (const double (*)[3])s->w;
   /* the thread's running results in locals: the force stores below may alias *tb */
   double max_ov = 0;
   uint32_t ov_i = 0, ov_j = 0;
   size_t ncontacts = 0;
-  const int record = s->record;
-  const uint32_t (*restrict pair)[2] = (const uint32_t (*)[2])nl->pair;
-  unsigned char *restrict touching = nl->touching;
-  gp_hist *restrict hist = nl->hist;
-  const double (*restrict v)[3] = (const double (*)[3])s->v;
-  const double (*restrict w)[3] = (const double (*)[3])s->w;
-  if (gp_law_blockable(&law)) {
+  if (gp_law_blockable(law)) {
     /* gather touching pairs into a block, run the law on the block, scatter in pair order */
     gp_pair_block B;
     size_t bk[GP_BLOCK];
@@ -174,7 +181,7 @@ GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
         if (nb < GP_BLOCK) continue;
       }
       if (nb == 0) continue;
-      gp_contact_block(&law, mu_r, dt, nb, &B);
+      gp_contact_block(law, mu_r, dt, nb, &B);
       for (int e = 0; e < nb; e++) {
         const uint32_t i = bi[e], j = bj[e];
         gp_hist *h = &hist[bk[e]];
@@ -236,7 +243,7 @@ GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
       const double reff = ri * rj / rs;
       double F[3], tP[3], tI[3];
       touching[k] = 1;
-      gp_contact_law(&law, nv, delta, inv, aP, aI, v[i], w[i], v[j], w[j], reff, mu_r, dt,
+      gp_contact_law(law, nv, delta, inv, aP, aI, v[i], w[i], v[j], w[j], reff, mu_r, dt,
                      &hist[k], F, tP, tI);
       for (int a = 0; a < 3; a++) {
         tf[i][a] += F[a];
@@ -258,15 +265,22 @@ GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
       }
     }
   }
-  if (max_ov > 0) {
-    tb->max_overlap = max_ov;
-    tb->ov_i = ov_i;
-    tb->ov_j = ov_j;
-    tb->ov_kind = GP_CONTACT_PAIR;
-  }
-  tb->ncontacts = ncontacts;
-#pragma omp barrier
+  o->max_ov = max_ov;
+  o->ov_i = ov_i;
+  o->ov_j = ov_j;
+  o->ncontacts = ncontacts;
+}
 
+
+/* Step 3 (after the barrier), the per-grain pass over this thread's static
+ * share of the grains: the threads' buffers added in thread order, the
+ * plate, piston and far-wall contacts, gravity, the closing half kick when
+ * step_end, and the health check.  Ends with the loop's implicit barrier. */
+GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_t step,
+                               int step_end, gp_tbuf *tb) {
+  const size_t n = s->n;
+  const double (*restrict x)[3] = (const double (*)[3])s->x;
+  const double *restrict r = s->r;
   const double g = gp_sim_gravity_at(s, step);
   const double xp = gp_sim_piston_at(s, step);
   const double vpist[3] = {gp_sim_piston_speed_at(s, step), 0, 0};
@@ -288,13 +302,13 @@ GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
     const unsigned char *wt = s->wall_touch[i];
     const double hb = x[i][2], htop = D - x[i][2], hp = x[i][0] - xp, hf = X - x[i][0];
     if (hb < ri || wt[GP_CONTACT_BOTTOM - 1])
-      wall_contact(s, &law, i, ri, GP_CONTACT_BOTTOM, n_bot, hb, still, f, t, tb);
+      wall_contact(s, law, i, ri, GP_CONTACT_BOTTOM, n_bot, hb, still, f, t, tb);
     if (htop < ri || wt[GP_CONTACT_TOP - 1])
-      wall_contact(s, &law, i, ri, GP_CONTACT_TOP, n_top, htop, still, f, t, tb);
+      wall_contact(s, law, i, ri, GP_CONTACT_TOP, n_top, htop, still, f, t, tb);
     if (hp < ri || wt[GP_CONTACT_PISTON - 1])
-      wall_contact(s, &law, i, ri, GP_CONTACT_PISTON, n_pis, hp, vpist, f, t, tb);
+      wall_contact(s, law, i, ri, GP_CONTACT_PISTON, n_pis, hp, vpist, f, t, tb);
     if (hf < ri || wt[GP_CONTACT_FAR - 1])
-      wall_contact(s, &law, i, ri, GP_CONTACT_FAR, n_far, hf, still, f, t, tb);
+      wall_contact(s, law, i, ri, GP_CONTACT_FAR, n_far, hf, still, f, t, tb);
     f[2] -= s->m[i] * g;
     memcpy(s->f[i], f, sizeof f);
     memcpy(s->tq[i], t, sizeof t);
@@ -310,11 +324,13 @@ GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
              x[i][0] < X;
     if (!ok && tb->bad < 0) tb->bad = (long)i;
   }
-  /* implicit barrier of the loop above.  Every thread combines the threads'
-   * scalars, in thread order, into the same values and returns the same
-   * verdict, so no barrier is needed after it; thread 0 alone stores them
-   * (and the contact list) in s.  The buffers it reads are rewritten only
-   * after the next step's first barrier, which thread 0 reaches last. */
+}
+
+/* Step 4: combine the threads' scalars, in thread order, into the same
+ * values in every thread; thread 0 alone stores them (and the contact list)
+ * in s.  The buffers it reads are rewritten only after the next step's
+ * first barrier, which thread 0 reaches last.  Returns the verdict. */
+GP_HOT_INLINE int combine(gp_sim *s, int tid, int step_end) {
   double piston_fx = 0, max_overlap = 0;
   long bad = -1;
   for (int b = 0; b < s->ntb; b++) {
@@ -353,6 +369,31 @@ GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
     }
   }
   return bad >= 0 || max_overlap > s->p.overlap_max;
+}
+
+GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
+  const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
+  gp_tbuf *tb = &s->tb[tid];
+  gp_law law;
+  law_of(&s->p, &law);
+  tbuf_reset(tb, s->n);
+  const double rcap = gp_sim_radius_cap_at(s, step); /* growth phase of the fill */
+  const size_t np = s->nl.npairs;
+  const size_t lo = np * (size_t)tid / (size_t)nth, hi = np * (size_t)(tid + 1) / (size_t)nth;
+  pair_result pr;
+  pair_forces(s, &law, rcap, lo, hi, tb, &pr);
+  if (pr.max_ov > 0) {
+    tb->max_overlap = pr.max_ov;
+    tb->ov_i = pr.ov_i;
+    tb->ov_j = pr.ov_j;
+    tb->ov_kind = GP_CONTACT_PAIR;
+  }
+  tb->ncontacts = pr.ncontacts;
+#pragma omp barrier
+  grains_pass(s, &law, rcap, step, step_end, tb);
+  /* implicit barrier of the per-grain loop: every thread now combines the
+   * threads' scalars and returns the same verdict, so no barrier follows */
+  return combine(s, tid, step_end);
 }
 
 void gp_forces_compute(gp_sim *s) {
