@@ -30,6 +30,7 @@
 #include "grainpress/alloc.h"
 #include "grainpress/checkpoint.h"
 #include "grainpress/error.h"
+#include "grainpress/hash.h"
 #include "grainpress/params.h"
 #include "grainpress/observe.h"
 #include "grainpress/run.h"
@@ -194,7 +195,7 @@ static uint64_t bench_state_hash(const gp_sim *s) {
   for (size_t i = 0; i < P.n; i++) where[i] = SIZE_MAX;
   for (size_t i = 0; i < P.n; i++)
     if (P.id[i] < P.n) where[P.id[i]] = i;
-  uint64_t h = 1469598103934665603ull;
+  uint64_t h = GP_FNV1A_OFFSET_JOB;
   for (size_t k = 0; k < P.n; k++) {
     size_t i = where[k];
     double vals[10] = {0};
@@ -208,11 +209,7 @@ static uint64_t bench_state_hash(const gp_sim *s) {
     } else {
       vals[0] = NAN; /* ids not 0..n-1: make it visible */
     }
-    const unsigned char *b = (const unsigned char *)vals;
-    for (size_t j = 0; j < sizeof vals; j++) {
-      h ^= b[j];
-      h *= 1099511628211ull;
-    }
+    h = gp_fnv1a(h, vals, sizeof vals);
   }
   gp_free(where);
   return h;

@@ -17,6 +17,7 @@
 
 #include "grainpress/alloc.h"
 #include "grainpress/checkpoint.h"
+#include "grainpress/hash.h"
 
 #ifndef GP_VERSION
 #define GP_VERSION "unknown"
@@ -403,13 +404,7 @@ gp_rc gp_h5_read_all(gp_h5 *h, hid_t loc) {
 
 /* ---- attributes ------------------------------------------------------ */
 
-static void digest_bytes(uint64_t *d, const void *p, size_t n) {
-  const unsigned char *b = p;
-  for (size_t k = 0; k < n; k++) {
-    *d ^= b[k];
-    *d *= 0x100000001b3ULL;
-  }
-}
+static void digest_bytes(uint64_t *d, const void *p, size_t n) { *d = gp_fnv1a(*d, p, n); }
 
 /* Name, a separator, then the value as 8 little-endian bytes (portable). */
 static void digest_u64(gp_h5 *h, const char *name, uint64_t bits) {

@@ -16,6 +16,7 @@
 #include <hdf5.h>
 
 #include "grainpress/error.h"
+#include "grainpress/hash.h"
 
 /* One open file being written or read. */
 typedef struct gp_h5 {
@@ -25,7 +26,7 @@ typedef struct gp_h5 {
   gp_error *err;
 } gp_h5;
 
-#define GP_H5_FNV_OFFSET 0xcbf29ce484222325ULL
+#define GP_H5_FNV_OFFSET GP_FNV1A_OFFSET /* grainpress/hash.h */
 
 /* Fault injection for tests (SQLite's test6.c idea), compiled only into
  * the test build of the engine (GP_FAULT_INJECTION, the library

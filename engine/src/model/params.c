@@ -3,6 +3,7 @@
  * parses.  The rules for derived values are written in
  * docs/physics.md ("Parameters"). */
 #include "grainpress/params.h"
+#include "grainpress/hash.h"
 #include "model/lattice.h"
 
 #include <errno.h>
@@ -366,10 +367,5 @@ void gp_params_hash(const gp_params *p, char hex[17]) {
   char buf[4096];
   size_t len = gp_params_canonical(p, buf, sizeof buf);
   if (len >= sizeof buf) len = sizeof buf - 1;
-  uint64_t h = 1469598103934665603ULL;
-  for (size_t i = 0; i < len; i++) {
-    h ^= (unsigned char)buf[i];
-    h *= 1099511628211ULL;
-  }
-  snprintf(hex, 17, "%016" PRIx64, h);
+  snprintf(hex, 17, "%016" PRIx64, gp_fnv1a(GP_FNV1A_OFFSET_JOB, buf, len));
 }
