@@ -1,6 +1,7 @@
 /* inspect.c: the commands that read or nudge the queue without running
- * jobs: query (read-only SQL), status, show, cancel and retry, and the
- * table printer they and the demo share.  Options through args.c; the
+ * jobs: query (read-only SQL), status, show, cancel, retry and summarize
+ * (done jobs' summaries again from their rows), and the table printer they
+ * and the demo share.  Options through args.c; the
  * database only through queue.h's small functions. */
 #define _XOPEN_SOURCE 700
 #include "commands.h"
