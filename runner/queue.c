@@ -54,7 +54,8 @@ int gp_queue_changes(const gp_queue *q) { return sqlite3_changes(q->db); }
 gp_rc gp_queue_prepare(gp_queue *q, const char *sql, sqlite3_stmt **st, const char *what,
                        gp_error *err) {
   *st = NULL;
-  if (sqlite3_prepare_v2(q->db, sql, -1, st, NULL) != SQLITE_OK) return gp_db_error(q->db, err, what);
+  if (sqlite3_prepare_v2(q->db, sql, -1, st, NULL) != SQLITE_OK)
+    return gp_db_error(q->db, err, what);
   return GP_OK;
 }
 
@@ -63,7 +64,9 @@ gp_rc gp_queue_step_done(gp_queue *q, sqlite3_stmt *st, const char *what, gp_err
   return GP_OK;
 }
 
-gp_rc gp_queue_begin(gp_queue *q, gp_error *err) { return gp_queue_exec(q, "BEGIN IMMEDIATE", err); }
+gp_rc gp_queue_begin(gp_queue *q, gp_error *err) {
+  return gp_queue_exec(q, "BEGIN IMMEDIATE", err);
+}
 
 gp_rc gp_queue_end(gp_queue *q, gp_rc rc, gp_error *err) {
   if (rc == GP_OK && (rc = gp_queue_exec(q, "COMMIT", err)) == GP_OK) return GP_OK;

@@ -97,9 +97,9 @@ void gp_params_hash(const gp_params *p, char hex[17]);
 
 /* The snapshot list of snapshot_s (the paper's Figures 1 and 4), which
  * gp_params_resolve parses into gp_params.snapshot.  Parse a list such as
- * "5, 10, 20" into s[0..*n-1] (at most max entries): each a finite number in (0, s_max], strictly increasing; "" is an empty
- * list.  Errors name the list, the bad entry and the allowed range; on
- * error *n is 0. */
+ * "5, 10, 20" into s[0..*n-1] (at most max entries): each a finite number
+ * in (0, s_max], strictly increasing; "" is an empty list.  Errors name the
+ * list, the bad entry and the allowed range; on error *n is 0. */
 gp_rc gp_snapshot_list_parse(const char *text, double s_max, double *s, size_t max,
                              size_t *n, gp_error *err);
 
