@@ -125,10 +125,11 @@ static gp_rc summary_put(gp_queue *q, int64_t id, const gp_summary *m, gp_error 
                          "n_fit, sigmaT, sigmaT_std, sigmaT_pred, n_sigmaT, alpha, Z, n_plug, "
                          "max_overlap, n_samples, engine_version, Ls_resid, Ls_fit_slope, "
                          "Ls_fit_slope_err, n_Ls_fit, Kz_fit_meas, Kz_fit_meas_err, Kz_fit_abs, "
-                         "Kz_fit_abs_err, L_direct_max, note) VALUES (?1, ?2, ?3, ?4, ?5, "
+                         "Kz_fit_abs_err, L_direct_max, note, sigmaT_Lfit, sigmaT_Lfit_std, "
+                         "n_sigmaT_Lfit, Kz_fit_Lfit, Kz_fit_Lfit_err) VALUES (?1, ?2, ?3, ?4, ?5, "
                          "?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, "
                          "?20, ?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28, ?29, ?30, ?31, ?32, ?33, "
-                         "?34, ?35, ?36, ?37, ?38, ?39)",
+                         "?34, ?35, ?36, ?37, ?38, ?39, ?40, ?41, ?42, ?43, ?44)",
                          &st, "write summary", err)) != GP_OK)
     goto end;
   sqlite3_bind_int64(st, 1, id);
@@ -171,6 +172,11 @@ static gp_rc summary_put(gp_queue *q, int64_t id, const gp_summary *m, gp_error 
   bind_d(st, 38, m->L_direct_max);
   if (m->note[0]) sqlite3_bind_text(st, 39, m->note, -1, SQLITE_TRANSIENT);
   else sqlite3_bind_null(st, 39);
+  bind_d(st, 40, m->sigmaT_Lfit);
+  bind_d(st, 41, m->sigmaT_Lfit_std);
+  sqlite3_bind_int(st, 42, m->n_sigmaT_Lfit);
+  bind_d(st, 43, m->Kz_fit_Lfit);
+  bind_d(st, 44, m->Kz_fit_Lfit_err);
   rc = gp_queue_step_done(q, st, "write summary", err);
 end:
   sqlite3_finalize(st);

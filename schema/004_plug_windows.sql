@@ -4,7 +4,9 @@
 -- front's L stays in sample_data (NULL before a plug exists).  New summary
 -- columns: the slope of the fitted L beside the direct one, the L(s) fit's
 -- residual, the K_z fit with the measured sigma_T (the paper's recipe for
--- I >= 0.1) and with absolute residuals, the longest plug, and the note
+-- I >= 0.1) and with absolute residuals, the paper's recipe on the
+-- straight-line front's L beside (sigma_T at x = L and the K_z fit), the
+-- longest plug, and the note
 -- that says why a value is NULL.  Running jobs report their direct plug
 -- length beside L.  `grainpress summarize` recomputes older summaries.
 
@@ -18,6 +20,11 @@ ALTER TABLE summaries ADD COLUMN Kz_fit_abs REAL;
 ALTER TABLE summaries ADD COLUMN Kz_fit_abs_err REAL;
 ALTER TABLE summaries ADD COLUMN L_direct_max REAL;
 ALTER TABLE summaries ADD COLUMN note TEXT;
+ALTER TABLE summaries ADD COLUMN sigmaT_Lfit REAL;
+ALTER TABLE summaries ADD COLUMN sigmaT_Lfit_std REAL;
+ALTER TABLE summaries ADD COLUMN n_sigmaT_Lfit INTEGER;
+ALTER TABLE summaries ADD COLUMN Kz_fit_Lfit REAL;
+ALTER TABLE summaries ADD COLUMN Kz_fit_Lfit_err REAL;
 ALTER TABLE jobs ADD COLUMN progress_L_direct REAL;
 
 DROP VIEW fig5_gap;
@@ -34,7 +41,8 @@ SELECT j.id AS job_id, j.sweep, j.D, j.W, j.phi0, j.I, j.seed, j.dt,
        s.sigmaT, s.sigmaT_std, s.sigmaT_pred, s.alpha, s.Z, s.max_overlap,
        s.n_samples, s.nu_m_fallback, s.n_theta, s.n_K, s.n_fit, s.n_sigmaT,
        s.Kz_fit_meas, s.Kz_fit_meas_err, s.Kz_fit_abs, s.Kz_fit_abs_err,
-       s.Ls_resid, s.n_Ls, s.Ls_fit_slope, s.Ls_fit_slope_err, s.L_direct_max, s.note
+       s.Ls_resid, s.n_Ls, s.Ls_fit_slope, s.Ls_fit_slope_err, s.L_direct_max, s.note,
+       s.sigmaT_Lfit, s.sigmaT_Lfit_std, s.n_sigmaT_Lfit, s.Kz_fit_Lfit, s.Kz_fit_Lfit_err
 FROM jobs j JOIN summaries s ON s.job_id = j.id
 WHERE j.state = 'done';
 

@@ -94,6 +94,14 @@ int main(void) {
   CHECK(sm.n_Ls_fit == nt);
   CHECK_NEAR(sm.Ls_fit_slope, phi0 / (1.0 - phi0), 1e-12); /* the lagging line, parallel */
   CHECK_NEAR(sm.L_direct_max, 60.0, 0.0);
+  { /* the paper's recipe on the fitted L: sigma_xx there, over the fitted fronts */
+    double stf = 0;
+    for (int j = 0; j < nw; j++)
+      if (ok[win[j]]) stf += 7.0 + win[j];
+    CHECK(sm.n_sigmaT_Lfit == nt);
+    CHECK_NEAR(sm.sigmaT_Lfit, stf / nt, 1e-12);
+    CHECK(isfinite(sm.Kz_fit_Lfit) && fabs(sm.Kz_fit_Lfit - kz_true) > 1e-3);
+  }
   CHECK_NEAR(sm.Ls_predicted, phi0 / (1.0 - phi0), 1e-15);
   CHECK_REL(sm.sigmaT_pred, gp_sigma_t_pred(&p, nu_m, phi0, tan(th / nt * M_PI / 180.0)), 1e-12);
   CHECK_NEAR(sm.max_overlap, 0.011, 1e-15);

@@ -126,6 +126,11 @@ typedef struct gp_summary {
   double Kz_fit_meas, Kz_fit_meas_err;
   double Kz_fit_abs, Kz_fit_abs_err;
   double sigmaT, sigmaT_std, sigmaT_pred; int n_sigmaT;
+  /* The paper's recipe on the straight-line front's L instead of L_direct:
+   * sigma_xx at x = L over the window samples with a fitted front, and the
+   * K_z fit (predicted sigma_T) on mid-interval fitted L. */
+  double sigmaT_Lfit, sigmaT_Lfit_std; int n_sigmaT_Lfit;
+  double Kz_fit_Lfit, Kz_fit_Lfit_err;
   double alpha, Z; int n_plug;
   double max_overlap;
   double L_direct_max; /* the longest direct plug length of the run */

@@ -224,16 +224,25 @@ static int gp_in_window(const gp_sample *s, double D) {
   return L >= 2.0 * D && L <= 10.0 * D;
 }
 
-size_t gp_summary_fit_pairs(const gp_sample *smp, size_t n, double *L, double *sigma) {
+/* The straight-line front's L (NaN without a fitted front). */
+static double gp_fitted_length(const gp_sample *s) { return s->front.ok ? s->front.L : NAN; }
+
+/* Mid-interval pairs on the plug length len() gives. */
+static size_t gp_fit_pairs_on(const gp_sample *smp, size_t n, double (*len)(const gp_sample *),
+                              double *L, double *sigma) {
   size_t m = 0;
   for (size_t i = 1; i < n; i++) {
-    double a = gp_plug_length(&smp[i - 1]), b = gp_plug_length(&smp[i]);
+    double a = len(&smp[i - 1]), b = len(&smp[i]);
     if (!isfinite(a) || !isfinite(b) || !isfinite(smp[i].sigma_p)) continue;
     L[m] = 0.5 * (a + b);
     sigma[m] = smp[i].sigma_p;
     m++;
   }
   return m;
+}
+
+size_t gp_summary_fit_pairs(const gp_sample *smp, size_t n, double *L, double *sigma) {
+  return gp_fit_pairs_on(smp, n, gp_plug_length, L, sigma);
 }
 
 /* Slope of y(x) by least squares with its standard error and rms residual;
@@ -280,7 +289,7 @@ void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
   out->n_phi0 = n_phi0;
   out->n_samples = (int)n;
 
-  gp_acc th = {0}, ky = {0}, kz = {0}, st = {0}, al = {0}, zz = {0};
+  gp_acc th = {0}, ky = {0}, kz = {0}, st = {0}, stf = {0}, al = {0}, zz = {0};
   size_t cap = n ? n : 1;
   double *xs = gp_malloc(cap * sizeof(double), "summary s");
   double *ys = gp_malloc(cap * sizeof(double), "summary L");
@@ -299,6 +308,7 @@ void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
     if (!gp_in_window(s, D)) continue;
     if (s->front.ok) {
       gp_acc_add(&th, s->front.theta_deg);
+      gp_acc_add(&stf, gp_profile_interp(&pr[i], GP_F_SXX, s->front.L));
       xf[nlf] = s->s;
       yf[nlf] = s->front.L;
       nlf++;
@@ -356,6 +366,9 @@ void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
   out->sigmaT_std = gp_acc_std(&st);
   out->n_sigmaT = st.n;
   out->sigmaT_pred = gp_sigma_t_pred(p, nu_m, phi0, tt);
+  out->sigmaT_Lfit = gp_acc_mean(&stf);
+  out->sigmaT_Lfit_std = gp_acc_std(&stf);
+  out->n_sigmaT_Lfit = stf.n;
 
   size_t nfit = gp_summary_fit_pairs(smp, n, fl, fs);
   size_t nfit_used = 0;
@@ -377,6 +390,13 @@ void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
                    &out->Kz_fit_meas, &out->Kz_fit_meas_err);
   else if (nls > 0)
     gp_note(out, "K_z fit (measured sigma_T)", "no measured sigma_T");
+  /* The paper's recipe as written, on the straight-line front's L: pairs on
+   * its mid-interval value (docs/validation.md compares the two). */
+  out->Kz_fit_Lfit = out->Kz_fit_Lfit_err = NAN;
+  nfit = gp_fit_pairs_on(smp, n, gp_fitted_length, fl, fs);
+  if (tt > 0.0 && nfit > 0)
+    gp_summary_fit(out, "K_z fit (fitted L)", fl, fs, nfit, p, out->sigmaT_pred, 0,
+                   &out->Kz_fit_Lfit, &out->Kz_fit_Lfit_err);
 
   out->alpha = gp_acc_mean(&al);
   out->Z = gp_acc_mean(&zz);
