@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "bench.h"
+#include "cluster.h"
 #include "commands.h"
 #include "grainpress/error.h"
 
@@ -25,6 +26,8 @@ static const char HELP[] =
     "                                          profiles, fig5_gap, fig6_phi0, fig7_inertial)\n"
     "  demo [--jobs N] [FILE]                  enqueue jobs/demo.ini, run 2 workers,\n"
     "                                          print the summary table\n"
+    "  slurm --tasks N [--submit] ...          a Slurm array of N workers (docs/cluster.md)\n"
+    "  ingest [FILE...]                        load the results of Slurm task files\n"
     "  bench                                   the standard benchmark problem\n"
     "\n"
     "Exit status: 0 ok, 1 a job failed or other error, 2 usage or invalid input\n"
@@ -40,7 +43,7 @@ static const cmd CMDS[] = {
     {"status", gp_cmd_status},   {"show", gp_cmd_show},     {"cancel", gp_cmd_cancel},
     {"retry", gp_cmd_retry},     {"query", gp_cmd_query},   {"bench", gp_cmd_bench},
     {"demo", gp_cmd_demo},       {"summarize", gp_cmd_summarize},
-    {"cost", gp_cmd_cost},
+    {"cost", gp_cmd_cost},       {"slurm", gp_cmd_slurm},   {"ingest", gp_cmd_ingest},
 };
 
 int main(int argc, char **argv) {

@@ -13,13 +13,17 @@
 #include <time.h>
 
 #include "grainpress/alloc.h"
+#include "netfs.h"
 #include "schema.h"
 
 struct gp_queue {
   sqlite3 *db;
   char *path;
   char *dir;  /* absolute directory of the database */
-  char *runs; /* its run directories: <dir>/<db name less .db>.runs */
+  char *runs; /* its run directories: <dir>/<db name less .db>.runs; a task file's: <dir> */
+  char netfs[32];       /* the network filesystem it is on, "" when local */
+  unsigned long ftype;  /* its statfs f_type */
+  int taskfile;         /* application_id is GP_TASKFILE_APPID */
 };
 
 double gp_now(void) {
@@ -34,6 +38,12 @@ static gp_rc gp_db_error(sqlite3 *db, gp_error *err, const char *what) {
 }
 
 sqlite3 *gp_queue_db(const gp_queue *q) { return q->db; }
+const char *gp_queue_netfs(const gp_queue *q, unsigned long *ftype) {
+  if (ftype) *ftype = q->ftype;
+  return q->netfs[0] ? q->netfs : NULL;
+}
+int gp_queue_is_taskfile(const gp_queue *q) { return q->taskfile; }
+const char *gp_queue_runs_dir(const gp_queue *q) { return q->runs; }
 const char *gp_queue_path(const gp_queue *q) { return q->path; }
 
 void gp_queue_job_dir(const gp_queue *q, int64_t id, char *buf, size_t n) {
@@ -132,6 +142,25 @@ gp_rc gp_queue_migrate(sqlite3 *db, const char *path, gp_error *err) {
   }
 }
 
+/* PRAGMA journal_mode = mode, checking that SQLite did switch (it keeps the
+ * old mode, and says so only in the result row, when it cannot). */
+static gp_rc journal_mode(sqlite3 *db, const char *path, const char *mode, gp_error *err) {
+  char sql[64];
+  sqlite3_stmt *st = NULL;
+  gp_rc rc = GP_OK;
+  snprintf(sql, sizeof sql, "PRAGMA journal_mode = %s", mode);
+  if (sqlite3_prepare_v2(db, sql, -1, &st, NULL) != SQLITE_OK || sqlite3_step(st) != SQLITE_ROW) {
+    rc = gp_error_set(err, GP_ERR_DB, "database %s: cannot set journal_mode %s: %s", path, mode,
+                      sqlite3_errmsg(db));
+  } else if (strcmp((const char *)sqlite3_column_text(st, 0), mode) != 0) {
+    rc = gp_error_set(err, GP_ERR_DB,
+                      "database %s: journal_mode stays %s, not %s (another process has it "
+                      "open?)", path, (const char *)sqlite3_column_text(st, 0), mode);
+  }
+  sqlite3_finalize(st);
+  return rc;
+}
+
 gp_rc gp_queue_open(const char *path, int readonly, gp_queue **out, gp_error *err) {
   gp_rc rc = GP_OK;
   gp_queue *q = gp_calloc(1, sizeof *q, "queue");
@@ -170,6 +199,20 @@ gp_rc gp_queue_open(const char *path, int readonly, gp_queue **out, gp_error *er
                       sqlite3_errmsg(q->db));
     goto end;
   }
+  /* A task file (taskfile.h) shares the job directories of its main
+   * database, whose runs folder holds it. */
+  {
+    sqlite3_stmt *st = NULL;
+    if (sqlite3_prepare_v2(q->db, "PRAGMA application_id", -1, &st, NULL) == SQLITE_OK &&
+        sqlite3_step(st) == SQLITE_ROW)
+      q->taskfile = sqlite3_column_int64(st, 0) == GP_TASKFILE_APPID;
+    sqlite3_finalize(st);
+    if (q->taskfile) {
+      gp_free(q->runs);
+      q->runs = gp_strdup(q->dir, "runs dir");
+    }
+  }
+  if (gp_netfs_probe(path, q->netfs, sizeof q->netfs, &q->ftype) != 1) q->netfs[0] = 0;
   if (readonly) {
     if (sqlite3_exec(q->db, "PRAGMA query_only = 1", NULL, NULL, NULL) != SQLITE_OK) {
       rc = gp_db_error(q->db, err, "query_only");
@@ -183,11 +226,22 @@ gp_rc gp_queue_open(const char *path, int readonly, gp_queue **out, gp_error *er
                                             : "use a newer grainpress");
       goto end;
     }
+  } else if (q->netfs[0] || q->taskfile) {
+    /* Never WAL on a network filesystem (its shared memory index works on
+     * one host only); a task file has one writer, so no WAL either, which
+     * keeps it one self-contained file for ingest.  The rollback journal
+     * with full syncs instead (docs/cluster.md). */
+    if ((rc = journal_mode(q->db, path, "delete", err)) != GP_OK ||
+        sqlite3_exec(q->db, "PRAGMA synchronous = FULL", NULL, NULL, NULL) != SQLITE_OK) {
+      if (rc == GP_OK) rc = gp_db_error(q->db, err, "synchronous");
+      goto end;
+    }
+    rc = gp_queue_migrate(q->db, path, err);
+    if (rc != GP_OK) goto end;
   } else {
-    if (sqlite3_exec(q->db, "PRAGMA journal_mode = WAL", NULL, NULL, NULL) != SQLITE_OK ||
+    if ((rc = journal_mode(q->db, path, "wal", err)) != GP_OK ||
         sqlite3_exec(q->db, "PRAGMA synchronous = NORMAL", NULL, NULL, NULL) != SQLITE_OK) {
-      rc = gp_error_set(err, GP_ERR_DB, "database %s: cannot switch to WAL: %s", path,
-                        sqlite3_errmsg(q->db));
+      if (rc == GP_OK) rc = gp_db_error(q->db, err, "synchronous");
       goto end;
     }
     rc = gp_queue_migrate(q->db, path, err);

@@ -3,7 +3,8 @@
  * release, fail, cancel and retry are each one short transaction; finish
  * (running -> done) runs inside the store's.
  *
- * Concurrency: WAL mode, a busy timeout, claims inside BEGIN IMMEDIATE.
+ * Concurrency: WAL mode (the rollback journal on a network filesystem and
+ * in task files: netfs.h), a busy timeout, claims inside BEGIN IMMEDIATE.
  * A claimed job is the claiming worker's while its lease lasts; every
  * later write for the job checks (id, worker, state = 'running') in the
  * same statement, so a worker that lost its lease changes nothing.
@@ -53,9 +54,24 @@ gp_rc gp_queue_open(const char *path, int readonly, gp_queue **out, gp_error *er
 /* Close; NULL is a no-op. */
 void gp_queue_close(gp_queue *q);
 
+/* PRAGMA application_id of a task file: a database that holds the jobs
+ * assigned to one Slurm array task (taskfile.h).  It lives in the runs
+ * folder of its main database and shares its job directories; it never
+ * uses WAL. */
+#define GP_TASKFILE_APPID 0x47505431 /* "GPT1" */
+
 /* The connection itself, for the tests that poke the schema; the runner's
  * own code goes through the functions below. */
 sqlite3 *gp_queue_db(const gp_queue *q);
+/* The network filesystem the database is on ("nfs", "lustre", ...; its
+ * f_type in *ftype when ftype is not NULL), or NULL when it is local.  On
+ * a network filesystem the database uses the rollback journal, never WAL. */
+const char *gp_queue_netfs(const gp_queue *q, unsigned long *ftype);
+/* 1 when the database is a task file (GP_TASKFILE_APPID). */
+int gp_queue_is_taskfile(const gp_queue *q);
+/* The absolute folder of the job directories (<name>.runs; a task file's
+ * own folder). */
+const char *gp_queue_runs_dir(const gp_queue *q);
 const char *gp_queue_path(const gp_queue *q);
 /* The directory of job id's files: <dir of the database>/<its name less
  * .db>.runs/job-<id> (grainpress.db: grainpress.runs/job-1). */

@@ -30,6 +30,7 @@
 #include "grainpress/run.h"
 #include "files.h"
 #include "queue.h"
+#include "slurm.h"
 #include "store.h"
 
 volatile sig_atomic_t gp_worker_stop = 0;
@@ -44,6 +45,7 @@ void gp_worker_signals_install(void) {
   sa.sa_flags = 0; /* no SA_RESTART: sleeps and waits return early */
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
+  sigaction(SIGUSR1, &sa, NULL); /* Slurm's warning before the time limit (--signal=B:USR1@120) */
 }
 
 void gp_worker_opts_default(gp_worker_opts *o) {
@@ -591,12 +593,22 @@ gp_rc gp_worker_run(const char *dbpath, const gp_worker_opts *o, int *ran, int *
                     gp_error *err) {
   gp_rc rc = GP_OK;
   gp_queue *q = NULL;
-  char host[256] = "host", worker[320];
+  char worker[128];
   *ran = *failed = 0;
-  gethostname(host, sizeof host - 1);
-  host[sizeof host - 1] = 0;
-  snprintf(worker, sizeof worker, "%s:%ld", host, (long)getpid());
+  gp_slurm_worker_id(worker, sizeof worker);
   if ((rc = gp_queue_open(dbpath, 0, &q, err)) != GP_OK) goto end;
+  unsigned long ftype;
+  const char *fs = gp_queue_netfs(q, &ftype);
+  if (fs && !gp_queue_is_taskfile(q)) {
+    rc = gp_error_set(err, GP_ERR_INVALID,
+                      "database %s is on a network filesystem (%s, statfs f_type 0x%lx): "
+                      "workers do not share a queue there (SQLite's WAL works on one host "
+                      "only, and locks over %s are unreliable).  Put the database on a local "
+                      "disk, or give each Slurm task its own file: grainpress slurm --assign "
+                      "(the default there), then grainpress ingest (docs/cluster.md)",
+                      dbpath, fs, ftype, fs);
+    goto end;
+  }
   int njobs = 0;
   while (!gp_worker_stop && (o->max_jobs <= 0 || njobs < o->max_jobs)) {
     gp_job job;

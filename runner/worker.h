@@ -1,7 +1,7 @@
 /* worker.h: the worker loop of `grainpress work` and `grainpress run`:
  * claim a job -> resume from its checkpoint or start it -> advance in
  * short chunks, heartbeat, write samples, checkpoint on the wall-clock
- * cadence and on SIGINT/SIGTERM -> finish (summary, rows, state) -> repeat.
+ * cadence and on SIGINT/SIGTERM/SIGUSR1 -> finish (summary, rows, state) -> repeat.
  * One worker is one process with one database connection; `work --jobs N`
  * forks N of them (runner/commands.c). */
 #ifndef GP_RUNNER_WORKER_H
@@ -25,11 +25,13 @@ typedef struct gp_worker_opts {
 
 void gp_worker_opts_default(gp_worker_opts *o);
 
-/* Set by SIGINT/SIGTERM (the signal number); the worker checkpoints,
- * releases its job and returns. */
+/* Set by SIGINT/SIGTERM/SIGUSR1 (the signal number); the worker
+ * checkpoints, releases its job and returns. */
 extern volatile sig_atomic_t gp_worker_stop;
 
-/* Install the SIGINT/SIGTERM handler (no SA_RESTART, so waits return). */
+/* Install the SIGINT/SIGTERM/SIGUSR1 handler (no SA_RESTART, so waits
+ * return).  USR1 is what the batch script of grainpress slurm asks Slurm to
+ * send before the time limit. */
 void gp_worker_signals_install(void);
 
 /* Run the worker loop on the database dbpath until the options say stop
