@@ -75,8 +75,8 @@ static int open_existing(const char *cmd, const char *db, gp_queue **q) {
 
 static const char SLURM_HELP[] =
     "usage: grainpress slurm --tasks N [--db PATH] [--threads T] [--time [D-]HH:MM:SS]\n"
-    "                        [--partition P] [--checkpoint-every S] [--assign]\n"
-    "                        [--script FILE] [--submit]\n"
+    "                        [--partition P] [--checkpoint-every S] [--lease S]\n"
+    "                        [--assign] [--script FILE] [--submit]\n"
     "Write a Slurm batch script that runs the queued jobs of the database as a job\n"
     "array of N tasks, each task one `grainpress work --until-empty` (exec'd, so\n"
     "Slurm's signals reach it), and with --submit submit it with sbatch.\n"
@@ -87,7 +87,8 @@ static const char SLURM_HELP[] =
     "                   (default: the partition's); USR1 comes 120 s before it and\n"
     "                   the worker checkpoints, gives its job back and exits\n"
     "  --partition P    the partition (default: the cluster's default)\n"
-    "  --checkpoint-every S  passed to work (default: work's, 300 s)\n"
+    "  --checkpoint-every S, --lease S  passed to work (defaults: work's, 300 s\n"
+    "                   and 60 s; grainpress work --help)\n"
     "  --assign         deal the queued jobs out to one task file per task now\n"
     "                   (<name>.runs/batch<B>-task<k>.db), each task works only its\n"
     "                   own file, and `grainpress ingest` loads the results; the\n"
@@ -104,7 +105,7 @@ static const char SLURM_HELP[] =
 int gp_cmd_slurm(int argc, char **argv) {
   const char *db = DEFAULT_DB, *time_arg = NULL, *partition = NULL, *script = NULL;
   long tasks = 0, threads = 1, time_s = 0;
-  double ckpt = -1;
+  double ckpt = -1, lease = 0;
   int submit = 0, assign = 0, code = GP_EXIT_OK;
   gp_queue *q = NULL;
   char *absdb = NULL, *exe = NULL, *cmdline = NULL, runs[1100], path[1200];
@@ -143,6 +144,11 @@ int gp_cmd_slurm(int argc, char **argv) {
       ckpt = v ? strtod(v, &end) : -1;
       if (!v || end == v || *end || !isfinite(ckpt) || ckpt < 0)
         return usage("slurm", "--checkpoint-every %s: must be seconds >= 0", v ? v : "");
+    } else if (opt(argc, argv, &i, "--lease", &v)) {
+      char *end;
+      lease = v ? strtod(v, &end) : -1;
+      if (!v || end == v || *end || !isfinite(lease) || lease < 0.5 || lease > 86400)
+        return usage("slurm", "--lease %s: must be seconds in 0.5..86400", v ? v : "");
     } else if (opt(argc, argv, &i, "--script", &v)) {
       if (!v || !*v) return usage("slurm", "%s needs a file name", "--script");
       script = v;
@@ -190,7 +196,7 @@ int gp_cmd_slurm(int argc, char **argv) {
     for (int i = 0; i < argc; i++) len += (size_t)snprintf(cmdline + len, cap - len, " %s", argv[i]);
   }
   gp_slurm_script s = {exe, absdb, runs, NULL, (int)tasks, (int)threads, time_s, partition,
-                       ckpt, cmdline};
+                       ckpt, lease, cmdline};
   gp_assignment as;
   if (assign) {
     if (gp_taskfile_assign(q, (int)tasks, &as, &e) != GP_OK) {

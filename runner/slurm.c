@@ -107,9 +107,12 @@ static char *script_text(const gp_slurm_script *s) {
   OUT("# Run directories and checkpoints are found relative to the database.\n");
   OUT("#SBATCH --chdir=%.*s\n", (int)(strrchr(s->db, '/') - s->db), s->db);
   OUT("\n");
-  char extra[64] = "";
+  char extra[96] = "";
+  size_t el = 0;
   if (s->checkpoint_every >= 0)
-    snprintf(extra, sizeof extra, " --checkpoint-every %g", s->checkpoint_every);
+    el += (size_t)snprintf(extra + el, sizeof extra - el, " --checkpoint-every %g",
+                           s->checkpoint_every);
+  if (s->lease_s > 0) snprintf(extra + el, sizeof extra - el, " --lease %g", s->lease_s);
   if (s->taskfiles) {
     const char *pct = strstr(s->taskfiles, "%d");
     OUT("# This task's jobs, assigned by grainpress slurm: its own small SQLite file\n"

@@ -22,6 +22,7 @@ typedef struct gp_slurm_script {
   long time_s;            /* time limit in seconds; 0: the partition's default */
   const char *partition;  /* NULL: the cluster's default */
   double checkpoint_every; /* work --checkpoint-every; < 0: the worker's default */
+  double lease_s;         /* work --lease; <= 0: the worker's default */
   const char *command;    /* the grainpress command line that made it (a comment) */
 } gp_slurm_script;
 

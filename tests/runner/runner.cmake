@@ -1,7 +1,8 @@
 # Runner tests.  The C programs (test_*.c, added by tests/CMakeLists.txt)
 # also need the runner library; the shell tests drive the real grainpress
 # binary end to end (bash + the sqlite3 command-line tool).
-foreach(t runner_test_jobfile runner_test_schema runner_test_queue runner_test_priority)
+foreach(t runner_test_jobfile runner_test_schema runner_test_queue runner_test_priority
+          runner_test_netfs)
   if(TARGET ${t})
     target_link_libraries(${t} PRIVATE grainpress_runner)
     target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/runner)
@@ -17,7 +18,8 @@ find_program(GP_SQLITE3 sqlite3)
 if(GP_BASH AND GP_SQLITE3)
   # kill.sh and failures.sh set GP_FAULT: they run grainpress-fault, the
   # test build with the worker's fault hooks (runner/CMakeLists.txt).
-  foreach(name enqueue_cli workers kill resume_signal smoke priority_cancel failures summarize cost)
+  foreach(name enqueue_cli workers kill resume_signal smoke priority_cancel failures summarize cost
+               slurm_script ingest slurm)
     if(NOT EXISTS ${CMAKE_CURRENT_LIST_DIR}/${name}.sh)
       continue()
     endif()
@@ -36,6 +38,14 @@ if(GP_BASH AND GP_SQLITE3)
   # the other shell tests run the same code paths on smaller jobs there.
   if(TEST runner_smoke)
     set_tests_properties(runner_smoke PROPERTIES LABELS "runner;noasan")
+  endif()
+  # A real single-host Slurm (tests/runner/slurm_lib.sh) running the smoke
+  # sweep: exit 77 is SKIPPED (no root, no Slurm or munge packages, no
+  # private network namespace, a daemon that does not come up), with the
+  # reason in the output.  Real physics too, so not under the sanitizers.
+  if(TEST runner_slurm)
+    set_tests_properties(runner_slurm PROPERTIES LABELS "runner;slurm;noasan"
+                         SKIP_RETURN_CODE 77 TIMEOUT 400)
   endif()
 else()
   message(WARNING "bash or sqlite3 not found: the runner's end-to-end tests are skipped")

@@ -1,0 +1,118 @@
+# slurm.sh: grainpress on a real Slurm, a single host started by this test
+# (Debian's slurmctld, slurmd and munge; tests/runner/slurm_lib.sh).
+#  1. the smoke sweep (jobs/smoke.ini) submitted as a 2-task array by
+#     `grainpress slurm --tasks 2 --submit`: every job done exactly once,
+#     samples, profiles and summaries equal (in SQL, bit for bit) to a
+#     local `grainpress work` run of the same jobs;
+#  2. two more jobs as a 2-task array, one task cancelled with scancel
+#     mid-job: its worker checkpoints and gives the job back (SIGTERM), and
+#     the job is finished by the other task or by a resubmission, from that
+#     checkpoint, exactly once, equal to an uninterrupted run.
+# Needs root, the Slurm and munge packages and a private network namespace
+# (unshare -n); without them the test says SKIPPED and why (exit 77), and
+# never passes without running.  About 2 minutes on 2 cores.
+if [ -z "${GP_SLURM_NETNS:-}" ]; then
+  skip() { printf 'SKIPPED: %s\n' "$*"; exit 77; }
+  [ "$(id -u)" = 0 ] || skip "not root: the test starts munged, slurmctld and slurmd itself"
+  for c in munged mungekey munge unmunge slurmctld slurmd sbatch squeue sinfo scancel unshare ip; do
+    command -v "$c" >/dev/null ||
+      skip "$c not found (apt-get install slurmctld slurmd slurm-client munge iproute2)"
+  done
+  unshare --net true 2>/dev/null || skip "cannot make a private network namespace (unshare --net)"
+  # Everything Slurm opens stays in a network namespace of its own, whose
+  # only interface is loopback.
+  exec unshare --net -- env GP_SLURM_NETNS=1 bash "$0" "$@"
+fi
+# glibc's getaddrinfo(AI_ADDRCONFIG), which Slurm uses, finds no address
+# when the only IPv4 address is 127.0.0.1: give lo a second one (of this
+# namespace only, reachable from nowhere).
+ip link set lo up && ip addr add 10.254.254.254/32 dev lo || {
+  printf 'SKIPPED: cannot bring up loopback in the private network namespace\n'
+  exit 77
+}
+source "$(dirname "$0")/lib.sh" "$1" "$2" runner_slurm
+source "$SRC/tests/runner/slurm_lib.sh"
+T0=$SECONDS
+trap slurm_down EXIT
+host=$(hostname -s)
+getent hosts "$host" | grep -q '^127\.' ||
+  slurm_skip "host name $host does not resolve to a loopback address (slurm.conf needs it)"
+slurm_up
+say "ok   Slurm up: munged, slurmctld, slurmd on $host, 127.0.0.1 ($((SECONDS - T0)) s)"
+
+# The reference: the same jobs run here, two local workers.
+mkdir ref && (cd ref && "$G" enqueue --db ref.db "$SRC/jobs/smoke.ini" >/dev/null 2>&1 &&
+  "$G" enqueue --db ref.db "${SMALL[@]}" --set s_max=12 --set seed=5,6 >/dev/null 2>&1 &&
+  "$G" work --db ref.db --jobs 2 --until-empty 2>ref.log)
+check_eq "reference: 4 jobs done locally" "$(q ref/ref.db "SELECT count(*) FROM jobs WHERE state = 'done'")" 4
+
+# ---- 1. the smoke sweep as a 2-task array --------------------------------
+mkdir a && cd a || exit 1
+"$G" enqueue --db a.db "$SRC/jobs/smoke.ini" >/dev/null 2>&1
+"$G" slurm --db a.db --tasks 2 --time 00:10:00 --partition test --submit >id.out 2>slurm.err
+check_eq "slurm --submit exit status" "$?" 0
+A=$(cat id.out)
+check_match "it printed the Slurm job id" id.out '^[0-9]+$'
+check_match "the script is an array of 2 tasks" a.sbatch '^#SBATCH --array=0-1$'
+check "the array finished within 150 s" slurm_wait_gone "$A" 150
+check_eq "every job done" "$(q a.db "SELECT group_concat(state) FROM jobs")" "done,done"
+check_eq "each job claimed once and finished once, no take-over, no release" \
+  "$(q a.db "SELECT group_concat(n, ',') FROM (SELECT job_id, sum(event = 'claimed') || '/' ||
+     sum(event = 'finished') || '/' || sum(event IN ('taken_over', 'released')) AS n
+     FROM events GROUP BY job_id ORDER BY job_id)")" "1/1/0,1/1/0"
+# host:pid:slurm-<array job>_<task>.r<restarts>
+tasks_of() { # DB ARRAY_JOB EVENT: "task0 task1" from the worker ids of EVENT
+  q "$1" "SELECT DISTINCT worker FROM events WHERE event = '$3'" |
+    sed -E "s/^$host:[0-9]+:slurm-$2_([0-9]+)\.r0\$/task\1/" | sort | tr '\n' ' '
+}
+check_eq "two array tasks ran them; worker ids name host, pid, array job, task, restarts" \
+  "$(tasks_of a.db "$A" claimed)" "task0 task1 "
+for id in 1 2; do
+  check "job $id: samples, profiles, summary equal to the local run" same_results a.db $id ../ref/ref.db $id
+  check "job $id: samples complete" samples_complete a.db $id
+done
+check "one Slurm log per task" test -s a.runs/slurm-${A}_0.out -a -s a.runs/slurm-${A}_1.out
+cd ..
+say "     (part 1 done at $((SECONDS - T0)) s)"
+
+# ---- 2. scancel one task mid-job -----------------------------------------
+mkdir b && cd b || exit 1
+"$G" enqueue --db b.db "$SRC/jobs/smoke.ini" >/dev/null 2>&1 # ids 1, 2 as in ref (not run here)
+"$G" cancel --db b.db 1 >/dev/null && "$G" cancel --db b.db 2 >/dev/null
+"$G" enqueue --db b.db "${SMALL[@]}" --set s_max=12 --set seed=5,6 >/dev/null 2>&1 # 3, 4
+# --lease 3: a heartbeat (with the progress the test waits for) every second.
+"$G" slurm --db b.db --tasks 2 --time 00:10:00 --lease 3 --submit >id.out 2>slurm.err
+B=$(cat id.out)
+check_match "second array submitted" id.out '^[0-9]+$'
+wait_for 90 past_s b.db 3 2 && wait_for 30 past_s b.db 4 0
+victim=$(q b.db "SELECT worker FROM jobs WHERE id = 4" | sed -nE 's/.*:slurm-[0-9]+_([01])\.r[0-9]+$/\1/p')
+check_match "job 4 runs in an array task" <(echo "${victim:-none}") '^[01]$'
+scancel "${B}_${victim:-0}"
+check_eq "scancel exit status" "$?" 0
+check "job 4 given back by the cancelled task's worker (SIGTERM: checkpoint, release)" \
+  wait_for 30 eval "[ \"\$(q b.db \"SELECT count(*) FROM events WHERE job_id = 4 AND event = 'released' AND detail = 'signal'\")\" = 1 ]"
+check "the array ended within 120 s" slurm_wait_gone "$B" 120
+how="the other task"
+if [ "$(q b.db "SELECT state FROM jobs WHERE id = 4")" != done ]; then
+  how="a resubmission"
+  "$G" slurm --db b.db --tasks 1 --time 00:10:00 --lease 3 --script again.sbatch --submit \
+    >id2.out 2>>slurm.err
+  check "resubmission finished within 90 s" slurm_wait_gone "$(cat id2.out)" 90
+fi
+say "     job 4 was finished by $how"
+check_eq "jobs 3 and 4 done" "$(q b.db "SELECT group_concat(state) FROM jobs WHERE id IN (3, 4)")" "done,done"
+check_eq "job 4: released once, claimed twice, finished once, never taken over" \
+  "$(q b.db "SELECT sum(event = 'released') || '/' || sum(event = 'claimed') || '/' ||
+     sum(event = 'finished') || '/' || sum(event = 'taken_over') FROM events WHERE job_id = 4")" "1/2/1/0"
+check_match "job 4 resumed from the checkpoint written at the signal" \
+  <(cat b.runs/slurm-*.out 2>/dev/null) "job 4: resuming from checkpoint.h5 at step [0-9]+"
+for id in 3 4; do
+  check "job $id: equal to the uninterrupted local run" same_results b.db $id ../ref/ref.db $id
+  check "job $id: samples complete, no duplicates" samples_complete b.db $id
+done
+cd ..
+say "     (part 2 done at $((SECONDS - T0)) s)"
+slurm_down
+trap - EXIT
+say "runner_slurm: $((SECONDS - T0)) s"
+finish
