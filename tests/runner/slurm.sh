@@ -63,7 +63,7 @@ check_eq "each job claimed once and finished once, no take-over, no release" \
 # host:pid:slurm-<array job>_<task>.r<restarts>
 tasks_of() { # DB ARRAY_JOB EVENT: "task0 task1" from the worker ids of EVENT
   q "$1" "SELECT DISTINCT worker FROM events WHERE event = '$3'" |
-    sed -E "s/^$host:[0-9]+:slurm-$2_([0-9]+)\.r0\$/task\1/" | sort | tr '\n' ' '
+    sed -E "s/^$(hostname):[0-9]+:slurm-$2_([0-9]+)\.r0\$/task\1/" | sort | tr '\n' ' '
 }
 check_eq "two array tasks ran them; worker ids name host, pid, array job, task, restarts" \
   "$(tasks_of a.db "$A" claimed)" "task0 task1 "
