@@ -329,7 +329,7 @@ static const char WORK_HELP[] =
     "                        as possible)\n"
     "A job cancelled while it runs is dropped at the worker's next heartbeat (its\n"
     "last checkpoint is kept for retry) and the worker goes on with the next job.\n"
-    "SIGINT/SIGTERM: checkpoint, give the job back to the queue, exit 0.\n"
+    "SIGINT/SIGTERM/SIGUSR1: checkpoint, give the job back to the queue, exit 0.\n"
     "Exit status: 0, or 1 when a job failed, 3 on a database error.\n";
 
 static const char RUN_HELP[] =

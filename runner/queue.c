@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 
 #include "grainpress/alloc.h"
@@ -161,11 +162,44 @@ static gp_rc journal_mode(sqlite3 *db, const char *path, const char *mode, gp_er
   return rc;
 }
 
+/* A database on a network filesystem whose header says WAL (bytes 18, 19
+ * of the file are 2: sqlite.org/fileformat.html) is switched to the
+ * rollback journal by the open only when no -wal or -shm file says that
+ * some process, maybe on another host, has it open in WAL mode now: even
+ * opening it then would touch its shared-memory index over the network. */
+static gp_rc netfs_wal_guard(const char *path, const char *fs, int readonly, gp_error *err) {
+  unsigned char h[20];
+  FILE *f = fopen(path, "rb");
+  if (!f) return GP_OK; /* a new database */
+  size_t got = fread(h, 1, sizeof h, f);
+  fclose(f);
+  if (got < sizeof h || h[18] != 2 || h[19] != 2) return GP_OK;
+  char side[1100];
+  struct stat sb;
+  for (int k = 0; k < 2; k++) {
+    snprintf(side, sizeof side, "%s%s", path, k ? "-shm" : "-wal");
+    if (stat(side, &sb) == 0)
+      return gp_error_set(err, GP_ERR_DB,
+                          "database %s is in WAL mode on a network filesystem (%s) and %s "
+                          "exists: a process (on this or another host) has it open in WAL "
+                          "mode, which cannot work there.  Stop it, or move the database to "
+                          "a local disk (docs/cluster.md)", path, fs, side);
+  }
+  if (readonly) /* a read-only connection cannot switch it, and WAL would need the index */
+    return gp_error_set(err, GP_ERR_DB,
+                        "database %s is in WAL mode on a network filesystem (%s): open it "
+                        "read-write once on one host to switch it to the rollback journal "
+                        "(grainpress status --db %s)", path, fs, path);
+  return GP_OK;
+}
+
 gp_rc gp_queue_open(const char *path, int readonly, gp_queue **out, gp_error *err) {
   gp_rc rc = GP_OK;
   gp_queue *q = gp_calloc(1, sizeof *q, "queue");
   *out = NULL;
   q->path = gp_strdup(path, "queue path");
+  if (gp_netfs_probe(path, q->netfs, sizeof q->netfs, &q->ftype) != 1) q->netfs[0] = 0;
+  if (q->netfs[0] && (rc = netfs_wal_guard(path, q->netfs, readonly, err)) != GP_OK) goto end;
   int flags = readonly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
   if (sqlite3_open_v2(path, &q->db, flags, NULL) != SQLITE_OK) {
     rc = gp_error_set(err, GP_ERR_IO, "database %s: cannot open: %s", path,
@@ -212,7 +246,6 @@ gp_rc gp_queue_open(const char *path, int readonly, gp_queue **out, gp_error *er
       q->runs = gp_strdup(q->dir, "runs dir");
     }
   }
-  if (gp_netfs_probe(path, q->netfs, sizeof q->netfs, &q->ftype) != 1) q->netfs[0] = 0;
   if (readonly) {
     if (sqlite3_exec(q->db, "PRAGMA query_only = 1", NULL, NULL, NULL) != SQLITE_OK) {
       rc = gp_db_error(q->db, err, "query_only");

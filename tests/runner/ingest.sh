@@ -17,6 +17,22 @@ check_eq "reference: 4 jobs done by a direct run" \
   "$(q ref/ref.db "SELECT count(*) FROM jobs WHERE state = 'done'")" 4
 
 export GP_TEST_FSTYPE=0x6969
+# A WAL database (made on a local disk) found on NFS: not opened while a
+# -wal file says someone has it open; read-only: asked to switch it first;
+# read-write: switched to the rollback journal.
+cp ref/ref.db wal.db
+check_eq "a copy of a WAL database" "$(GP_TEST_FSTYPE= q wal.db "PRAGMA journal_mode")" wal
+: >wal.db-wal
+"$G" status --db wal.db >/dev/null 2>walopen.err
+check_eq "on NFS, a WAL database with a -wal file: refused (exit 3)" "$?" 3
+check_match "saying why" walopen.err "wal.db is in WAL mode on a network filesystem \(nfs\) and wal.db-wal exists"
+rm wal.db-wal
+"$G" query --db wal.db "SELECT 1" >/dev/null 2>walro.err
+check_eq "read-only: refused until switched (exit 3)" "$?" 3
+check_match "with the command that switches it" walro.err "open it read-write once.*grainpress status --db wal.db"
+"$G" status --db wal.db >/dev/null 2>&1
+check_eq "read-write open: switched to the rollback journal" "$(q wal.db "PRAGMA journal_mode")" delete
+check_eq "and still readable" "$("$G" query --db wal.db --csv "SELECT count(*) FROM summaries" 2>&1 | tail -1)" 4
 "$G" enqueue --db m.db "${JOB[@]}" --set seed=1,2,3 >/dev/null 2>&1
 check_eq "on NFS: the database uses the rollback journal, not WAL" "$(q m.db "PRAGMA journal_mode")" delete
 check "no -wal file next to it" test ! -e m.db-wal
