@@ -160,7 +160,6 @@ int gp_cmd_slurm(int argc, char **argv) {
       return usage("slurm", a[0] == '-' ? "unknown option %s" : "unexpected argument %s", a);
     }
   }
-  (void)time_arg;
   if (!tasks) return usage("slurm", "%s", "give --tasks N (the number of array tasks)");
   if ((code = open_existing("slurm", db, &q))) goto end;
   absdb = realpath(db, NULL);

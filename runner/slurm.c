@@ -105,7 +105,8 @@ static char *script_text(const gp_slurm_script *s) {
   OUT("#SBATCH --output=%s/slurm-%%A_%%a.out\n", s->runs);
   OUT("#SBATCH --open-mode=append\n");
   OUT("# Run directories and checkpoints are found relative to the database.\n");
-  OUT("#SBATCH --chdir=%.*s\n", (int)(strrchr(s->db, '/') - s->db), s->db);
+  int dl = (int)(strrchr(s->db, '/') - s->db);
+  OUT("#SBATCH --chdir=%.*s\n", dl ? dl : 1, s->db);
   OUT("\n");
   char extra[96] = "";
   size_t el = 0;

@@ -33,7 +33,12 @@ ip link set lo up && ip addr add 10.254.254.254/32 dev lo || {
 source "$(dirname "$0")/lib.sh" "$1" "$2" runner_slurm
 source "$SRC/tests/runner/slurm_lib.sh"
 T0=$SECONDS
+# Stop the daemons however the test ends: a failure, a signal, or its own
+# deadline (before ctest's TIMEOUT, whose kill would leave them running).
 trap slurm_down EXIT
+trap 'say "FAIL interrupted (signal) at $((SECONDS - T0)) s"; exit 1' TERM INT
+(sleep 330 && kill -TERM $$) 2>/dev/null &
+WATCHDOG=$!
 host=$(hostname -s)
 getent hosts "$host" | grep -q '^127\.' ||
   slurm_skip "host name $host does not resolve to a loopback address (slurm.conf needs it)"

@@ -17,6 +17,8 @@ slurm_skip() {
 }
 
 slurm_down() {
+  [ -n "${WATCHDOG:-}" ] && kill "$WATCHDOG" 2>/dev/null
+  WATCHDOG=
   if [ -n "${SLURM_CONF:-}" ] && [ -e "$SLURM_CONF" ]; then
     scancel --quiet --user=root 2>/dev/null
     local end=$((SECONDS + 20))
