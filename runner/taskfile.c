@@ -192,16 +192,27 @@ static gp_rc ingest_job(gp_queue *q, int64_t id, const char *file, gp_error *err
       "INSERT INTO main.summaries SELECT * FROM t.summaries WHERE job_id = ?1",
       "INSERT INTO main.events (job_id, at, worker, event, detail) "
       "SELECT job_id, at, worker, event, detail FROM t.events WHERE job_id = ?1 ORDER BY id",
-      "UPDATE main.jobs SET (state, worker, lease_expires, heartbeat_at, attempts, started_at, "
-      "finished_at, last_error, checkpoint, snapshots, progress_step, progress_s, progress_L, "
-      "progress_sigma_p, progress_rate) = (SELECT state, worker, lease_expires, heartbeat_at, "
-      "attempts, started_at, finished_at, last_error, checkpoint, snapshots, progress_step, "
-      "progress_s, progress_L, progress_sigma_p, progress_rate FROM t.jobs WHERE id = ?1) "
-      "WHERE id = ?1",
   };
   gp_rc rc;
   for (size_t i = 0; i < sizeof SQL / sizeof SQL[0]; i++)
     if ((rc = exec_id(db, SQL[i], id, NULL, NULL, err)) != GP_OK) return rc;
+  /* The job's row: every column (state, worker, times, attempts, errors,
+   * checkpoint, progress, and those later migrations add) but the id and
+   * the priority, which may have been changed in main since. */
+  char cols[4096] = "", sql[9000];
+  size_t len = 0;
+  sqlite3_stmt *st = NULL;
+  if (sqlite3_prepare_v2(db, "SELECT name FROM pragma_table_info('jobs', 'main') "
+                         "WHERE name NOT IN ('id', 'priority') ORDER BY cid", -1, &st,
+                         NULL) != SQLITE_OK)
+    return gp_db_error(db, err, "ingest: jobs columns");
+  while (sqlite3_step(st) == SQLITE_ROW && len + 80 < sizeof cols)
+    len += (size_t)snprintf(cols + len, sizeof cols - len, "%s\"%s\"", len ? ", " : "",
+                            (const char *)sqlite3_column_text(st, 0));
+  sqlite3_finalize(st);
+  snprintf(sql, sizeof sql, "UPDATE main.jobs SET (%s) = (SELECT %s FROM t.jobs WHERE id = ?1) "
+           "WHERE id = ?1", cols, cols);
+  if ((rc = exec_id(db, sql, id, NULL, NULL, err)) != GP_OK) return rc;
   return gp_queue_event(q, id, NULL, "ingested", file, err);
 }
 

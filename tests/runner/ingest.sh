@@ -85,8 +85,13 @@ check_eq "all done in the main database" "$(q m.db "SELECT group_concat(state) F
 for id in 1 2 3; do
   check "job $id: samples, profiles, summary equal to the direct run" same_results m.db $id ref/ref.db $id
 done
+check_eq "the job rows came along (times, attempts, progress)" \
+  "$(q m.db "ATTACH 'm.runs/batch1-task1.db' AS t; SELECT count(*) FROM jobs a JOIN t.jobs b USING (id)
+     WHERE a.finished_at IS b.finished_at AND a.started_at IS b.started_at AND a.attempts = b.attempts
+     AND a.progress_step IS b.progress_step AND a.worker IS NULL AND a.state = 'done'")" 1
 check_eq "events came along: claimed by array task workers, ingested" \
-  "$(q m.db "SELECT group_concat(event, ' ') FROM (SELECT event FROM events WHERE job_id = 2 ORDER BY id)")" \
+  "$(q m.db "SELECT group_concat(event, ' ') FROM (SELECT event FROM events WHERE job_id = 2
+     AND event != 'note' ORDER BY id)")" \
   "enqueued assigned claimed finished ingested"
 check_match "worker ids carry host, array job, task, restarts" <(q m.db "SELECT worker FROM events WHERE event = 'claimed'") \
   "^$(hostname):[0-9]+:slurm-900_[01]\\.r0\$"
