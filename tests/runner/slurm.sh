@@ -37,7 +37,15 @@ T0=$SECONDS
 # deadline (before ctest's TIMEOUT, whose kill would leave them running).
 trap slurm_down EXIT
 trap 'say "FAIL interrupted (signal) at $((SECONDS - T0)) s"; exit 1' TERM INT
-(sleep 330 && kill -TERM $$) 2>/dev/null &
+# (Its own output to /dev/null and its sleep killed with it: ctest waits for
+# every process that holds the test's output.)
+(
+  exec >/dev/null 2>&1
+  trap 'kill $nap; exit 0' TERM
+  sleep 330 &
+  nap=$!
+  wait $nap && kill -TERM $$
+) &
 WATCHDOG=$!
 host=$(hostname -s)
 getent hosts "$host" | grep -q '^127\.' ||
