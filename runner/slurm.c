@@ -54,7 +54,11 @@ static int plain_path(const char *s) {
 
 /* The script as text (gp_malloc'd). */
 static char *script_text(const gp_slurm_script *s) {
-  size_t cap = 8192, len = 0;
+  /* the fixed text is under 4 kB; each path appears at most 4 times */
+  size_t cap = 8192 + 4 * (strlen(s->exe) + strlen(s->db) + strlen(s->runs) +
+                           (s->taskfiles ? strlen(s->taskfiles) : 0) +
+                           (s->partition ? strlen(s->partition) : 0)) +
+               (s->command ? strlen(s->command) : 0), len = 0;
   char *b = gp_malloc(cap, "batch script");
   char when[64] = "";
   time_t t = time(NULL);

@@ -7,7 +7,10 @@
 #  2. two more jobs as a 2-task array, one task cancelled with scancel
 #     mid-job: its worker checkpoints and gives the job back (SIGTERM), and
 #     the job is finished by the other task or by a resubmission, from that
-#     checkpoint, exactly once, equal to an uninterrupted run.
+#     checkpoint, exactly once, equal to an uninterrupted run;
+#  3. the task-file pattern (the database taken for NFS): jobs assigned to
+#     one file per array task at submit time, ingested after the array,
+#     equal to the local run.
 # Needs root, the Slurm and munge packages and a private network namespace
 # (unshare -n); without them the test says SKIPPED and why (exit 77), and
 # never passes without running.  About 2 minutes on 2 cores.
@@ -56,8 +59,9 @@ say "ok   Slurm up: munged, slurmctld, slurmd on $host, 127.0.0.1 ($((SECONDS - 
 # The reference: the same jobs run here, two local workers.
 mkdir ref && (cd ref && "$G" enqueue --db ref.db "$SRC/jobs/smoke.ini" >/dev/null 2>&1 &&
   "$G" enqueue --db ref.db "${SMALL[@]}" --set s_max=12 --set seed=5,6 >/dev/null 2>&1 &&
+  "$G" enqueue --db ref.db "${SMALL[@]}" --set s_max=3 --set seed=7,8 >/dev/null 2>&1 &&
   "$G" work --db ref.db --jobs 2 --until-empty 2>ref.log)
-check_eq "reference: 4 jobs done locally" "$(q ref/ref.db "SELECT count(*) FROM jobs WHERE state = 'done'")" 4
+check_eq "reference: 6 jobs done locally" "$(q ref/ref.db "SELECT count(*) FROM jobs WHERE state = 'done'")" 6
 
 # ---- 1. the smoke sweep as a 2-task array --------------------------------
 mkdir a && cd a || exit 1
@@ -125,6 +129,22 @@ for id in 3 4; do
 done
 cd ..
 say "     (part 2 done at $((SECONDS - T0)) s)"
+# ---- 3. the task-file pattern, as on NFS (GP_TEST_FSTYPE reaches the tasks)
+mkdir c && cd c || exit 1
+"$G" enqueue --db c.db "$SRC/jobs/smoke.ini" "${SMALL[@]}" --set s_max=12 --set seed=5,6 \
+  >/dev/null 2>&1 && for id in 1 2 3 4; do "$G" cancel --db c.db $id >/dev/null; done
+"$G" enqueue --db c.db "${SMALL[@]}" --set s_max=3 --set seed=7,8 >/dev/null 2>&1 # 5, 6
+GP_TEST_FSTYPE=0x6969 "$G" slurm --db c.db --tasks 2 --time 00:10:00 --submit >id.out 2>slurm.err
+check_match "on (pretend) NFS: jobs assigned to task files, array submitted" id.out '^[0-9]+$'
+check "that array finished within 90 s" slurm_wait_gone "$(cat id.out)" 90
+GP_TEST_FSTYPE=0x6969 "$G" ingest --db c.db 2>ingest.err
+check_match "ingest loads both" ingest.err "2 file\\(s\\) into c.db: 2 done and 0 failed job\\(s\\) loaded"
+for id in 5 6; do
+  check "job $id: ingested results equal to the local run" same_results c.db $id ../ref/ref.db $id
+done
+check_eq "the task files' workers were array tasks" "$(tasks_of c.db "$(cat id.out)" claimed)" "task0 task1 "
+cd ..
+say "     (part 3 done at $((SECONDS - T0)) s)"
 slurm_down
 trap - EXIT
 say "runner_slurm: $((SECONDS - T0)) s"
