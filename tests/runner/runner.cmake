@@ -45,7 +45,7 @@ if(GP_BASH AND GP_SQLITE3)
   # reason in the output.  Real physics too, so not under the sanitizers.
   if(TEST runner_slurm)
     set_tests_properties(runner_slurm PROPERTIES LABELS "runner;slurm;noasan"
-                         SKIP_RETURN_CODE 77 TIMEOUT 400)
+                         SKIP_RETURN_CODE 77 TIMEOUT 540)
   endif()
 else()
   message(WARNING "bash or sqlite3 not found: the runner's end-to-end tests are skipped")

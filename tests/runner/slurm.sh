@@ -13,7 +13,9 @@
 #     equal to the local run.
 # Needs root, the Slurm and munge packages and a private network namespace
 # (unshare -n); without them the test says SKIPPED and why (exit 77), and
-# never passes without running.  About 2 minutes on 2 cores.
+# never passes without running.  About 2.5 minutes on 2 cores with other
+# work on them (the physics: the smoke sweep twice, four small jobs); its
+# own deadline is 450 s.
 if [ -z "${GP_SLURM_NETNS:-}" ]; then
   skip() { printf 'SKIPPED: %s\n' "$*"; exit 77; }
   [ "$(id -u)" = 0 ] || skip "not root: the test starts munged, slurmctld and slurmd itself"
@@ -45,7 +47,7 @@ trap 'say "FAIL interrupted (signal) at $((SECONDS - T0)) s"; exit 1' TERM INT
 (
   exec >/dev/null 2>&1
   trap 'kill $nap; exit 0' TERM
-  sleep 330 &
+  sleep 450 &
   nap=$!
   wait $nap && kill -TERM $$
 ) &
