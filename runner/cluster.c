@@ -11,6 +11,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "args.h"
 #include "commands.h"
 #include "files.h"
 #include "grainpress/alloc.h"
@@ -18,45 +19,10 @@
 #include "slurm.h"
 #include "taskfile.h"
 
-#define DEFAULT_DB "grainpress.db"
-
-static int usage(const char *cmd, const char *fmt, const char *arg) {
-  fprintf(stderr, "grainpress %s: ", cmd);
-  fprintf(stderr, fmt, arg);
-  fprintf(stderr, "\n(see grainpress %s --help)\n", cmd);
-  return GP_EXIT_USAGE;
-}
-
 static int fail(const char *cmd, const gp_error *e) {
   fprintf(stderr, "grainpress %s: %s\n", cmd, e->msg);
   return gp_exit_code(e->rc);
 }
-
-/* "--name VALUE" / "--name=VALUE" at argv[*i] (advances *i); 1 when it is
- * --name, with *val NULL when the value is missing. */
-static int opt(int argc, char **argv, int *i, const char *name, const char **val) {
-  size_t n = strlen(name);
-  *val = NULL;
-  if (strncmp(argv[*i], name, n) != 0) return 0;
-  if (argv[*i][n] == '=') {
-    *val = argv[*i] + n + 1;
-    return 1;
-  }
-  if (argv[*i][n]) return 0;
-  if (*i + 1 < argc) *val = argv[++*i];
-  return 1;
-}
-
-static int int_in(const char *s, long lo, long hi, long *out) {
-  char *end;
-  errno = 0;
-  long v = s ? strtol(s, &end, 10) : 0;
-  if (!s || errno || end == s || *end || v < lo || v > hi) return -1;
-  *out = v;
-  return 0;
-}
-
-static int is_help(const char *a) { return !strcmp(a, "--help") || !strcmp(a, "-h"); }
 
 /* The database must exist (these commands never create one). */
 static int open_existing(const char *cmd, const char *db, gp_queue **q) {
@@ -104,63 +70,49 @@ static const char SLURM_HELP[] =
 
 int gp_cmd_slurm(int argc, char **argv) {
   const char *db = DEFAULT_DB, *time_arg = NULL, *partition = NULL, *script = NULL;
-  long tasks = 0, threads = 1, time_s = 0;
+  long long tasks = 0, threads = 1;
+  long time_s = 0;
   double ckpt = -1, lease = 0;
   int submit = 0, assign = 0, code = GP_EXIT_OK;
   gp_queue *q = NULL;
   char *absdb = NULL, *exe = NULL, *cmdline = NULL, runs[1100], path[1200];
   gp_error e;
-  for (int i = 1; i < argc; i++) {
-    const char *v, *a = argv[i];
-    if (is_help(a)) {
-      fputs(SLURM_HELP, stdout);
-      return GP_EXIT_OK;
-    } else if (opt(argc, argv, &i, "--db", &v)) {
-      if (!v) return usage("slurm", "%s needs a value", "--db");
-      db = v;
-    } else if (opt(argc, argv, &i, "--tasks", &v)) {
-      if (int_in(v, 1, 10000, &tasks))
-        return usage("slurm", "--tasks %s: must be an integer in 1..10000", v ? v : "");
-    } else if (opt(argc, argv, &i, "--threads", &v)) {
-      if (int_in(v, 1, 1024, &threads))
-        return usage("slurm", "--threads %s: must be an integer in 1..1024", v ? v : "");
-    } else if (opt(argc, argv, &i, "--time", &v)) {
-      time_s = gp_slurm_parse_time(v);
-      if (time_s < 0)
-        return usage("slurm", "--time %s: must be [D-]HH:MM:SS (minutes, seconds 0..59)",
-                     v ? v : "");
-      if (time_s <= 180)
-        return usage("slurm", "--time %s: must be more than 00:03:00 (USR1 comes 120 s "
-                     "before the limit, up to 60 s sooner)", v);
-      time_arg = v;
-    } else if (opt(argc, argv, &i, "--partition", &v)) {
-      if (!v || !*v || strspn(v, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                              "0123456789_.,-") != strlen(v))
-        return usage("slurm", "--partition %s: must be a partition name (letters, digits, "
-                     "_ . - , only)", v ? v : "");
-      partition = v;
-    } else if (opt(argc, argv, &i, "--checkpoint-every", &v)) {
-      char *end;
-      ckpt = v ? strtod(v, &end) : -1;
-      if (!v || end == v || *end || !isfinite(ckpt) || ckpt < 0)
-        return usage("slurm", "--checkpoint-every %s: must be seconds >= 0", v ? v : "");
-    } else if (opt(argc, argv, &i, "--lease", &v)) {
-      char *end;
-      lease = v ? strtod(v, &end) : -1;
-      if (!v || end == v || *end || !isfinite(lease) || lease < 0.5 || lease > 86400)
-        return usage("slurm", "--lease %s: must be seconds in 0.5..86400", v ? v : "");
-    } else if (opt(argc, argv, &i, "--script", &v)) {
-      if (!v || !*v) return usage("slurm", "%s needs a file name", "--script");
-      script = v;
-    } else if (!strcmp(a, "--submit")) {
-      submit = 1;
-    } else if (!strcmp(a, "--assign")) {
-      assign = 1;
-    } else {
-      return usage("slurm", a[0] == '-' ? "unknown option %s" : "unexpected argument %s", a);
-    }
+  const gp_opt opts[] = {
+      {.name = "--db", .kind = GP_OPT_TEXT, .out = &db},
+      {.name = "--tasks", .kind = GP_OPT_INT, .out = &tasks, .ilo = 1, .ihi = 10000,
+       .rule = "must be an integer in 1..10000"},
+      {.name = "--threads", .kind = GP_OPT_INT, .out = &threads, .ilo = 1, .ihi = 1024,
+       .rule = "must be an integer in 1..1024"},
+      {.name = "--time", .kind = GP_OPT_TEXT, .out = &time_arg, .max_len = 64,
+       .rule = "must be [D-]HH:MM:SS (minutes, seconds 0..59)"},
+      {.name = "--partition", .kind = GP_OPT_TEXT, .out = &partition, .max_len = 256,
+       .rule = "must be a partition name (letters, digits, _ . - , only)"},
+      {.name = "--checkpoint-every", .kind = GP_OPT_REAL, .out = &ckpt, .lo = 0, .hi = 1e9,
+       .rule = "must be seconds >= 0"},
+      {.name = "--lease", .kind = GP_OPT_REAL, .out = &lease, .lo = 0.5, .hi = 86400,
+       .rule = "must be seconds in 0.5..86400"},
+      {.name = "--script", .kind = GP_OPT_TEXT, .out = &script, .max_len = 1000,
+       .need = "needs a file name", .rule = "must be a file name"},
+      {.name = "--submit", .kind = GP_OPT_FLAG, .out = &submit, .set_to = 1},
+      {.name = "--assign", .kind = GP_OPT_FLAG, .out = &assign, .set_to = 1},
+  };
+  gp_cmdline cl = {.cmd = "slurm", .help = SLURM_HELP, .opts = opts,
+                   .nopts = sizeof opts / sizeof opts[0]};
+  if (gp_args_done(gp_args_parse(&cl, argc, argv), &code)) return code;
+  if (time_arg) {
+    time_s = gp_slurm_parse_time(time_arg);
+    if (time_s < 0)
+      return gp_usage_error("slurm", "--time %s: must be [D-]HH:MM:SS (minutes, seconds 0..59)",
+                            time_arg);
+    if (time_s <= 180)
+      return gp_usage_error("slurm", "--time %s: must be more than 00:03:00 (USR1 comes 120 s "
+                            "before the limit, up to 60 s sooner)", time_arg);
   }
-  if (!tasks) return usage("slurm", "%s", "give --tasks N (the number of array tasks)");
+  if (partition && strspn(partition, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                     "0123456789_.,-") != strlen(partition))
+    return gp_usage_error("slurm", "--partition %s: must be a partition name (letters, digits, "
+                          "_ . - , only)", partition);
+  if (!tasks) return gp_usage_error("slurm", "%s", "give --tasks N (the number of array tasks)");
   if ((code = open_existing("slurm", db, &q))) goto end;
   absdb = realpath(db, NULL);
   exe = realpath("/proc/self/exe", NULL);
@@ -180,10 +132,9 @@ int gp_cmd_slurm(int argc, char **argv) {
     assign = 1;
   }
   snprintf(runs, sizeof runs, "%s", gp_queue_runs_dir(q));
-  if (gp_mkdir_p(runs) != 0) {
-    fprintf(stderr, "grainpress slurm: runs folder %s: cannot create: %s\n", runs,
-            strerror(errno));
-    code = GP_EXIT_IO;
+  if (gp_mkdir_p(runs, &e) != GP_OK) {
+    gp_error_prefix(&e, "runs folder %s: ", runs);
+    code = fail("slurm", &e);
     goto end;
   }
   /* The command line, for the script's header. */
@@ -204,7 +155,7 @@ int gp_cmd_slurm(int argc, char **argv) {
     }
     s.taskfiles = as.pattern;
     if (as.tasks < tasks)
-      fprintf(stderr, "grainpress slurm: %zu job(s) queued: %d task(s), not %ld\n", as.njobs,
+      fprintf(stderr, "grainpress slurm: %zu job(s) queued: %d task(s), not %lld\n", as.njobs,
               as.tasks, tasks);
     s.tasks = as.tasks;
     fprintf(stderr, "grainpress slurm: assigned %zu job(s) to %d task file(s) %s/batch%d-task"
@@ -214,8 +165,8 @@ int gp_cmd_slurm(int argc, char **argv) {
   } else {
     sqlite3_stmt *st = NULL;
     int queued = 0;
-    if (sqlite3_prepare_v2(gp_queue_db(q), "SELECT count(*) FROM jobs WHERE state = 'queued'",
-                           -1, &st, NULL) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW)
+    if (gp_queue_prepare(q, "SELECT count(*) FROM jobs WHERE state = 'queued'", &st, "count",
+                         NULL) == GP_OK && sqlite3_step(st) == SQLITE_ROW)
       queued = sqlite3_column_int(st, 0);
     sqlite3_finalize(st);
     if (!queued)
@@ -237,7 +188,7 @@ int gp_cmd_slurm(int argc, char **argv) {
               "and retry the jobs)\n");
     goto end;
   }
-  fprintf(stderr, "grainpress slurm: wrote %s (%d array task%s, %ld thread%s each%s%s)\n", path,
+  fprintf(stderr, "grainpress slurm: wrote %s (%d array task%s, %lld thread%s each%s%s)\n", path,
           s.tasks, s.tasks == 1 ? "" : "s", threads, threads == 1 ? "" : "s",
           time_s ? ", time limit " : "", time_s ? time_arg : "");
   if (!submit) {
@@ -287,24 +238,12 @@ int gp_cmd_ingest(int argc, char **argv) {
   gp_queue *q = NULL;
   gp_error e;
   int code = GP_EXIT_OK;
-  for (int i = 1; i < argc; i++) {
-    const char *v;
-    if (is_help(argv[i])) {
-      fputs(INGEST_HELP, stdout);
-      goto end;
-    } else if (opt(argc, argv, &i, "--db", &v)) {
-      if (!v) {
-        code = usage("ingest", "%s needs a value", "--db");
-        goto end;
-      }
-      db = v;
-    } else if (argv[i][0] == '-' && argv[i][1]) {
-      code = usage("ingest", "unknown option %s", argv[i]);
-      goto end;
-    } else {
-      files[nfiles++] = argv[i];
-    }
-  }
+  int npos = 0;
+  const gp_opt opts[] = {{.name = "--db", .kind = GP_OPT_TEXT, .out = &db}};
+  gp_cmdline cl = {.cmd = "ingest", .help = INGEST_HELP, .opts = opts, .nopts = 1,
+                   .pos = files, .max_pos = argc, .npos = &npos};
+  if (gp_args_done(gp_args_parse(&cl, argc, argv), &code)) goto end;
+  nfiles = (size_t)npos;
   if ((code = open_existing("ingest", db, &q))) goto end;
   if (!nfiles) {
     if (gp_taskfile_list(q, &list, &nlist, &e) != GP_OK) {

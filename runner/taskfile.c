@@ -27,43 +27,40 @@ static const char *base_name(const char *path) {
   return s ? s + 1 : path;
 }
 
-/* Run sql with ?1 = id (and ?2 = text when text is not NULL). */
-static gp_rc exec_id(sqlite3 *db, const char *sql, int64_t id, const char *text, int *changes,
+/* Run sql on q with ?1 = id (and ?2 = text when text is not NULL); the
+ * rows it changed in *changes when changes is not NULL. */
+static gp_rc exec_id(gp_queue *q, const char *sql, int64_t id, const char *text, int *changes,
                      gp_error *err) {
   sqlite3_stmt *st = NULL;
-  gp_rc rc = GP_OK;
-  if (sqlite3_prepare_v2(db, sql, -1, &st, NULL) != SQLITE_OK) {
-    rc = gp_db_error(db, err, sql);
-    goto end;
+  gp_rc rc = gp_queue_prepare(q, sql, &st, sql, err);
+  if (rc == GP_OK) {
+    sqlite3_bind_int64(st, 1, id);
+    if (text) sqlite3_bind_text(st, 2, text, -1, SQLITE_TRANSIENT);
+    rc = gp_queue_step_done(q, st, sql, err);
+    if (rc == GP_OK && changes) *changes = gp_queue_changes(q);
   }
-  sqlite3_bind_int64(st, 1, id);
-  if (text) sqlite3_bind_text(st, 2, text, -1, SQLITE_TRANSIENT);
-  if (sqlite3_step(st) != SQLITE_DONE) rc = gp_db_error(db, err, sql);
-  else if (changes) *changes = sqlite3_changes(db);
-end:
   sqlite3_finalize(st);
   return rc;
 }
 
-static gp_rc attach(sqlite3 *db, const char *path, gp_error *err) {
+/* ATTACH the file at path as schema t of q's connection (outside any
+ * transaction: SQLite refuses it inside one). */
+static gp_rc attach(gp_queue *q, const char *path, gp_error *err) {
   sqlite3_stmt *st = NULL;
-  gp_rc rc = GP_OK;
-  if (sqlite3_prepare_v2(db, "ATTACH ?1 AS t", -1, &st, NULL) != SQLITE_OK) {
-    rc = gp_db_error(db, err, "attach");
-    goto end;
+  gp_rc rc = gp_queue_prepare(q, "ATTACH ?1 AS t", &st, "attach", err);
+  if (rc == GP_OK) {
+    sqlite3_bind_text(st, 1, path, -1, SQLITE_TRANSIENT);
+    if (gp_queue_step_done(q, st, "attach", err) != GP_OK)
+      rc = gp_error_set(err, GP_ERR_IO, "task file %s: cannot open: %s", path, err->msg);
   }
-  sqlite3_bind_text(st, 1, path, -1, SQLITE_TRANSIENT);
-  if (sqlite3_step(st) != SQLITE_DONE)
-    rc = gp_error_set(err, GP_ERR_IO, "task file %s: cannot open: %s", path, sqlite3_errmsg(db));
-end:
   sqlite3_finalize(st);
   return rc;
 }
 
-static int64_t pragma_int(sqlite3 *db, const char *sql) {
+static int64_t pragma_int(gp_queue *q, const char *sql) {
   sqlite3_stmt *st = NULL;
   int64_t v = -1;
-  if (sqlite3_prepare_v2(db, sql, -1, &st, NULL) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW)
+  if (gp_queue_prepare(q, sql, &st, sql, NULL) == GP_OK && sqlite3_step(st) == SQLITE_ROW)
     v = sqlite3_column_int64(st, 0);
   sqlite3_finalize(st);
   return v;
@@ -85,7 +82,7 @@ static gp_rc taskfile_create(const char *path, gp_error *err) {
   snprintf(sql, sizeof sql, "PRAGMA application_id = %d", GP_TASKFILE_APPID);
   if (sqlite3_exec(db, sql, NULL, NULL, NULL) != SQLITE_OK ||
       sqlite3_exec(db, "PRAGMA journal_mode = DELETE", NULL, NULL, NULL) != SQLITE_OK) {
-    rc = gp_db_error(db, err, "task file");
+    rc = gp_error_set(err, GP_ERR_DB, "task file %s: %s", path, sqlite3_errmsg(db));
     goto end;
   }
   rc = gp_queue_migrate(db, path, err);
@@ -95,7 +92,6 @@ end:
 }
 
 gp_rc gp_taskfile_assign(gp_queue *q, int ntasks, gp_assignment *a, gp_error *err) {
-  sqlite3 *db = gp_queue_db(q);
   sqlite3_stmt *st = NULL;
   int64_t *ids = NULL;
   size_t n = 0, cap = 0;
@@ -103,11 +99,9 @@ gp_rc gp_taskfile_assign(gp_queue *q, int ntasks, gp_assignment *a, gp_error *er
   int attached = 0, in_tx = 0;
   const char *runs = gp_queue_runs_dir(q);
   memset(a, 0, sizeof *a);
-  if (sqlite3_prepare_v2(db, "SELECT id FROM jobs WHERE state = 'queued' "
-                         "ORDER BY priority DESC, id", -1, &st, NULL) != SQLITE_OK) {
-    rc = gp_db_error(db, err, "assign");
+  if ((rc = gp_queue_prepare(q, "SELECT id FROM jobs WHERE state = 'queued' "
+                             "ORDER BY priority DESC, id", &st, "assign", err)) != GP_OK)
     goto end;
-  }
   while (sqlite3_step(st) == SQLITE_ROW) {
     if (n == cap) {
       cap = cap ? 2 * cap : 64;
@@ -122,9 +116,8 @@ gp_rc gp_taskfile_assign(gp_queue *q, int ntasks, gp_assignment *a, gp_error *er
                       gp_queue_path(q));
     goto end;
   }
-  if (gp_mkdir_p(runs) != 0) {
-    rc = gp_error_set(err, GP_ERR_IO, "runs folder %s: cannot create: %s", runs,
-                      strerror(errno));
+  if ((rc = gp_mkdir_p(runs, err)) != GP_OK) {
+    gp_error_prefix(err, "runs folder %s: ", runs);
     goto end;
   }
   {
@@ -143,22 +136,22 @@ gp_rc gp_taskfile_assign(gp_queue *q, int ntasks, gp_assignment *a, gp_error *er
     snprintf(path, sizeof path, "%s/batch%d-task%d.db", runs, a->batch, k);
     snprintf(worker, sizeof worker, "assigned:%s", base_name(path));
     if ((rc = taskfile_create(path, err)) != GP_OK) goto end;
-    if ((rc = attach(db, path, err)) != GP_OK) goto end;
+    if ((rc = attach(q, path, err)) != GP_OK) goto end;
     attached = 1;
-    if ((rc = gp_queue_exec(q, "BEGIN IMMEDIATE", err)) != GP_OK) goto end;
+    if ((rc = gp_queue_begin(q, err)) != GP_OK) goto end;
     in_tx = 1;
     for (size_t i = (size_t)k; i < n; i += (size_t)a->tasks) {
       int mine = 0;
-      if ((rc = exec_id(db, "UPDATE main.jobs SET state = 'running', worker = ?2, "
+      if ((rc = exec_id(q, "UPDATE main.jobs SET state = 'running', worker = ?2, "
                         "lease_expires = NULL, "
                         "heartbeat_at = (julianday('now') - 2440587.5) * 86400.0 "
                         "WHERE id = ?1 AND state = 'queued'", ids[i], worker, &mine, err)) !=
           GP_OK)
         goto end;
       if (!mine) continue; /* claimed meanwhile by a worker on this host */
-      if ((rc = exec_id(db, "INSERT INTO t.jobs SELECT * FROM main.jobs WHERE id = ?1", ids[i],
+      if ((rc = exec_id(q, "INSERT INTO t.jobs SELECT * FROM main.jobs WHERE id = ?1", ids[i],
                         NULL, NULL, err)) != GP_OK ||
-          (rc = exec_id(db, "UPDATE t.jobs SET state = 'queued', worker = NULL, "
+          (rc = exec_id(q, "UPDATE t.jobs SET state = 'queued', worker = NULL, "
                         "lease_expires = NULL, heartbeat_at = NULL, attempts = 0 "
                         "WHERE id = ?1", ids[i], NULL, NULL, err)) != GP_OK)
         goto end;
@@ -167,14 +160,14 @@ gp_rc gp_taskfile_assign(gp_queue *q, int ntasks, gp_assignment *a, gp_error *er
       if ((rc = gp_queue_event(q, ids[i], NULL, "assigned", detail, err)) != GP_OK) goto end;
       a->njobs++;
     }
-    if ((rc = gp_queue_exec(q, "COMMIT", err)) != GP_OK) goto end;
     in_tx = 0;
+    if ((rc = gp_queue_end(q, GP_OK, err)) != GP_OK) goto end;
     gp_queue_exec(q, "DETACH t", NULL);
     attached = 0;
   }
 end:
-  if (in_tx) sqlite3_exec(db, "ROLLBACK", NULL, NULL, NULL);
-  if (attached) sqlite3_exec(db, "DETACH t", NULL, NULL, NULL);
+  if (in_tx) gp_queue_end(q, rc, NULL);
+  if (attached) gp_queue_exec(q, "DETACH t", NULL);
   sqlite3_finalize(st);
   gp_free(ids);
   return rc;
@@ -182,7 +175,6 @@ end:
 
 /* Copy job id's rows and state from t into main, with an event. */
 static gp_rc ingest_job(gp_queue *q, int64_t id, const char *file, gp_error *err) {
-  sqlite3 *db = gp_queue_db(q);
   static const char *const SQL[] = {
       "DELETE FROM main.sample_data WHERE job_id = ?1",
       "INSERT INTO main.sample_data SELECT * FROM t.sample_data WHERE job_id = ?1",
@@ -195,29 +187,28 @@ static gp_rc ingest_job(gp_queue *q, int64_t id, const char *file, gp_error *err
   };
   gp_rc rc;
   for (size_t i = 0; i < sizeof SQL / sizeof SQL[0]; i++)
-    if ((rc = exec_id(db, SQL[i], id, NULL, NULL, err)) != GP_OK) return rc;
+    if ((rc = exec_id(q, SQL[i], id, NULL, NULL, err)) != GP_OK) return rc;
   /* The job's row: every column (state, worker, times, attempts, errors,
    * checkpoint, progress, and those later migrations add) but the id and
    * the priority, which may have been changed in main since. */
   char cols[4096] = "", sql[9000];
   size_t len = 0;
   sqlite3_stmt *st = NULL;
-  if (sqlite3_prepare_v2(db, "SELECT name FROM pragma_table_info('jobs', 'main') "
-                         "WHERE name NOT IN ('id', 'priority') ORDER BY cid", -1, &st,
-                         NULL) != SQLITE_OK)
-    return gp_db_error(db, err, "ingest: jobs columns");
+  if ((rc = gp_queue_prepare(q, "SELECT name FROM pragma_table_info('jobs', 'main') "
+                             "WHERE name NOT IN ('id', 'priority') ORDER BY cid", &st,
+                             "ingest: jobs columns", err)) != GP_OK)
+    return rc;
   while (sqlite3_step(st) == SQLITE_ROW && len + 80 < sizeof cols)
     len += (size_t)snprintf(cols + len, sizeof cols - len, "%s\"%s\"", len ? ", " : "",
                             (const char *)sqlite3_column_text(st, 0));
   sqlite3_finalize(st);
   snprintf(sql, sizeof sql, "UPDATE main.jobs SET (%s) = (SELECT %s FROM t.jobs WHERE id = ?1) "
            "WHERE id = ?1", cols, cols);
-  if ((rc = exec_id(db, sql, id, NULL, NULL, err)) != GP_OK) return rc;
+  if ((rc = exec_id(q, sql, id, NULL, NULL, err)) != GP_OK) return rc;
   return gp_queue_event(q, id, NULL, "ingested", file, err);
 }
 
 gp_rc gp_taskfile_ingest(gp_queue *q, const char *path, gp_ingest_stats *s, gp_error *err) {
-  sqlite3 *db = gp_queue_db(q);
   sqlite3_stmt *st = NULL;
   gp_rc rc = GP_OK;
   int in_tx = 0, attached = 0;
@@ -229,29 +220,27 @@ gp_rc gp_taskfile_ingest(gp_queue *q, const char *path, gp_ingest_stats *s, gp_e
   struct stat sb;
   if (stat(path, &sb) != 0)
     return gp_error_set(err, GP_ERR_IO, "task file %s: %s", path, strerror(errno));
-  if ((rc = attach(db, path, err)) != GP_OK) return rc;
+  if ((rc = attach(q, path, err)) != GP_OK) return rc;
   attached = 1;
-  if (pragma_int(db, "PRAGMA t.application_id") != GP_TASKFILE_APPID) {
+  if (pragma_int(q, "PRAGMA t.application_id") != GP_TASKFILE_APPID) {
     rc = gp_error_set(err, GP_ERR_INVALID, "%s is not a grainpress task file (application_id)",
                       path);
     goto end;
   }
-  int64_t vt = pragma_int(db, "PRAGMA t.user_version"), vm = pragma_int(db, "PRAGMA user_version");
+  int64_t vt = pragma_int(q, "PRAGMA t.user_version"), vm = pragma_int(q, "PRAGMA user_version");
   if (vt != vm) {
     rc = gp_error_set(err, GP_ERR_INVALID, "task file %s: schema version %lld, the database's "
                       "is %lld (open it once with this grainpress: grainpress status --db %s)",
                       path, (long long)vt, (long long)vm, path);
     goto end;
   }
-  if ((rc = gp_queue_exec(q, "BEGIN IMMEDIATE", err)) != GP_OK) goto end;
+  if ((rc = gp_queue_begin(q, err)) != GP_OK) goto end;
   in_tx = 1;
-  if (sqlite3_prepare_v2(db, "SELECT t.id, t.hash, t.state, m.hash, m.state, m.worker, "
-                         "coalesce(t.last_error, '') = coalesce(m.last_error, '') "
-                         "FROM t.jobs t LEFT JOIN main.jobs m ON m.id = t.id ORDER BY t.id",
-                         -1, &st, NULL) != SQLITE_OK) {
-    rc = gp_db_error(db, err, "ingest");
+  if ((rc = gp_queue_prepare(q, "SELECT t.id, t.hash, t.state, m.hash, m.state, m.worker, "
+                             "coalesce(t.last_error, '') = coalesce(m.last_error, '') "
+                             "FROM t.jobs t LEFT JOIN main.jobs m ON m.id = t.id ORDER BY t.id",
+                             &st, "ingest", err)) != GP_OK)
     goto end;
-  }
   /* Decide for every job first (the reads), then copy: no statement of
    * the file stays open while main is written. */
   int64_t *todo = NULL;
@@ -301,18 +290,15 @@ gp_rc gp_taskfile_ingest(gp_queue *q, const char *path, gp_ingest_stats *s, gp_e
       todo[ntodo++] = id;
     }
   }
-  if (rc == GP_OK && r != SQLITE_DONE) rc = gp_db_error(db, err, "ingest");
+  if (rc == GP_OK && r != SQLITE_DONE) rc = gp_queue_error(q, err, "ingest");
   sqlite3_finalize(st);
   st = NULL;
   for (size_t i = 0; rc == GP_OK && i < ntodo; i++) rc = ingest_job(q, todo[i], file, err);
   gp_free(todo);
-  if (rc != GP_OK) goto end;
-  rc = gp_queue_exec(q, "COMMIT", err);
-  in_tx = rc != GP_OK;
 end:
   sqlite3_finalize(st);
-  if (in_tx) sqlite3_exec(db, "ROLLBACK", NULL, NULL, NULL);
-  if (attached) sqlite3_exec(db, "DETACH t", NULL, NULL, NULL);
+  if (in_tx) rc = gp_queue_end(q, rc, err);
+  if (attached) gp_queue_exec(q, "DETACH t", NULL);
   return rc;
 }
 
