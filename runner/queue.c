@@ -10,16 +10,21 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 
 #include "grainpress/alloc.h"
+#include "netfs.h"
 #include "schema.h"
 
 struct gp_queue {
   sqlite3 *db;
   char *path;
   char *dir;  /* absolute directory of the database */
-  char *runs; /* its run directories: <dir>/<db name less .db>.runs */
+  char *runs; /* its run directories: <dir>/<db name less .db>.runs; a task file's: <dir> */
+  char netfs[32];       /* the network filesystem it is on, "" when local */
+  unsigned long ftype;  /* its statfs f_type */
+  int taskfile;         /* application_id is GP_TASKFILE_APPID */
 };
 
 double gp_now(void) {
@@ -34,6 +39,12 @@ static gp_rc gp_db_error(sqlite3 *db, gp_error *err, const char *what) {
 }
 
 sqlite3 *gp_queue_db(const gp_queue *q) { return q->db; }
+const char *gp_queue_netfs(const gp_queue *q, unsigned long *ftype) {
+  if (ftype) *ftype = q->ftype;
+  return q->netfs[0] ? q->netfs : NULL;
+}
+int gp_queue_is_taskfile(const gp_queue *q) { return q->taskfile; }
+const char *gp_queue_runs_dir(const gp_queue *q) { return q->runs; }
 const char *gp_queue_path(const gp_queue *q) { return q->path; }
 
 void gp_queue_job_dir(const gp_queue *q, int64_t id, char *buf, size_t n) {
@@ -132,11 +143,63 @@ gp_rc gp_queue_migrate(sqlite3 *db, const char *path, gp_error *err) {
   }
 }
 
+/* PRAGMA journal_mode = mode, checking that SQLite did switch (it keeps the
+ * old mode, and says so only in the result row, when it cannot). */
+static gp_rc journal_mode(sqlite3 *db, const char *path, const char *mode, gp_error *err) {
+  char sql[64];
+  sqlite3_stmt *st = NULL;
+  gp_rc rc = GP_OK;
+  snprintf(sql, sizeof sql, "PRAGMA journal_mode = %s", mode);
+  if (sqlite3_prepare_v2(db, sql, -1, &st, NULL) != SQLITE_OK || sqlite3_step(st) != SQLITE_ROW) {
+    rc = gp_error_set(err, GP_ERR_DB, "database %s: cannot set journal_mode %s: %s", path, mode,
+                      sqlite3_errmsg(db));
+  } else if (strcmp((const char *)sqlite3_column_text(st, 0), mode) != 0) {
+    rc = gp_error_set(err, GP_ERR_DB,
+                      "database %s: journal_mode stays %s, not %s (another process has it "
+                      "open?)", path, (const char *)sqlite3_column_text(st, 0), mode);
+  }
+  sqlite3_finalize(st);
+  return rc;
+}
+
+/* A database on a network filesystem whose header says WAL (bytes 18, 19
+ * of the file are 2: sqlite.org/fileformat.html) is switched to the
+ * rollback journal by the open only when no -wal or -shm file says that
+ * some process, maybe on another host, has it open in WAL mode now: even
+ * opening it then would touch its shared-memory index over the network. */
+static gp_rc netfs_wal_guard(const char *path, const char *fs, int readonly, gp_error *err) {
+  unsigned char h[20];
+  FILE *f = fopen(path, "rb");
+  if (!f) return GP_OK; /* a new database */
+  size_t got = fread(h, 1, sizeof h, f);
+  fclose(f);
+  if (got < sizeof h || h[18] != 2 || h[19] != 2) return GP_OK;
+  char side[1100];
+  struct stat sb;
+  for (int k = 0; k < 2; k++) {
+    snprintf(side, sizeof side, "%s%s", path, k ? "-shm" : "-wal");
+    if (stat(side, &sb) == 0)
+      return gp_error_set(err, GP_ERR_DB,
+                          "database %s is in WAL mode on a network filesystem (%s) and %s "
+                          "exists: a process (on this or another host) has it open in WAL "
+                          "mode, which cannot work there.  Stop it, or move the database to "
+                          "a local disk (docs/cluster.md)", path, fs, side);
+  }
+  if (readonly) /* a read-only connection cannot switch it, and WAL would need the index */
+    return gp_error_set(err, GP_ERR_DB,
+                        "database %s is in WAL mode on a network filesystem (%s): open it "
+                        "read-write once on one host to switch it to the rollback journal "
+                        "(grainpress status --db %s)", path, fs, path);
+  return GP_OK;
+}
+
 gp_rc gp_queue_open(const char *path, int readonly, gp_queue **out, gp_error *err) {
   gp_rc rc = GP_OK;
   gp_queue *q = gp_calloc(1, sizeof *q, "queue");
   *out = NULL;
   q->path = gp_strdup(path, "queue path");
+  if (gp_netfs_probe(path, q->netfs, sizeof q->netfs, &q->ftype) != 1) q->netfs[0] = 0;
+  if (q->netfs[0] && (rc = netfs_wal_guard(path, q->netfs, readonly, err)) != GP_OK) goto end;
   int flags = readonly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
   if (sqlite3_open_v2(path, &q->db, flags, NULL) != SQLITE_OK) {
     rc = gp_error_set(err, GP_ERR_IO, "database %s: cannot open: %s", path,
@@ -170,6 +233,19 @@ gp_rc gp_queue_open(const char *path, int readonly, gp_queue **out, gp_error *er
                       sqlite3_errmsg(q->db));
     goto end;
   }
+  /* A task file (taskfile.h) shares the job directories of its main
+   * database, whose runs folder holds it. */
+  {
+    sqlite3_stmt *st = NULL;
+    if (sqlite3_prepare_v2(q->db, "PRAGMA application_id", -1, &st, NULL) == SQLITE_OK &&
+        sqlite3_step(st) == SQLITE_ROW)
+      q->taskfile = sqlite3_column_int64(st, 0) == GP_TASKFILE_APPID;
+    sqlite3_finalize(st);
+    if (q->taskfile) {
+      gp_free(q->runs);
+      q->runs = gp_strdup(q->dir, "runs dir");
+    }
+  }
   if (readonly) {
     if (sqlite3_exec(q->db, "PRAGMA query_only = 1", NULL, NULL, NULL) != SQLITE_OK) {
       rc = gp_db_error(q->db, err, "query_only");
@@ -183,11 +259,22 @@ gp_rc gp_queue_open(const char *path, int readonly, gp_queue **out, gp_error *er
                                             : "use a newer grainpress");
       goto end;
     }
+  } else if (q->netfs[0] || q->taskfile) {
+    /* Never WAL on a network filesystem (its shared memory index works on
+     * one host only); a task file has one writer, so no WAL either, which
+     * keeps it one self-contained file for ingest.  The rollback journal
+     * with full syncs instead (docs/cluster.md). */
+    if ((rc = journal_mode(q->db, path, "delete", err)) != GP_OK ||
+        sqlite3_exec(q->db, "PRAGMA synchronous = FULL", NULL, NULL, NULL) != SQLITE_OK) {
+      if (rc == GP_OK) rc = gp_db_error(q->db, err, "synchronous");
+      goto end;
+    }
+    rc = gp_queue_migrate(q->db, path, err);
+    if (rc != GP_OK) goto end;
   } else {
-    if (sqlite3_exec(q->db, "PRAGMA journal_mode = WAL", NULL, NULL, NULL) != SQLITE_OK ||
+    if ((rc = journal_mode(q->db, path, "wal", err)) != GP_OK ||
         sqlite3_exec(q->db, "PRAGMA synchronous = NORMAL", NULL, NULL, NULL) != SQLITE_OK) {
-      rc = gp_error_set(err, GP_ERR_DB, "database %s: cannot switch to WAL: %s", path,
-                        sqlite3_errmsg(q->db));
+      if (rc == GP_OK) rc = gp_db_error(q->db, err, "synchronous");
       goto end;
     }
     rc = gp_queue_migrate(q->db, path, err);
