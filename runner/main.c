@@ -7,6 +7,7 @@
 #include "cluster.h"
 #include "commands.h"
 #include "grainpress/error.h"
+#include "report.h"
 
 static const char HELP[] =
     "usage: grainpress COMMAND [--db PATH] [options]   (grainpress COMMAND --help)\n"
@@ -28,6 +29,8 @@ static const char HELP[] =
     "                                          print the summary table\n"
     "  slurm --tasks N [--submit] ...          a Slurm array of N workers (docs/cluster.md)\n"
     "  ingest [FILE...]                        load the results of Slurm task files\n"
+    "  report (--job ID | --sweep NAME) --out DIR  the paper's figures (gnuplot),\n"
+    "                                          index.html; read-only\n"
     "  bench                                   the standard benchmark problem\n"
     "\n"
     "Exit status: 0 ok, 1 a job failed or other error, 2 usage or invalid input\n"
@@ -44,6 +47,7 @@ static const cmd CMDS[] = {
     {"retry", gp_cmd_retry},     {"query", gp_cmd_query},   {"bench", gp_cmd_bench},
     {"demo", gp_cmd_demo},       {"summarize", gp_cmd_summarize},
     {"cost", gp_cmd_cost},       {"slurm", gp_cmd_slurm},   {"ingest", gp_cmd_ingest},
+    {"report", gp_cmd_report},
 };
 
 int main(int argc, char **argv) {

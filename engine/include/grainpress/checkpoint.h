@@ -61,4 +61,24 @@ gp_rc gp_snapshot_frames(const char *path, int64_t *steps, size_t max, size_t *n
  * run (tests/engine/test_checkpoint_snapshot.c). */
 int64_t gp_snapshot_step(const gp_run *r, double s);
 
+/* One frame of a snapshot file, grains in id order (row k is grain k). */
+typedef struct gp_snapshot_frame {
+  size_t n;        /* grains */
+  size_t nframes;  /* frames in the file */
+  int64_t step;    /* the frame's step */
+  double time;     /* t = step dt - t_settle */
+  double piston;   /* piston displacement s: lab x of the piston face */
+  double box[3];   /* X, W, D (cell length, width, gap) */
+  double (*x)[3];  /* n positions, lab frame [d] (owned) */
+  double *radius;  /* n radii [d] (owned) */
+} gp_snapshot_frame;
+
+/* Read frame k (0-based) of the snapshot file path into *out (zeroed
+ * first; free with gp_snapshot_frame_free).  The file is checked as
+ * gp_snapshot_frames does; GP_ERR_INVALID when k >= the frames it holds
+ * (out->nframes then says how many).  For pictures (grainpress report). */
+gp_rc gp_snapshot_read(const char *path, size_t k, gp_snapshot_frame *out, gp_error *err);
+/* Free what gp_snapshot_read allocated; NULL or a zeroed frame is a no-op. */
+void gp_snapshot_frame_free(gp_snapshot_frame *f);
+
 #endif

@@ -1,0 +1,85 @@
+/* report_fig.h: the files of one report (grainpress report, report.c):
+ * each figure as NAME.dat (the numbers it shows), NAME.gp (the gnuplot
+ * script that reads NAME.dat and writes NAME.png and NAME.svg), the two
+ * pictures, and index.html showing them with the tables.  This module
+ * knows files, gnuplot and HTML; what a figure shows is report.c's. */
+#ifndef GP_RUNNER_REPORT_FIG_H
+#define GP_RUNNER_REPORT_FIG_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "grainpress/error.h"
+
+#define GP_RFIG_MAX 24
+
+/* One figure of a report. */
+typedef struct gp_rfig {
+  char name[32];   /* file stem, "fig3a" */
+  char title[400]; /* caption in index.html (plain text) */
+  char why[800];   /* why it is not drawn; "" while it is (or will be) */
+  int w, h;        /* picture size in pixels */
+  int ready;       /* NAME.dat and NAME.gp written */
+  int drawn;       /* NAME.png and NAME.svg written by gnuplot */
+} gp_rfig;
+
+/* A report being written into the folder out. */
+typedef struct gp_report {
+  char out[2048];       /* the folder (exists once gp_report_begin succeeded) */
+  const char *gnuplot;  /* the program, $GRAINPRESS_GNUPLOT or "gnuplot" */
+  gp_rfig fig[GP_RFIG_MAX];
+  size_t nfig;
+  char **notes;         /* messages for index.html and stderr (owned) */
+  size_t nnotes;
+  char *tables;         /* HTML of the parameter and summary tables (owned) */
+  size_t tables_len;
+  FILE *html;           /* memstream onto tables */
+} gp_report;
+
+/* Create out (mkdir -p) and start a report there.  GP_ERR_IO naming the
+ * folder when it cannot be created. */
+gp_rc gp_report_begin(gp_report *r, const char *out, gp_error *err);
+/* Free what the report holds (the files stay).  NULL is a no-op. */
+void gp_report_free(gp_report *r);
+
+/* A new figure (name: the file stem; the caption printf-style). */
+gp_rfig *gp_report_fig(gp_report *r, const char *name, int w, int h, const char *fmt, ...)
+    __attribute__((format(printf, 5, 6)));
+/* Mark f as not drawn, with the reason (printed to stderr, shown in
+ * index.html); its files from an earlier report are removed. */
+void gp_rfig_missing(gp_report *r, gp_rfig *f, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+/* A message for stderr and index.html. */
+void gp_report_note(gp_report *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* Open NAME.dat for writing (NULL with the figure marked missing). */
+FILE *gp_rfig_dat(gp_report *r, gp_rfig *f);
+/* Open NAME.gp and write its head: a comment naming the data file, the
+ * loop over the two terminals (pngcairo and svg, size w x h) and reset.
+ * The caller writes the plot commands; gp_rfig_done closes the loop. */
+FILE *gp_rfig_script(gp_report *r, gp_rfig *f, const char *source);
+/* Close dat and gp (either may be NULL) and mark f ready when both were
+ * written; otherwise missing, naming the file. */
+void gp_rfig_done(gp_report *r, gp_rfig *f, FILE *dat, FILE *gp);
+
+/* A number for a data file: %.17g (reads back exactly), "NaN" when not finite. */
+void gp_dat_num(FILE *f, double v);
+/* src as the text of a gnuplot string in enhanced mode: ", \ and the
+ * enhanced-text specials (^ _ { } @ & ~) escaped, so a sweep name prints
+ * as it is. */
+void gp_gnuplot_text(char *dst, size_t n, const char *src);
+/* src with &, <, >, " escaped for HTML. */
+void gp_html_put(FILE *f, const char *src);
+
+/* Run gnuplot NAME.gp in the folder for each ready figure.  A figure whose
+ * script fails is marked missing with gnuplot's message; when gnuplot
+ * cannot be run at all, every ready figure is, and the note says how to
+ * draw them later.  Returns the number of figures that failed. */
+int gp_report_draw(gp_report *r);
+
+/* Write index.html (atomically): title, the tables, each drawn figure with
+ * its caption and links to its SVG, script and data, the missing ones with
+ * their reason, the notes.  References only files that exist. */
+gp_rc gp_report_index(gp_report *r, const char *title, gp_error *err);
+
+#endif
