@@ -192,7 +192,7 @@ static void html_table(gp_report *r, sqlite3 *d, const char *heading, const char
   if (text) sqlite3_bind_text(st, 1, text, -1, SQLITE_TRANSIENT);
   else sqlite3_bind_int64(st, 1, id);
   int nc = sqlite3_column_count(st), rows = 0;
-  fprintf(h, "<h2>%s</h2>\n<table>\n", heading);
+  fprintf(h, "<div>\n<h2>%s</h2>\n<table>\n", heading);
   if (!vertical) {
     fputs("<tr>", h);
     for (int c = 0; c < nc; c++) {
@@ -224,7 +224,7 @@ static void html_table(gp_report *r, sqlite3 *d, const char *heading, const char
     if (!vertical) fputs("</tr>\n", h);
   }
   if (!rows) fprintf(h, "<tr><td>(none)</td></tr>\n");
-  fputs("</table>\n", h);
+  fputs("</table>\n</div>\n", h);
   sqlite3_finalize(st);
 }
 
@@ -332,7 +332,7 @@ static void side_size(size_t n, double xlen, double D, int *w, int *h) {
   *w = 1200;
   double ph = 1080.0 * D / xlen;
   if (ph < 24) ph = 24;
-  *h = (int)(90 + n * (ph + 62));
+  *h = (int)(110 + n * (ph + 62));
 }
 
 /* Figure 1: up to six frames of job j's snapshot file. */
@@ -835,15 +835,51 @@ static int cmp_x(const void *a, const void *b) {
   return (p->x > q->x) - (p->x < q->x);
 }
 
-/* One panel of Figures 5-7: columns (1-based in the data file) with
- * yerrorbars (err 0: none). */
-static void sweep_series(FILE *gp, const char *name, int first, int col, int err, int pt,
-                         const char *colour, const char *title) {
-  if (first) fprintf(gp, "  plot '%s.dat'", name);
-  else fputs(", \\\n    ''", gp);
-  if (err) fprintf(gp, " using 1:%d:%d with yerrorbars", col, err);
-  else fprintf(gp, " using 1:%d with points", col);
-  fprintf(gp, " pt %d ps 1.5 lw 1.5 lc rgb \"%s\" title \"%s\"", pt, colour, title);
+/* The series of one panel of Figures 5-7, each drawn only when it has a
+ * value (gnuplot refuses a plot whose every point is undefined). */
+typedef struct spanel {
+  FILE *gp;
+  const char *name;
+  const rpoint *pt;
+  size_t n;
+  int nplotted;
+} spanel;
+
+static int has_value(const spanel *p, int k) {
+  for (size_t i = 0; i < p->n; i++)
+    if (isfinite(p->pt[i].v[k])) return 1;
+  return 0;
+}
+
+/* Start a panel: title, y label, y range ("" for autoscale). */
+static void panel_begin(spanel *p, char letter, const char *title, const char *ylabel,
+                        const char *yrange) {
+  fprintf(p->gp, "  set autoscale y\n  unset label 1\n  set title \"(%c) %s\"\n"
+          "  set ylabel \"%s\"\n", letter, title, ylabel);
+  if (yrange[0]) fprintf(p->gp, "  set yrange %s\n", yrange);
+  p->nplotted = 0;
+}
+
+/* Value k (data column k + 3), with error bars from value kerr (< 0: none). */
+static void panel_series(spanel *p, int k, int kerr, int pt, const char *colour,
+                         const char *title) {
+  if (!has_value(p, k)) return;
+  if (!p->nplotted++) fprintf(p->gp, "  plot '%s.dat'", p->name);
+  else fputs(", \\\n    ''", p->gp);
+  if (kerr >= 0 && has_value(p, kerr))
+    fprintf(p->gp, " using 1:%d:%d with yerrorbars", k + 3, kerr + 3);
+  else fprintf(p->gp, " using 1:%d with points", k + 3);
+  fprintf(p->gp, " pt %d ps 1.5 lw 1.5 lc rgb \"%s\" title \"%s\"", pt, colour, title);
+}
+
+/* End a panel; an empty one says why it is empty. */
+static void panel_end(spanel *p, const char *empty) {
+  if (p->nplotted) {
+    fputc('\n', p->gp);
+    return;
+  }
+  fprintf(p->gp, "  set yrange [0:1]\n  set label 1 \"%s\" at graph 0.5,0.5 center noenhanced\n"
+          "  plot 2 notitle\n", empty);
 }
 
 static void sweep_figure(gp_report *r, sqlite3 *d, const char *sweep, rpoint *pt, size_t n,
@@ -898,39 +934,44 @@ static void sweep_figure(gp_report *r, sqlite3 *d, const char *sweep, rpoint *pt
     if (pt[i].x < xmin) xmin = pt[i].x;
     if (pt[i].x > xmax) xmax = pt[i].x;
   }
-  /* data columns: 1 x, 2 id, then SWEEP_COLS from 3 */
-#define C(k) ((k) + 3)
   double span = xmax - xmin;
   fprintf(gp, "  set multiplot layout 2,%d title \"Figure %d: sweep %s, against the %s%s\" "
           "font \",13\"\n", seven ? 3 : 2, 5 + which, sw, WHAT[which], state);
   if (seven) fprintf(gp, "  set logscale x\n  set xrange [%.6g:%.6g]\n", xmin / 2, xmax * 2);
   else fprintf(gp, "  set xrange [%.6g:%.6g]\n", xmin - 0.12 * span, xmax + 0.12 * span);
   fprintf(gp, "  set xlabel \"%s\"\n  set key top left\n", XLAB[which]);
-  char panel = 'A';
-  fprintf(gp, "  set title \"(%c) plug solid fraction ν_m\"\n  set ylabel \"ν_m\"\n", panel++);
-  sweep_series(gp, name, 1, C(SNU), 0, 7, "black", "ν_m");
-  fprintf(gp, "\n  set title \"(%c) front angle θ (mean ± sd over 2D ≤ L ≤ 10D)\"\n"
-          "  set ylabel \"θ (degrees)\"\n  set yrange [0:*]\n", panel++);
-  sweep_series(gp, name, 1, C(STH), C(STHS), 7, "black", "θ");
+  spanel P = {gp, name, pt, n, 0};
+  const char *none = "no values for these jobs: see the counts n_theta, n_K, n_fit in the "
+                     "summary";
+  char letter = 'A';
+  panel_begin(&P, letter++, "plug solid fraction ν_m", "ν_m", "");
+  panel_series(&P, SNU, -1, 7, "black", "ν_m");
+  panel_end(&P, none);
+  panel_begin(&P, letter++, "front angle θ (mean ± sd over 2D ≤ L ≤ 10D)", "θ (degrees)",
+              "[0:*]");
+  panel_series(&P, STH, STHS, 7, "black", "θ");
+  panel_end(&P, none);
   if (seven) {
-    fprintf(gp, "\n  set title \"(%c) slope of L(s) against incompressibility\"\n"
-            "  set ylabel \"dL/ds\"\n", panel++);
-    fprintf(gp, "  plot '%s.dat' using 1:%d:%d with filledcurves fc rgb \"#99ccee\" "
-            "fs transparent solid 0.5 title \"φ_0/(1 − φ_0) ± sd\", \\\n"
-            "    '' using 1:%d with lines lc rgb \"#3388bb\" notitle", name, SNCOL + 3,
-            SNCOL + 4, C(SLSP));
-    sweep_series(gp, name, 0, C(SLS), C(SLSE), 7, "black", "measured slope");
+    panel_begin(&P, letter++, "slope of L(s) against incompressibility", "dL/ds", "[0:*]");
+    if (has_value(&P, SLSP)) {
+      fprintf(gp, "  plot '%s.dat' using 1:%d:%d with filledcurves fc rgb \"#99ccee\" "
+              "fs transparent solid 0.5 title \"φ_0/(1 − φ_0) ± sd\", \\\n"
+              "    '' using 1:%d with lines lc rgb \"#3388bb\" notitle", name, SNCOL + 3,
+              SNCOL + 4, SLSP + 3);
+      P.nplotted = 1;
+    }
+    panel_series(&P, SLS, SLSE, 7, "black", "measured slope");
+    panel_end(&P, none);
   }
-  fprintf(gp, "\n  set title \"(%c) Janssen coefficients\"\n  set ylabel \"K\"\n"
-          "  set yrange [0:*]\n", panel++);
-  sweep_series(gp, name, 1, C(SKZF), C(SKZFE), 2, "#0000d0", "K_z fitted (σ_n^p)");
-  sweep_series(gp, name, 0, C(SKZ), C(SKZS), 7, "black", "K_z measured");
-  sweep_series(gp, name, 0, C(SKY), C(SKYS), 9, "#d00000", "K_y measured");
-  fprintf(gp, "\n  set title \"(%c) threshold stress σ_T\"\n  set ylabel \"σ_T\"\n", panel++);
-  sweep_series(gp, name, 1, C(SST), C(SSTS), 7, "black", "measured σ_{xx}(L)");
-  sweep_series(gp, name, 0, C(SSTP), 0, 2, "#0000d0", "predicted");
-  fputc('\n', gp);
-#undef C
+  panel_begin(&P, letter++, "Janssen coefficients", "K", "[0:*]");
+  panel_series(&P, SKZF, SKZFE, 2, "#0000d0", "K_z fitted (σ_n^p)");
+  panel_series(&P, SKZ, SKZS, 7, "black", "K_z measured");
+  panel_series(&P, SKY, SKYS, 9, "#d00000", "K_y measured");
+  panel_end(&P, none);
+  panel_begin(&P, letter++, "threshold stress σ_T", "σ_T", "");
+  panel_series(&P, SST, SSTS, 7, "black", "measured σ_{xx}(L)");
+  panel_series(&P, SSTP, -1, 2, "#0000d0", "predicted");
+  panel_end(&P, none);
   gp_rfig_done(r, f, dat, gp);
 }
 
@@ -1120,7 +1161,7 @@ int gp_report_sweep(const char *db, const char *sweep, const char *out, int with
              "max_overlap, n_samples FROM summary WHERE sweep = ?1 ORDER BY D, phi0, I, job_id",
              0, sweep, 0);
   if (with_jobs) {
-    fputs("<h2>Job reports</h2>\n<ul>\n", rep.html);
+    fputs("<div>\n<h2>Job reports</h2>\n<ul>\n", rep.html);
     for (size_t i = 0; i < np; i++) {
       char sub[2300], idx[2400];
       snprintf(sub, sizeof sub, "%s/job-%lld", out, (long long)pt[i].id);
@@ -1132,7 +1173,7 @@ int gp_report_sweep(const char *db, const char *sweep, const char *out, int with
         fprintf(rep.html, "<li><a href=\"job-%lld/index.html\">job %lld</a>: Figures 3 and 1"
                 "</li>\n", (long long)pt[i].id, (long long)pt[i].id);
     }
-    fputs("</ul>\n", rep.html);
+    fputs("</ul>\n</div>\n", rep.html);
   }
   if (gp_report_draw(&rep)) code = code > GP_EXIT_FAIL ? code : GP_EXIT_FAIL;
   char title[300];

@@ -280,7 +280,8 @@ gp_rc gp_report_index(gp_report *r, const char *title, gp_error *err) {
         "table { border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 90%; }\n"
         "td, th { border: 1px solid #ccc; padding: 2px 6px; text-align: right; }\n"
         "th { background: #f0f0f0; }\n"
-        "figure { display: inline-block; vertical-align: top; margin: 0 1em 1.5em 0; }\n"
+        ".figs, .tables { display: flex; flex-wrap: wrap; gap: 1em 2em; align-items: flex-start; }\n"
+        "figure { margin: 0 0 1em 0; max-width: 100%; }\n"
         "figcaption { max-width: 800px; font-size: 90%; }\n"
         "img { border: 1px solid #ddd; max-width: 100%; height: auto; }\n"
         ".missing { color: #a00; }\n"
@@ -296,8 +297,7 @@ gp_rc gp_report_index(gp_report *r, const char *title, gp_error *err) {
     }
     fputs("</ul>\n", h);
   }
-  fwrite(r->tables, 1, r->tables_len, h);
-  fputs("<h2>Figures</h2>\n", h);
+  fputs("<h2>Figures</h2>\n<div class=\"figs\">\n", h);
   for (size_t i = 0; i < r->nfig; i++) {
     const gp_rfig *f = &r->fig[i];
     char png[2200], svg[2200];
@@ -312,6 +312,7 @@ gp_rc gp_report_index(gp_report *r, const char *title, gp_error *err) {
     fprintf(h, " <a href=\"%s.svg\">SVG</a>, <a href=\"%s.gp\">gnuplot script</a>, "
             "<a href=\"%s.dat\">data</a></figcaption>\n</figure>\n", f->name, f->name, f->name);
   }
+  fputs("</div>\n", h);
   int nmiss = 0;
   for (size_t i = 0; i < r->nfig; i++) nmiss += !r->fig[i].drawn;
   if (nmiss) {
@@ -327,6 +328,9 @@ gp_rc gp_report_index(gp_report *r, const char *title, gp_error *err) {
     }
     fputs("</ul>\n", h);
   }
+  fputs("<div class=\"tables\">\n", h);
+  fwrite(r->tables, 1, r->tables_len, h);
+  fputs("</div>\n", h);
   fputs("<p>Written by <code>grainpress report</code>. Each figure's numbers are in NAME.dat, "
         "its gnuplot script in NAME.gp (<code>gnuplot NAME.gp</code> in this folder redraws "
         "NAME.png and NAME.svg).</p>\n</body>\n</html>\n", h);
