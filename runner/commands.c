@@ -20,6 +20,7 @@
 #include "grainpress/sim.h"
 #include "jobfile.h"
 #include "queue.h"
+#include "report.h"
 #include "worker.h"
 
 /* ---- arguments of enqueue, work, run and demo --------------------------- */
@@ -487,11 +488,35 @@ static const char DEMO_HELP[] =
     "The whole path in one command: enqueue the jobs of FILE (default the source\n"
     "tree's jobs/demo.ini: three gap spacings, a few minutes on 2 cores), run N\n"
     "worker processes (default 2) until the queue is empty, then print the summary\n"
-    "table of those jobs from SQL (and the query that made it).  The database\n"
+    "table of those jobs from SQL (and the query that made it), and draw the\n"
+    "paper's figures of the sweep (grainpress report --with-jobs) into <db name\n"
+    "less .db>-report/ (./grainpress-demo-report/index.html).  The database\n"
     "defaults to ./" DEMO_DB ", its run directories to ./grainpress-demo.runs/;\n"
     "running the demo again resumes or reuses what is there.  SIGINT/SIGTERM: the\n"
     "workers checkpoint and stop; run the demo again to go on.\n"
     "Exit status: 0, 1 when a job failed, 2 bad input, 3 database error.\n";
+
+/* The report of the demo's sweep (report.c) into <db less .db>-report/,
+ * with a job report per job; prints where it is.  Returns its exit code. */
+static int demo_report(const char *db, const batch *b) {
+  const char *sweep = b->l.n ? b->l.v[0].p.sweep : "";
+  if (!sweep[0]) {
+    fprintf(stderr, "grainpress demo: the jobs have no sweep label: no report (grainpress "
+            "report --job ID --out DIR draws one job)\n");
+    return GP_EXIT_OK;
+  }
+  char out[4096];
+  size_t n = strlen(db);
+  if (n > 3 && !strcmp(db + n - 3, ".db")) n -= 3;
+  snprintf(out, sizeof out, "%.*s-report", (int)(n < 4000 ? n : 4000), db);
+  fprintf(stderr, "\ngrainpress demo: drawing the paper's figures: grainpress report --db %s "
+          "--sweep %s --with-jobs --out %s\n", db, sweep, out);
+  fflush(stdout);
+  int code = gp_report_sweep(db, sweep, out, 1);
+  if (code == GP_EXIT_OK || code == GP_EXIT_FAIL)
+    fprintf(stderr, "grainpress demo: report in %s/index.html (open it in a browser)\n", out);
+  return code;
+}
 
 int gp_cmd_demo(int argc, char **argv) {
   cmd_args a;
@@ -544,6 +569,7 @@ int gp_cmd_demo(int argc, char **argv) {
   printf("\n$ grainpress query --db %s \"%s\"\n\n", a.db, sql);
   fflush(stdout);
   if (gp_run_query(a.db, sql, 0, &e) != GP_OK) { code = gp_report(&e); goto end; }
+  code = demo_report(a.db, &b);
   if (wc != GP_EXIT_OK) {
     fprintf(stderr, "grainpress demo: a job failed (grainpress status --db %s)\n", a.db);
     code = wc;

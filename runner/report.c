@@ -304,7 +304,7 @@ static void side_views(gp_report *r, gp_rfig *f, rside *v, size_t n, const doubl
             "  set cbrange [0.5:1]\n  unset colorbox\n  unset key\n  unset grid\n"
             "  set size ratio -1\n  set ytics 1\n  set xtics out nomirror\n"
             "  set multiplot layout %zu,1 title \"%s\\n{/*0.85 x from the piston face (left) "
-            "against z; grains coloured by diameter, darker smaller; dashed: L}\" "
+            "against z; grains coloured by diameter, darker smaller; red line: L}\" "
             "margins 0.06,0.98,0.06,0.90 spacing 0,0.09\n", n, t);
     for (size_t k = 0; k < n; k++) {
       const char *pt = v[k].title; /* numbers only */
@@ -576,11 +576,13 @@ static void fig3a(fig3ctx *c) {
     } else {
       fputs("NaN NaN\n\n\nNaN NaN\n\n\n", dat);
     }
-    fprintf(gp, "    'fig3a.dat' index %zu using 1:2 with lines lw 2 lc rgb \"%s\" title \"%s\", \\\n",
+    fprintf(gp, "    'fig3a.dat' index %zu using 1:2 with lines lw 2 lc rgb \"%s\" "
+            "title \"%s\", \\\n",
             3 * k, SEL_COLOUR[k], t);
     if (fit)
       fprintf(gp, "    '' index %zu using 1:2 with lines lw 2 dt 2 lc rgb \"" FIT_COLOUR "\" "
-              "%s, \\\n    '' index %zu using 1:2 with points pt 7 ps 1.4 lc rgb \"%s\" notitle, \\\n",
+              "%s, \\\n    '' index %zu using 1:2 with points pt 7 ps 1.4 lc rgb \"%s\" "
+              "notitle, \\\n",
               3 * k + 1, k == 1 ? "title \"front fit\"" : "notitle", 3 * k + 2, SEL_COLOUR[k]);
   }
   fprintf(gp, "    %.6g with lines dt 3 lc rgb \"#888888\" title \"φ_0 = %.3g\"\n", phi0, phi0);
@@ -632,6 +634,7 @@ static void fig3b(const fig3ctx *c) {
       nok++;
       if (j->smp[i].L > Lmax) Lmax = j->smp[i].L;
     }
+    if (isfinite(j->smp[i].L_direct) && j->smp[i].L_direct > Lmax) Lmax = j->smp[i].L_direct;
   }
   if (!nok) {
     gp_rfig_missing(r, f, "no sample has a fitted front with L > 0 yet (%zu samples)", j->ns);
@@ -660,6 +663,14 @@ static void fig3b(const fig3ctx *c) {
   else fputs("NaN NaN\n", dat);
   fprintf(dat, "\n\n# block 2: mass conservation L = s phi0 / (1 - phi0), phi0 = %.17g\n"
           "0 0\n%.17g %.17g\n", phi0, smax, pred * smax);
+  fputs("\n\n# block 3: s L_direct (where phi last falls below 0.9, from the piston)\n", dat);
+  size_t ndir = 0;
+  for (size_t i = 0; i < j->ns; i++) {
+    if (!isfinite(j->smp[i].L_direct)) continue;
+    fprintf(dat, "%.17g %.17g\n", j->smp[i].s, j->smp[i].L_direct);
+    ndir++;
+  }
+  if (!ndir) fputs("NaN NaN\n", dat);
   panel_head(gp, "B", "plug length L(s)", j);
   fprintf(gp, "  set xlabel \"s\"\n  set ylabel \"L\"\n  set key top left\n"
           "  set xrange [0:%.6g]\n  set yrange [0:%.6g]\n", smax * 1.02, Lmax * 1.25);
@@ -669,7 +680,10 @@ static void fig3b(const fig3ctx *c) {
     fprintf(gp, "    '' index 1 using 1:2 with lines lw 2 lc rgb \"" FIT_COLOUR "\" "
             "title \"fit, slope %.3g\", \\\n", b);
   fprintf(gp, "    '' index 2 using 1:2 with lines lw 2 dt 2 lc rgb \"#555555\" "
-          "title \"φ_0/(1 − φ_0) = %.3g\"\n", pred);
+          "title \"φ_0/(1 − φ_0) = %.3g\"%s\n", pred, ndir ? ", \\" : "");
+  if (ndir)
+    fputs("    '' index 3 using 1:2 with points pt 6 ps 0.8 lc rgb \"#888888\" "
+          "title \"direct: φ last ≥ 0.9\"\n", gp);
   gp_rfig_done(r, f, dat, gp);
 }
 
@@ -679,7 +693,8 @@ static void fig3d(const fig3ctx *c) {
   const rjob *j = c->j;
   const gp_params *p = &j->job.p;
   gp_rfig *f = gp_report_fig(r, "fig3d", 720, 540, "Figure 3D: normal stress on the piston "
-                             "σ_n^p(s), log axis, with the fitted model, %s%s", j->label, j->state);
+                             "σ_n^p(s), log axis, with the fitted model, %s%s", j->label,
+                             j->state);
   size_t npos = 0;
   double ymax = 0, ymin = INFINITY, smax = 0;
   for (size_t i = 0; i < j->ns; i++) {
