@@ -305,7 +305,8 @@ static void side_views(gp_report *r, gp_rfig *f, rside *v, size_t n, const doubl
             "  set size ratio -1\n  set ytics 1\n  set xtics out nomirror\n"
             "  set multiplot layout %zu,1 title \"%s\\n{/*0.85 x from the piston face (left) "
             "against z; grains coloured by diameter, darker smaller; red line: L}\" "
-            "margins 0.06,0.98,0.06,0.90 spacing 0,0.09\n", n, t);
+            "margins 0.06,0.98,%.4f,%.4f spacing 0,%.4f\n", n, t, 55.0 / f->h,
+            1 - 70.0 / f->h, 62.0 / f->h);
     for (size_t k = 0; k < n; k++) {
       const char *pt = v[k].title; /* numbers only */
       double far = v[k].fr.box[0] - v[k].fr.piston;
@@ -869,8 +870,10 @@ static int has_value(const spanel *p, int k) {
 /* Start a panel: title, y label, y range ("" for autoscale). */
 static void panel_begin(spanel *p, char letter, const char *title, const char *ylabel,
                         const char *yrange) {
+  /* headroom above the points for the key */
   fprintf(p->gp, "  set autoscale y\n  unset label 1\n  set title \"(%c) %s\"\n"
-          "  set ylabel \"%s\"\n", letter, title, ylabel);
+          "  set ylabel \"%s\"\n  set offsets 0, 0, graph 0.35, 0\n"
+          "  set key top left opaque\n", letter, title, ylabel);
   if (yrange[0]) fprintf(p->gp, "  set yrange %s\n", yrange);
   p->nplotted = 0;
 }
@@ -960,11 +963,11 @@ static void sweep_figure(gp_report *r, sqlite3 *d, const char *sweep, rpoint *pt
                      "summary";
   char letter = 'A';
   panel_begin(&P, letter++, "plug solid fraction ν_m", "ν_m", "");
-  panel_series(&P, SNU, -1, 7, "black", "ν_m");
+  panel_series(&P, SNU, -1, 7, "black", "");
   panel_end(&P, none);
   panel_begin(&P, letter++, "front angle θ (mean ± sd over 2D ≤ L ≤ 10D)", "θ (degrees)",
               "[0:*]");
-  panel_series(&P, STH, STHS, 7, "black", "θ");
+  panel_series(&P, STH, STHS, 7, "black", "");
   panel_end(&P, none);
   if (seven) {
     panel_begin(&P, letter++, "slope of L(s) against incompressibility", "dL/ds", "[0:*]");

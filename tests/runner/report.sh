@@ -10,7 +10,8 @@
 #      sigma_p) against the samples view, fig3e (x, sxx, syy, szz) against
 #      the first sample's profile, fig5 against the summary view.
 #   3. The sweep report: Figure 5 (D varies) and Figure 4 (snapshots);
-#      --with-jobs adds the job reports, linked.
+#      --with-jobs adds the job reports, linked; a sweep varying I gives
+#      Figure 7 (log axis, prediction band), one varying phi0 Figure 6.
 #   4. Missing data: a job without snapshots has no fig1 and says why, the
 #      other figures are drawn; a one-job sweep has no Figure 5 and says
 #      why; gnuplot not installed: exit 1, the message names gnuplot-nox,
@@ -98,6 +99,24 @@ check_eq "--with-jobs: exit 0" "$?" 0
 check "--with-jobs: job reports written" test -s swj/job-1/index.html -a -s swj/job-2/index.html
 check_match "... and linked" swj/index.html 'href="job-2/index.html"'
 check "... all links resolve" refs_exist swj
+
+# 3b. sweeps varying phi0 or I (copies of the database with job 1's
+#     parameters changed, so no new simulation): Figure 6 and Figure 7
+q r.db ".backup i.db"
+q i.db "UPDATE jobs SET D = 3, I = 0.1 WHERE id = 1"
+"$G" report --db i.db --sweep tiny --out swi >/dev/null 2>&1
+check_eq "a sweep varying I: exit 0" "$?" 0
+check "... Figure 7, 1500 x 880" png_ok swi/fig7.png 1500 880
+check "... as a valid SVG" svg_ok swi/fig7.svg
+check "... and no Figure 5 or 6" test ! -e swi/fig5.png -a ! -e swi/fig6.png
+check_match "... I on a log axis" swi/fig7.gp 'set logscale x'
+check_match "... the L(s) slope against the prediction band" swi/fig7.gp 'filledcurves'
+q r.db ".backup p.db"
+q p.db "UPDATE jobs SET D = 3, phi0 = 0.4 WHERE id = 1"
+"$G" report --db p.db --sweep tiny --out swp >/dev/null 2>&1
+check_eq "a sweep varying phi0: exit 0" "$?" 0
+check "... Figure 6, 1100 x 880" png_ok swp/fig6.png 1100 880
+check "... and no Figure 5 or 7" test ! -e swp/fig5.png -a ! -e swp/fig7.png
 
 # 4. missing data
 "$G" report --db r.db --job 3 --out job3 >/dev/null 2>err.txt
