@@ -29,6 +29,10 @@
 
 #define NSEL 5 /* Figure 3's five plug lengths */
 #define NSIDE 6 /* Figure 1's six displacements */
+/* Side views with more grains than this (all panels together) get no SVG:
+ * gnuplot's SVG circles are polygons of ~1.7 kB, so the demo's (~7,800
+ * grains drawn, 14 MB) still get one, a paper-size run's (~100,000) not. */
+#define SIDE_SVG_MAX 10000
 
 static const char *const SEL_COLOUR[NSEL] = {"#d000d0", "#e00000", "#00a000", "#0000e0",
                                              "#000000"};
@@ -296,6 +300,14 @@ static void side_views(gp_report *r, gp_rfig *f, rside *v, size_t n, const doubl
     }
     fputs("\n\n", dat);
     gp_free(ix);
+  }
+  size_t ncircles = 0;
+  for (size_t k = 0; k < n; k++) ncircles += v[k].fr.n;
+  if (ncircles > SIDE_SVG_MAX) {
+    f->no_svg = 1;
+    gp_report_note(r, "%s: PNG only, no SVG: %zu grains drawn would make an SVG of about %zu MB "
+                   "(gnuplot draws each circle as a polygon); %s.gp writes one with \"png svg\" "
+                   "in its loop", f->name, ncircles, ncircles * 1700 / 1000000, f->name);
   }
   FILE *gp = gp_rfig_script(r, f, source);
   if (gp) {

@@ -118,8 +118,8 @@ FILE *gp_rfig_script(gp_report *r, gp_rfig *f, const char *source) {
   fprintf(g,
           "# %s.gp: %s\n"
           "# Written by grainpress report from %s; the numbers are in %s.dat.\n"
-          "# Redraw (after editing): gnuplot %s.gp in this folder writes %s.png and %s.svg.\n"
-          "do for [out in \"png svg\"] {\n"
+          "# Redraw (after editing): gnuplot %s.gp in this folder writes %s.png and %s.svg%s.\n"
+          "do for [out in \"%s\"] {\n"
           "  if (out eq \"png\") {\n"
           "    set terminal pngcairo size %d,%d enhanced font \"DejaVu Sans,11\" linewidth 1.4\n"
           "  } else {\n"
@@ -131,8 +131,10 @@ FILE *gp_rfig_script(gp_report *r, gp_rfig *f, const char *source) {
           "  set encoding utf8\n"
           "  set key top right spacing 1.1 samplen 2.5\n"
           "  set grid lc rgb \"#dddddd\"\n",
-          f->name, f->title, source, f->name, f->name, f->name, f->name, f->w, f->h, f->w, f->h,
-          f->name);
+          f->name, f->title, source, f->name, f->name, f->name, f->name,
+          f->no_svg ? " (the SVG only with \"png svg\" below: too many grains for a small one)"
+                    : "",
+          f->no_svg ? "png" : "png svg", f->w, f->h, f->w, f->h, f->name);
   return g;
 }
 
@@ -250,7 +252,7 @@ int gp_report_draw(gp_report *r) {
       i--; /* this figure again, as missing */
       continue;
     }
-    if (st != 0 || !exists(png) || !exists(svg)) {
+    if (st != 0 || !exists(png) || (!f->no_svg && !exists(svg))) {
       last_line(log, msg, sizeof msg);
       unlink(png);
       unlink(svg);
@@ -304,14 +306,16 @@ gp_rc gp_report_index(gp_report *r, const char *title, gp_error *err) {
     char png[2200], svg[2200];
     path_of(r, f->name, "png", png, sizeof png);
     path_of(r, f->name, "svg", svg, sizeof svg);
-    if (!f->drawn || !exists(png) || !exists(svg)) continue;
+    if (!f->drawn || !exists(png) || (!f->no_svg && !exists(svg))) continue;
     fprintf(h, "<figure id=\"%s\">\n<img src=\"%s.png\" width=\"%d\" height=\"%d\" alt=\"", f->name,
             f->name, f->w, f->h);
     gp_html_put(h, f->title);
     fputs("\">\n<figcaption>", h);
     gp_html_put(h, f->title);
-    fprintf(h, " <a href=\"%s.svg\">SVG</a>, <a href=\"%s.gp\">gnuplot script</a>, "
-            "<a href=\"%s.dat\">data</a></figcaption>\n</figure>\n", f->name, f->name, f->name);
+    if (!f->no_svg) fprintf(h, " <a href=\"%s.svg\">SVG</a>,", f->name);
+    else fputs(" (no SVG: too many grains; see the script)", h);
+    fprintf(h, " <a href=\"%s.gp\">gnuplot script</a>, <a href=\"%s.dat\">data</a>"
+            "</figcaption>\n</figure>\n", f->name, f->name);
   }
   fputs("</div>\n", h);
   int nmiss = 0;

@@ -21,6 +21,8 @@ typedef struct gp_rfig {
   int w, h;        /* picture size in pixels */
   int ready;       /* NAME.dat and NAME.gp written */
   int drawn;       /* NAME.png and NAME.svg written by gnuplot */
+  int no_svg;      /* set before gp_rfig_script: PNG only (a side view of
+                      too many grains: gnuplot's SVG circles cost ~1.7 kB each) */
 } gp_rfig;
 
 /* A report being written into the folder out. */
