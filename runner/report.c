@@ -42,13 +42,16 @@ static const char *const SEL_COLOUR[NSEL] = {"#d000d0", "#e00000", "#00a000", "#
 
 typedef struct rsmp {
   int64_t step;
-  int idx, ok;
+  int idx, ok;     /* ok: a fitted front with a finite L */
   double s, L, Lu, b, tt, sigma_p, L_direct;
+  double P;        /* the plug length the summary rests on: L_direct when
+                      > 0, else NaN (docs/physics.md "Plug length") */
 } rsmp;
 
 typedef struct rsum {
   int has;
-  double nu_m, phi0, theta_deg, Kz_fit, Kz_fit_err, Ls_slope;
+  double nu_m, phi0, theta_deg, Kz_fit, Kz_fit_err, Ls_slope, sigmaT, Kz_fit_meas,
+      Kz_fit_meas_err;
 } rsum;
 
 typedef struct rjob {
@@ -119,12 +122,13 @@ static gp_rc rjob_load(gp_queue *q, int64_t id, rjob *j, int *found, gp_error *e
     s->sigma_p = col_d(st, 8);
     s->L_direct = col_d(st, 9);
     if (!isfinite(s->L)) s->ok = 0;
+    s->P = isfinite(s->L_direct) && s->L_direct > 0 ? s->L_direct : NAN;
   }
   if (r != SQLITE_DONE) goto dberr;
   sqlite3_finalize(st);
   st = NULL;
   if (sqlite3_prepare_v2(d, "SELECT nu_m, phi0_measured, theta_deg, Kz_fit, Kz_fit_err, "
-                         "Ls_slope FROM summaries WHERE job_id = ?1", -1, &st, NULL) != SQLITE_OK)
+                         "Ls_slope, sigmaT, Kz_fit_meas, Kz_fit_meas_err FROM summaries WHERE job_id = ?1", -1, &st, NULL) != SQLITE_OK)
     goto dberr;
   sqlite3_bind_int64(st, 1, id);
   if ((r = sqlite3_step(st)) == SQLITE_ROW) {
@@ -135,6 +139,9 @@ static gp_rc rjob_load(gp_queue *q, int64_t id, rjob *j, int *found, gp_error *e
     j->sum.Kz_fit = col_d(st, 3);
     j->sum.Kz_fit_err = col_d(st, 4);
     j->sum.Ls_slope = col_d(st, 5);
+    j->sum.sigmaT = col_d(st, 6);
+    j->sum.Kz_fit_meas = col_d(st, 7);
+    j->sum.Kz_fit_meas_err = col_d(st, 8);
   } else if (r != SQLITE_DONE) {
     goto dberr;
   }
@@ -266,7 +273,7 @@ static double L_at(const rjob *j, double s) {
     double dd = fabs(j->smp[i].s - s);
     if (dd < best) {
       best = dd;
-      L = j->smp[i].ok ? j->smp[i].L : NAN;
+      L = j->smp[i].P;
     }
   }
   return L;
@@ -419,14 +426,14 @@ static size_t fig3_select(const rjob *j, size_t *sel) {
   if (!j->ns) return 0;
   sel[n++] = 0;
   for (size_t i = 0; i < j->ns; i++)
-    if (j->smp[i].ok && j->smp[i].L > Lmax) Lmax = j->smp[i].L;
+    if (j->smp[i].P > Lmax) Lmax = j->smp[i].P;
   if (!(Lmax > 0)) return n;
   for (int q = 1; q <= 4; q++) {
     double target = Lmax * q / 4.0, best = INFINITY;
     size_t bi = 0;
     for (size_t i = 1; i < j->ns; i++) {
-      double dd = fabs(j->smp[i].L - target);
-      if (j->smp[i].ok && j->smp[i].L > 0 && dd < best) {
+      double dd = fabs(j->smp[i].P - target);
+      if (j->smp[i].P > 0 && dd < best) {
         best = dd;
         bi = i;
       }
@@ -437,7 +444,7 @@ static size_t fig3_select(const rjob *j, size_t *sel) {
 }
 
 static void sel_title(const rsmp *s, char *buf, size_t n) {
-  if (s->ok && s->L > 0) snprintf(buf, n, "L = %.3g (s = %.3g)", s->L, s->s);
+  if (s->P > 0) snprintf(buf, n, "L = %.3g (s = %.3g)", s->P, s->s);
   else snprintf(buf, n, "s = %.3g", s->s);
 }
 
@@ -475,7 +482,7 @@ static void fig3_profiles(fig3ctx *c, const char *name, const char *panel, const
   double ymax = 0;
   for (size_t k = 0; k < c->nsel; k++) {
     const rsmp *s = &j->smp[c->sel[k]];
-    if (over_L && !(s->ok && s->L > 0.5)) continue;
+    if (over_L && !(s->P > 0.5)) continue;
     for (size_t i = 0; i < c->pr[k].n; i++)
       for (int q = 0; q < (stress ? 3 : 1); q++) {
         double v = c->pr[k].v[i][col + q];
@@ -507,12 +514,12 @@ static void fig3_profiles(fig3ctx *c, const char *name, const char *panel, const
   size_t block = 0;
   for (size_t k = 0; k < c->nsel; k++) {
     const rsmp *s = &j->smp[c->sel[k]];
-    if (over_L && !(s->ok && s->L > 0.5)) continue;
+    if (over_L && !(s->P > 0.5)) continue;
     char t[128];
     sel_title(s, t, sizeof t);
     fprintf(dat, "# sample %d (step %lld): %s\n", s->idx, (long long)s->step, t);
     for (size_t i = 0; i < c->pr[k].n; i++) {
-      gp_dat_num(dat, over_L ? c->pr[k].v[i][PX] / s->L : c->pr[k].v[i][PX]);
+      gp_dat_num(dat, over_L ? c->pr[k].v[i][PX] / s->P : c->pr[k].v[i][PX]);
       for (int q = 0; q < (stress ? 3 : 1); q++) {
         fputc(' ', dat);
         gp_dat_num(dat, c->pr[k].v[i][col + q]);
@@ -556,7 +563,8 @@ static void fig3a(fig3ctx *c) {
   }
   double nu_m = j->sum.nu_m, phi0 = j->sum.phi0;
   fprintf(dat, "# %s\n# phi = nu / nu_m, nu_m = %.17g; per sample three blocks (gnuplot index "
-          "3k, 3k+1, 3k+2): x phi; the front fit phi = (b - x tan(theta)) / D; the point (L, 1)\n",
+          "3k, 3k+1, 3k+2): x phi; the front fit phi = (b - x tan(theta)) / D; the point "
+          "(L_direct, 0.9)\n",
           f->title, nu_m);
   panel_head(gp, "A", "normalised packing fraction φ = ν / ν_m", j);
   fprintf(gp, "  set xlabel \"x\"\n  set ylabel \"φ\"\n  set yrange [0:1.25]\n"
@@ -573,9 +581,12 @@ static void fig3a(fig3ctx *c) {
       fputc('\n', dat);
     }
     fputs("\n\n", dat);
-    int fit = s->ok && s->L > 0 && isfinite(s->Lu) && s->tt > 0;
+    /* the regression line from phi = 1 to phi = phi0 (x >= 0), and L_direct */
+    double x1 = isfinite(s->b) && s->tt > 0 ? fmax((s->b - p->D) / s->tt, 0) : NAN;
+    double x0 = isfinite(x1) ? (s->b - phi0 * p->D) / s->tt : NAN;
+    int fit = k > 0 && isfinite(x0) && x0 > x1 && s->P > 0;
     if (fit) {
-      double a = s->L - 0.15 * (s->Lu - s->L), b = s->Lu + 0.15 * (s->Lu - s->L);
+      double a = fmax(x1 - 0.15 * (x0 - x1), 0), b = x0 + 0.15 * (x0 - x1);
       for (int q = 0; q < 2; q++) {
         double x = q ? b : a;
         gp_dat_num(dat, x);
@@ -584,8 +595,8 @@ static void fig3a(fig3ctx *c) {
         fputc('\n', dat);
       }
       fputs("\n\n", dat);
-      gp_dat_num(dat, s->L);
-      fputs(" 1\n\n\n", dat);
+      gp_dat_num(dat, s->P);
+      fputs(" 0.9\n\n\n", dat);
     } else {
       fputs("NaN NaN\n\n\nNaN NaN\n\n\n", dat);
     }
@@ -597,13 +608,17 @@ static void fig3a(fig3ctx *c) {
               "%s, \\\n    '' index %zu using 1:2 with points pt 7 ps 1.4 lc rgb \"%s\" "
               "notitle, \\\n",
               3 * k + 1, k == 1 ? "title \"front fit\"" : "notitle", 3 * k + 2, SEL_COLOUR[k]);
+    if (fit && k == 1)
+      fputs("    keyentry with points pt 7 ps 1.4 lc rgb \"#555555\" "
+            "title \"L (φ last ≥ 0.9)\", \\\n", gp);
   }
   fprintf(gp, "    %.6g with lines dt 3 lc rgb \"#888888\" title \"φ_0 = %.3g\"\n", phi0, phi0);
   gp_rfig_done(r, f, dat, gp);
 }
 
-/* Least squares line L = a + b s over the samples with a front and
- * 2D <= L <= 10D (the summary's window); 0 when fewer than 3. */
+/* Least squares line L = a + b s over the samples with 2D <= L_direct <=
+ * 10D (the summary's window and plug length: its Ls_slope); 0 when fewer
+ * than 3. */
 static int ls_fit(const rjob *j, double *a, double *b, double *s0, double *s1) {
   double D = j->job.p.D, ms = 0, mL = 0, sxx = 0, sxy = 0;
   size_t n = 0;
@@ -611,9 +626,9 @@ static int ls_fit(const rjob *j, double *a, double *b, double *s0, double *s1) {
   *s1 = -INFINITY;
   for (size_t i = 0; i < j->ns; i++) {
     const rsmp *s = &j->smp[i];
-    if (!(s->ok && s->L >= 2 * D && s->L <= 10 * D)) continue;
+    if (!(s->P >= 2 * D && s->P <= 10 * D)) continue;
     ms += s->s;
-    mL += s->L;
+    mL += s->P;
     n++;
     if (s->s < *s0) *s0 = s->s;
     if (s->s > *s1) *s1 = s->s;
@@ -623,9 +638,9 @@ static int ls_fit(const rjob *j, double *a, double *b, double *s0, double *s1) {
   mL /= (double)n;
   for (size_t i = 0; i < j->ns; i++) {
     const rsmp *s = &j->smp[i];
-    if (!(s->ok && s->L >= 2 * D && s->L <= 10 * D)) continue;
+    if (!(s->P >= 2 * D && s->P <= 10 * D)) continue;
     sxx += (s->s - ms) * (s->s - ms);
-    sxy += (s->s - ms) * (s->L - mL);
+    sxy += (s->s - ms) * (s->P - mL);
   }
   if (!(sxx > 0)) return 0;
   *b = sxy / sxx;
@@ -633,24 +648,25 @@ static int ls_fit(const rjob *j, double *a, double *b, double *s0, double *s1) {
   return 1;
 }
 
-/* Panel B: L(s), its fit and the mass-conservation line. */
+/* Panel B: L(s) (L_direct, the summary's plug length; the straight-line
+ * front's L beside it), the fit and the mass-conservation line. */
 static void fig3b(const fig3ctx *c) {
   gp_report *r = c->r;
   const rjob *j = c->j;
   gp_rfig *f = gp_report_fig(r, "fig3b", 720, 540, "Figure 3B: plug length L against piston "
                              "displacement s, %s%s", j->label, j->state);
-  size_t nok = 0;
+  size_t nP = 0, nfit = 0;
   double smax = 0, Lmax = 0;
   for (size_t i = 0; i < j->ns; i++) {
-    if (j->smp[i].s > smax) smax = j->smp[i].s;
-    if (j->smp[i].ok && j->smp[i].L > 0) {
-      nok++;
-      if (j->smp[i].L > Lmax) Lmax = j->smp[i].L;
-    }
-    if (isfinite(j->smp[i].L_direct) && j->smp[i].L_direct > Lmax) Lmax = j->smp[i].L_direct;
+    const rsmp *q = &j->smp[i];
+    if (q->s > smax) smax = q->s;
+    if (q->P > 0) nP++;
+    if (q->ok && q->L > 0) nfit++;
+    if (q->P > Lmax) Lmax = q->P;
+    if (q->ok && q->L > Lmax) Lmax = q->L;
   }
-  if (!nok) {
-    gp_rfig_missing(r, f, "no sample has a fitted front with L > 0 yet (%zu samples)", j->ns);
+  if (!nP) {
+    gp_rfig_missing(r, f, "no sample has a plug yet (L_direct > 0; %zu samples)", j->ns);
     return;
   }
   FILE *dat = gp_rfig_dat(r, f);
@@ -662,41 +678,40 @@ static void fig3b(const fig3ctx *c) {
   double phi0 = j->sum.has && isfinite(j->sum.phi0) ? j->sum.phi0 : j->job.p.phi0;
   double pred = phi0 / (1 - phi0), a, b, s0, s1;
   int fit = ls_fit(j, &a, &b, &s0, &s1);
-  fprintf(dat, "# %s\n# block 0: s L (samples with a fitted front)\n", f->title);
+  fprintf(dat, "# %s\n# block 0: s L_direct (samples with a plug: where phi last falls below "
+          "0.9, from the piston)\n", f->title);
   for (size_t i = 0; i < j->ns; i++) {
-    if (!(j->smp[i].ok && j->smp[i].L > 0)) continue;
+    if (!(j->smp[i].P > 0)) continue;
     gp_dat_num(dat, j->smp[i].s);
     fputc(' ', dat);
-    gp_dat_num(dat, j->smp[i].L);
+    gp_dat_num(dat, j->smp[i].P);
     fputc('\n', dat);
   }
-  fprintf(dat, "\n\n# block 1: least-squares line over 2D <= L <= 10D: L = %.17g + %.17g s\n",
-          fit ? a : NAN, fit ? b : NAN);
+  fprintf(dat, "\n\n# block 1: least-squares line over 2D <= L_direct <= 10D: L = %.17g + "
+          "%.17g s\n", fit ? a : NAN, fit ? b : NAN);
   if (fit) fprintf(dat, "%.17g %.17g\n%.17g %.17g\n", s0, a + b * s0, s1, a + b * s1);
   else fputs("NaN NaN\n", dat);
   fprintf(dat, "\n\n# block 2: mass conservation L = s phi0 / (1 - phi0), phi0 = %.17g\n"
           "0 0\n%.17g %.17g\n", phi0, smax, pred * smax);
-  fputs("\n\n# block 3: s L_direct (where phi last falls below 0.9, from the piston)\n", dat);
-  size_t ndir = 0;
+  fputs("\n\n# block 3: s L (the straight-line front fit's, where defined)\n", dat);
   for (size_t i = 0; i < j->ns; i++) {
-    if (!isfinite(j->smp[i].L_direct)) continue;
-    fprintf(dat, "%.17g %.17g\n", j->smp[i].s, j->smp[i].L_direct);
-    ndir++;
+    if (!(j->smp[i].ok && j->smp[i].L > 0)) continue;
+    fprintf(dat, "%.17g %.17g\n", j->smp[i].s, j->smp[i].L);
   }
-  if (!ndir) fputs("NaN NaN\n", dat);
+  if (!nfit) fputs("NaN NaN\n", dat);
   panel_head(gp, "B", "plug length L(s)", j);
   fprintf(gp, "  set xlabel \"s\"\n  set ylabel \"L\"\n  set key top left\n"
-          "  set xrange [0:%.6g]\n  set yrange [0:%.6g]\n", smax * 1.02, Lmax * 1.25);
+          "  set xrange [0:%.6g]\n  set yrange [0:%.6g]\n", smax * 1.02, Lmax * 1.3);
   fputs("  plot 'fig3b.dat' index 0 using 1:2 with points pt 7 ps 1 lc rgb \"black\" "
-        "title \"L (front fit)\", \\\n", gp);
+        "title \"L (φ last ≥ 0.9)\", \\\n", gp);
   if (fit)
     fprintf(gp, "    '' index 1 using 1:2 with lines lw 2 lc rgb \"" FIT_COLOUR "\" "
-            "title \"fit, slope %.3g\", \\\n", b);
+            "title \"fit over 2D ≤ L ≤ 10D, slope %.3g\", \\\n", b);
   fprintf(gp, "    '' index 2 using 1:2 with lines lw 2 dt 2 lc rgb \"#555555\" "
-          "title \"φ_0/(1 − φ_0) = %.3g\"%s\n", pred, ndir ? ", \\" : "");
-  if (ndir)
+          "title \"φ_0/(1 − φ_0) = %.3g\"%s\n", pred, nfit ? ", \\" : "");
+  if (nfit)
     fputs("    '' index 3 using 1:2 with points pt 6 ps 0.8 lc rgb \"#888888\" "
-          "title \"direct: φ last ≥ 0.9\"\n", gp);
+          "title \"L of the straight-line front fit\"\n", gp);
   gp_rfig_done(r, f, dat, gp);
 }
 
@@ -731,7 +746,7 @@ static void fig3d(const fig3ctx *c) {
   int model = j->sum.has && isfinite(j->sum.Kz_fit) && isfinite(j->sum.nu_m) &&
               isfinite(j->sum.phi0) && isfinite(j->sum.theta_deg);
   double tt = model ? tan(j->sum.theta_deg * GP_PI / 180.0) : NAN;
-  fprintf(dat, "# %s\n# block 0: s sigma_p L (every sample with sigma_p > 0)\n", f->title);
+  fprintf(dat, "# %s\n# block 0: s sigma_p L_direct (every sample with sigma_p > 0)\n", f->title);
   for (size_t i = 0; i < j->ns; i++) {
     double v = j->smp[i].sigma_p;
     if (!(v > 0) || !isfinite(v)) continue;
@@ -739,23 +754,40 @@ static void fig3d(const fig3ctx *c) {
     fputc(' ', dat);
     gp_dat_num(dat, v);
     fputc(' ', dat);
-    gp_dat_num(dat, j->smp[i].ok ? j->smp[i].L : NAN);
+    gp_dat_num(dat, j->smp[i].P);
     fputc('\n', dat);
   }
   fprintf(dat, "\n\n# block 1: s model(L) L, the model of sigma_xx(x = 0) with K_z = %.17g, "
           "nu_m = %.17g, phi0 = %.17g, theta = %.17g deg (samples with a front, L > 0)\n",
           model ? j->sum.Kz_fit : NAN, j->sum.nu_m, j->sum.phi0, j->sum.theta_deg);
+  /* the fits pair sigma_p with the plug length at the middle of the
+   * sample interval (docs/physics.md "Pairing sigma_n^p with L") */
   size_t nmod = 0;
   if (model)
-    for (size_t i = 0; i < j->ns; i++) {
-      const rsmp *s = &j->smp[i];
-      if (!(s->ok && s->L > 0)) continue;
-      double m = gp_model_sigma_p(p, j->sum.nu_m, j->sum.phi0, tt, j->sum.Kz_fit, s->L);
+    for (size_t i = 1; i < j->ns; i++) {
+      double L = 0.5 * (j->smp[i - 1].P + j->smp[i].P);
+      if (!(L > 0)) continue;
+      double m = gp_model_sigma_p(p, j->sum.nu_m, j->sum.phi0, tt, j->sum.Kz_fit, L);
       if (!(m > 0) || !isfinite(m)) continue;
-      fprintf(dat, "%.17g %.17g %.17g\n", s->s, m, s->L);
+      fprintf(dat, "%.17g %.17g %.17g\n", j->smp[i].s, m, L);
       nmod++;
     }
   if (!nmod) fputs("NaN NaN NaN\n", dat);
+  int meas = j->sum.has && isfinite(j->sum.Kz_fit_meas) && isfinite(j->sum.sigmaT) &&
+             isfinite(j->sum.nu_m);
+  fprintf(dat, "\n\n# block 2: s model(L) L with the measured sigma_T = %.17g, K_z = %.17g "
+          "(the paper's recipe for I >= 0.1)\n", j->sum.sigmaT, meas ? j->sum.Kz_fit_meas : NAN);
+  size_t nmeas = 0;
+  if (meas)
+    for (size_t i = 1; i < j->ns; i++) {
+      double L = 0.5 * (j->smp[i - 1].P + j->smp[i].P);
+      if (!(L > 0)) continue;
+      double m = gp_model_sigma_p_T(p, j->sum.nu_m, j->sum.sigmaT, j->sum.Kz_fit_meas, L);
+      if (!(m > 0) || !isfinite(m)) continue;
+      fprintf(dat, "%.17g %.17g %.17g\n", j->smp[i].s, m, L);
+      nmeas++;
+    }
+  if (!nmeas) fputs("NaN NaN NaN\n", dat);
   panel_head(gp, "D", "normal stress on the piston σ_n^p", j);
   fprintf(gp, "  set xlabel \"s\"\n  set ylabel \"σ_n^p\"\n  set logscale y\n"
           "  set format y \"10^{%%L}\"\n  set key top left\n  set xrange [0:%.6g]\n"
@@ -764,9 +796,13 @@ static void fig3d(const fig3ctx *c) {
         "\"black\" title \"measured\"", gp);
   if (nmod)
     fprintf(gp, ", \\\n    '' index 1 using 1:2 with lines lw 2 dt 2 lc rgb \"" FIT_COLOUR "\" "
-            "title \"model, K_z = %.3g ± %.2g (fit for L ≥ 2D)\"\n", j->sum.Kz_fit,
+            "title \"model, K_z = %.3g ± %.2g (fit for L ≥ 2D)\"", j->sum.Kz_fit,
             j->sum.Kz_fit_err);
-  else fputc('\n', gp);
+  if (nmeas && p->I >= 0.1)
+    fprintf(gp, ", \\\n    '' index 2 using 1:2 with lines lw 1.5 dt 3 lc rgb \"#d06000\" "
+            "title \"with measured σ_T, K_z = %.3g ± %.2g\"", j->sum.Kz_fit_meas,
+            j->sum.Kz_fit_meas_err);
+  fputc('\n', gp);
   if (!nmod)
     gp_report_note(r, "Figure 3D: no model line: %s", !j->sum.has ? "the job has no summary yet"
                    : "the summary has no K_z fit (see grainpress show)");
@@ -800,6 +836,7 @@ static gp_rc job_figures(gp_report *r, sqlite3 *d, const rjob *j, const char *so
       if (c.pr[k].n && c.pr[k].v[c.pr[k].n - 1][PX] > xend) xend = c.pr[k].v[c.pr[k].n - 1][PX];
       const rsmp *s = &j->smp[c.sel[k]];
       if (s->ok && isfinite(s->Lu) && s->Lu > lu) lu = s->Lu;
+      if (s->P > lu) lu = s->P;
     }
     c.xmax = lu > 0 ? fmin(xend, lu + 4 * j->job.p.D) : xend;
   }
@@ -830,13 +867,18 @@ end:
 typedef struct rpoint {
   int64_t id;
   double D, phi0, I, phi0m, x;
-  double v[16]; /* the summary columns of SWEEP_COLS */
+  double v[24]; /* the summary columns of SWEEP_COLS (SNCOL of them) */
   double band_lo, band_hi;
 } rpoint;
 
 #define SWEEP_COLS "nu_m, theta_deg, theta_std, Kz_fit, Kz_fit_err, Kz, Kz_std, Ky, Ky_std, " \
-                   "sigmaT, sigmaT_std, sigmaT_pred, Ls_slope, Ls_slope_err, Ls_predicted"
-enum { SNU, STH, STHS, SKZF, SKZFE, SKZ, SKZS, SKY, SKYS, SST, SSTS, SSTP, SLS, SLSE, SLSP, SNCOL };
+                   "sigmaT, sigmaT_std, sigmaT_pred, Ls_slope, Ls_slope_err, Ls_predicted, " \
+                   "Kz_fit_meas, Kz_fit_meas_err"
+enum {
+  SNU, STH, STHS, SKZF, SKZFE, SKZ, SKZS, SKY, SKYS, SST, SSTS, SSTP, SLS, SLSE, SLSP, SKZM,
+  SKZME, SNCOL
+};
+_Static_assert(SNCOL <= 24, "rpoint.v holds the SWEEP_COLS");
 
 /* The spread of phi over 5D..10D at t = 0, for Figure 7's prediction band. */
 static double phi0_spread(sqlite3 *d, int64_t id, double D, double nu_m) {
@@ -995,6 +1037,7 @@ static void sweep_figure(gp_report *r, sqlite3 *d, const char *sweep, rpoint *pt
   }
   panel_begin(&P, letter++, "Janssen coefficients", "K", "[0:*]");
   panel_series(&P, SKZF, SKZFE, 2, "#0000d0", "K_z fitted (σ_n^p)");
+  if (seven) panel_series(&P, SKZM, SKZME, 1, "#d06000", "K_z fitted, measured σ_T");
   panel_series(&P, SKZ, SKZS, 7, "black", "K_z measured");
   panel_series(&P, SKY, SKYS, 9, "#d00000", "K_y measured");
   panel_end(&P, none);
@@ -1018,8 +1061,8 @@ static void fig4(gp_report *r, rjob *jobs, size_t nj, const char *sweep, const c
     nsnap++;
     double D4 = 4 * j->job.p.D, s4 = NAN, best = INFINITY;
     for (size_t k = 0; k < j->ns; k++) /* the first sample past L = 4D, else the largest L */
-      if (j->smp[k].ok && j->smp[k].L > 0) {
-        double dd = j->smp[k].L >= D4 ? 0 : D4 - j->smp[k].L;
+      if (j->smp[k].P > 0) {
+        double dd = j->smp[k].P >= D4 ? 0 : D4 - j->smp[k].P;
         if (dd < best) {
           best = dd;
           s4 = j->smp[k].s;

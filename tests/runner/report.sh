@@ -90,7 +90,8 @@ check "D varies: no Figure 6 or 7" test ! -e sw/fig6.png -a ! -e sw/fig7.png
 check "index.html refers only to files that exist" refs_exist sw
 grep -v '^#' sw/fig5.dat | awk '{ $NF = ""; $(NF - 1) = ""; print }' | sed 's/ *$//' >s_file.txt
 sqlite3 "${Q[@]}" "SELECT D, job_id, nu_m, theta_deg, theta_std, Kz_fit, Kz_fit_err, Kz, Kz_std,
-  Ky, Ky_std, sigmaT, sigmaT_std, sigmaT_pred, Ls_slope, Ls_slope_err, Ls_predicted
+  Ky, Ky_std, sigmaT, sigmaT_std, sigmaT_pred, Ls_slope, Ls_slope_err, Ls_predicted,
+  Kz_fit_meas, Kz_fit_meas_err
   FROM summary WHERE sweep = 'tiny' ORDER BY D" >s_db.txt
 check "fig5.dat: the rows of the summary view" same_numbers s_file.txt s_db.txt
 check_match "fig4 shows both gaps" sw/fig4.dat 'panel 1: job 2, D = 3'
