@@ -26,7 +26,7 @@ static const char HELP[] =
     "  query [--csv] \"SQL\"                     read-only SQL (views summary, samples,\n"
     "                                          profiles, fig5_gap, fig6_phi0, fig7_inertial)\n"
     "  demo [--jobs N] [FILE]                  enqueue jobs/demo.ini, run 2 workers,\n"
-    "                                          print the summary table\n"
+    "                                          print the summary table, draw the report\n"
     "  slurm --tasks N [--submit] ...          a Slurm array of N workers (docs/cluster.md)\n"
     "  ingest [FILE...]                        load the results of Slurm task files\n"
     "  report (--job ID | --sweep NAME) --out DIR  the paper's figures (gnuplot),\n"
