@@ -71,6 +71,11 @@ static void rjob_free(rjob *j) {
   j->smp = NULL;
 }
 
+/* A failed statement of the report: GP_ERR_DB with SQLite's message. */
+static gp_rc db_error(sqlite3 *d, gp_error *err, const char *what) {
+  return gp_error_set(err, GP_ERR_DB, "database: %s: %s", what, sqlite3_errmsg(d));
+}
+
 static double col_d(sqlite3_stmt *st, int c) {
   return sqlite3_column_type(st, c) == SQLITE_NULL ? NAN : sqlite3_column_double(st, c);
 }
@@ -154,7 +159,7 @@ static gp_rc rjob_load(gp_queue *q, int64_t id, rjob *j, int *found, gp_error *e
              j->job.state, j->ns ? j->smp[j->ns - 1].s : 0.0, p->s_max);
   return GP_OK;
 dberr:
-  rc = gp_db_error(d, err, "report");
+  rc = db_error(d, err, "report");
   sqlite3_finalize(st);
   return rc;
 }
@@ -175,7 +180,7 @@ static gp_rc rprof_load(sqlite3 *d, int64_t id, int64_t step, rprof *pr, gp_erro
   if (sqlite3_prepare_v2(d, "SELECT x, nu, sxx, syy, szz, Z, Ky, Kz, mu, alpha FROM "
                          "profile_data WHERE job_id = ?1 AND step = ?2 ORDER BY k", -1, &st,
                          NULL) != SQLITE_OK)
-    return gp_db_error(d, err, "report profiles");
+    return db_error(d, err, "report profiles");
   sqlite3_bind_int64(st, 1, id);
   sqlite3_bind_int64(st, 2, step);
   while ((r = sqlite3_step(st)) == SQLITE_ROW) {
@@ -186,7 +191,7 @@ static gp_rc rprof_load(sqlite3 *d, int64_t id, int64_t step, rprof *pr, gp_erro
     for (int c = 0; c < PNCOL; c++) pr->v[pr->n][c] = col_d(st, c);
     pr->n++;
   }
-  gp_rc rc = r == SQLITE_DONE ? GP_OK : gp_db_error(d, err, "report profiles");
+  gp_rc rc = r == SQLITE_DONE ? GP_OK : db_error(d, err, "report profiles");
   sqlite3_finalize(st);
   return rc;
 }
@@ -195,7 +200,7 @@ static gp_rc rprof_load(sqlite3 *d, int64_t id, int64_t step, rprof *pr, gp_erro
 
 /* The rows of sql (?1 bound to id, or to text when text != NULL) as an
  * HTML table with a heading. */
-static void html_table(gp_report *r, sqlite3 *d, const char *heading, const char *sql,
+static void html_table(gp_rep *r, sqlite3 *d, const char *heading, const char *sql,
                        int64_t id, const char *text, int vertical) {
   sqlite3_stmt *st = NULL;
   FILE *h = r->html;
@@ -281,7 +286,7 @@ static double L_at(const rjob *j, double s) {
 
 /* Write the side views v[0..n-1] (frames of jobs, one panel each) as
  * figure f: dat blocks of x - s, z, diameter (drawn far grains first). */
-static void side_views(gp_report *r, gp_rfig *f, rside *v, size_t n, const double *D,
+static void side_views(gp_rep *r, gp_rfig *f, rside *v, size_t n, const double *D,
                        const char *title, const char *source) {
   FILE *dat = gp_rfig_dat(r, f);
   if (!dat) return;
@@ -356,7 +361,7 @@ static void side_size(size_t n, double xlen, double D, int *w, int *h) {
 }
 
 /* Figure 1: up to six frames of job j's snapshot file. */
-static void fig1(gp_report *r, const rjob *j, const char *source) {
+static void fig1(gp_rep *r, const rjob *j, const char *source) {
   gp_error e;
   const gp_params *p = &j->job.p;
   gp_snapshot_frame probe;
@@ -450,7 +455,7 @@ static void sel_title(const rsmp *s, char *buf, size_t n) {
 
 /* Panels A and C-I share the five profiles. */
 typedef struct fig3ctx {
-  gp_report *r;
+  gp_rep *r;
   const rjob *j;
   const char *source;
   size_t sel[NSEL], nsel;
@@ -469,7 +474,7 @@ static void panel_head(FILE *gp, const char *panel, const char *what, const rjob
  * against x (or x / L for C). */
 static void fig3_profiles(fig3ctx *c, const char *name, const char *panel, const char *what,
                           const char *ylabel, int col, const char *yrange, int over_L) {
-  gp_report *r = c->r;
+  gp_rep *r = c->r;
   const rjob *j = c->j;
   gp_rfig *f = gp_report_fig(r, name, 720, 540, "Figure 3%s: %s, %s%s", panel, what, j->label,
                              j->state);
@@ -546,7 +551,7 @@ static void fig3_profiles(fig3ctx *c, const char *name, const char *panel, const
 
 /* Panel A: phi(x) of the five samples, their front fits and L. */
 static void fig3a(fig3ctx *c) {
-  gp_report *r = c->r;
+  gp_rep *r = c->r;
   const rjob *j = c->j;
   const gp_params *p = &j->job.p;
   gp_rfig *f = gp_report_fig(r, "fig3a", 720, 540, "Figure 3A: normalised packing fraction φ(x) "
@@ -651,7 +656,7 @@ static int ls_fit(const rjob *j, double *a, double *b, double *s0, double *s1) {
 /* Panel B: L(s) (L_direct, the summary's plug length; the straight-line
  * front's L beside it), the fit and the mass-conservation line. */
 static void fig3b(const fig3ctx *c) {
-  gp_report *r = c->r;
+  gp_rep *r = c->r;
   const rjob *j = c->j;
   gp_rfig *f = gp_report_fig(r, "fig3b", 720, 540, "Figure 3B: plug length L against piston "
                              "displacement s, %s%s", j->label, j->state);
@@ -717,7 +722,7 @@ static void fig3b(const fig3ctx *c) {
 
 /* Panel D: sigma_n^p(s) on a log axis with the fitted model. */
 static void fig3d(const fig3ctx *c) {
-  gp_report *r = c->r;
+  gp_rep *r = c->r;
   const rjob *j = c->j;
   const gp_params *p = &j->job.p;
   gp_rfig *f = gp_report_fig(r, "fig3d", 720, 540, "Figure 3D: normal stress on the piston "
@@ -810,7 +815,7 @@ static void fig3d(const fig3ctx *c) {
 }
 
 /* The job report: Figures 3 A-I and 1. */
-static gp_rc job_figures(gp_report *r, sqlite3 *d, const rjob *j, const char *source,
+static gp_rc job_figures(gp_rep *r, sqlite3 *d, const rjob *j, const char *source,
                          gp_error *err) {
   fig3ctx c;
   memset(&c, 0, sizeof c);
@@ -954,7 +959,7 @@ static void panel_end(spanel *p, const char *empty) {
           "  plot 2 notitle\n", empty);
 }
 
-static void sweep_figure(gp_report *r, sqlite3 *d, const char *sweep, rpoint *pt, size_t n,
+static void sweep_figure(gp_rep *r, sqlite3 *d, const char *sweep, rpoint *pt, size_t n,
                          int which, size_t njobs, const char *source) {
   static const char *const NAMES[3] = {"fig5", "fig6", "fig7"};
   static const char *const XLAB[3] = {"D", "φ_0", "I"};
@@ -1049,7 +1054,7 @@ static void sweep_figure(gp_report *r, sqlite3 *d, const char *sweep, rpoint *pt
 }
 
 /* Figure 4: the frame nearest to L = 4D of each job with snapshots. */
-static void fig4(gp_report *r, rjob *jobs, size_t nj, const char *sweep, const char *source) {
+static void fig4(gp_rep *r, rjob *jobs, size_t nj, const char *sweep, const char *source) {
   rside *v = gp_calloc(nj ? nj : 1, sizeof *v, "fig4 views");
   double *D = gp_calloc(nj ? nj : 1, sizeof *D, "fig4 gaps");
   size_t n = 0, nsnap = 0;
@@ -1126,7 +1131,7 @@ static int job_report(const char *db, int64_t id, const char *out);
 int gp_report_sweep(const char *db, const char *sweep, const char *out, int with_jobs) {
   gp_queue *q = NULL;
   gp_error e;
-  gp_report rep;
+  gp_rep rep;
   int code = GP_EXIT_OK, began = 0;
   rpoint *pt = NULL;
   rjob *jobs = NULL;
@@ -1258,7 +1263,7 @@ int gp_report_sweep(const char *db, const char *sweep, const char *out, int with
   }
   goto end;
 dberr:
-  code = (gp_db_error(d, &e, "report"), fprintf(stderr, "grainpress report: %s\n", e.msg),
+  code = (db_error(d, &e, "report"), fprintf(stderr, "grainpress report: %s\n", e.msg),
           GP_EXIT_DB);
 end:
   if (began) {
@@ -1284,7 +1289,7 @@ end:
 static int job_report(const char *db, int64_t id, const char *out) {
   gp_queue *q = NULL;
   gp_error e;
-  gp_report rep;
+  gp_rep rep;
   rjob j;
   int found = 0, code = GP_EXIT_OK, began = 0;
   memset(&rep, 0, sizeof rep);
@@ -1379,55 +1384,30 @@ static const char REPORT_HELP[] =
     "nothing to report (unknown or empty job or sweep; nothing written),\n"
     "3 database error, 4 DIR cannot be written.\n";
 
-static int usage(const char *fmt, const char *arg) {
-  fputs("grainpress report: ", stderr);
-  fprintf(stderr, fmt, arg);
-  fputs("\n(see grainpress report --help)\n", stderr);
-  return GP_EXIT_USAGE;
-}
-
 int gp_cmd_report(int argc, char **argv) {
-  const char *db = "grainpress.db", *job = NULL, *sweep = NULL, *out = NULL;
-  int with_jobs = 0;
-  for (int i = 1; i < argc; i++) {
-    const char *a = argv[i], **dst = NULL;
-    if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-      fputs(REPORT_HELP, stdout);
-      return GP_EXIT_OK;
-    }
-    if (!strcmp(a, "--with-jobs")) {
-      with_jobs = 1;
-      continue;
-    }
-    static const char *const OPT[4] = {"--db", "--job", "--sweep", "--out"};
-    const char **dsts[4] = {&db, &job, &sweep, &out};
-    for (int k = 0; k < 4 && !dst; k++) {
-      size_t n = strlen(OPT[k]);
-      if (strncmp(a, OPT[k], n) != 0) continue;
-      if (a[n] == '=') {
-        dst = dsts[k];
-        *dst = a + n + 1;
-      } else if (!a[n]) {
-        if (i + 1 >= argc) return usage("%s needs a value", OPT[k]);
-        dst = dsts[k];
-        *dst = argv[++i];
-      }
-    }
-    if (!dst) return usage(a[0] == '-' ? "unknown option %s" : "unexpected argument %s", a);
-  }
-  if (!!job == !!sweep) return usage("%s", "give --job ID or --sweep NAME (one of them)");
-  if (!out || !*out) return usage("%s", "give --out DIR (the folder for the report)");
-  if (with_jobs && !sweep) return usage("%s", "--with-jobs goes with --sweep");
+  const char *db = DEFAULT_DB, *sweep = NULL, *out = NULL;
+  long long id = 0;
+  int with_jobs = 0, has_job = 0, code;
+  const gp_opt opts[] = {
+      {.name = "--db", .kind = GP_OPT_TEXT, .out = &db},
+      {.name = "--job", .kind = GP_OPT_INT, .out = &id, .ilo = 1, .ihi = INT64_MAX,
+       .rule = "must be a job id, an integer >= 1", .count = &has_job},
+      {.name = "--sweep", .kind = GP_OPT_TEXT, .out = &sweep},
+      {.name = "--out", .kind = GP_OPT_TEXT, .out = &out},
+      {.name = "--with-jobs", .kind = GP_OPT_FLAG, .out = &with_jobs, .set_to = 1}};
+  gp_cmdline cl = {.cmd = "report", .help = REPORT_HELP, .opts = opts,
+                   .nopts = sizeof opts / sizeof opts[0]};
+  if (gp_args_done(gp_args_parse(&cl, argc, argv), &code)) return code;
+  if (has_job == !!sweep)
+    return gp_usage_error("report", "%s", "give --job ID or --sweep NAME (one of them)");
+  if (!out || !*out)
+    return gp_usage_error("report", "%s", "give --out DIR (the folder for the report)");
+  if (with_jobs && !sweep) return gp_usage_error("report", "%s", "--with-jobs goes with --sweep");
   struct stat sb;
   if (stat(db, &sb) != 0) {
     fprintf(stderr, "grainpress report: database %s: %s; nothing written\n", db, strerror(errno));
     return GP_EXIT_DB;
   }
   if (sweep) return gp_report_sweep(db, sweep, out, with_jobs);
-  char *end;
-  errno = 0;
-  long long id = strtoll(job, &end, 10);
-  if (errno || end == job || *end || id < 1)
-    return usage("job id %s: must be an integer >= 1", job);
-  return job_report(db, id, out);
+  return job_report(db, (int64_t)id, out);
 }

@@ -21,7 +21,7 @@
 
 static const char *const EXTS[] = {"png", "svg", "gp", "dat"};
 
-static void path_of(const gp_report *r, const char *name, const char *ext, char *buf, size_t n) {
+static void path_of(const gp_rep *r, const char *name, const char *ext, char *buf, size_t n) {
   snprintf(buf, n, "%s/%s%s%s", r->out, name, ext[0] ? "." : "", ext);
 }
 
@@ -30,20 +30,20 @@ static int exists(const char *path) {
   return stat(path, &sb) == 0 && S_ISREG(sb.st_mode) && sb.st_size > 0;
 }
 
-gp_rc gp_report_begin(gp_report *r, const char *out, gp_error *err) {
+gp_rc gp_report_begin(gp_rep *r, const char *out, gp_error *err) {
   memset(r, 0, sizeof *r);
   snprintf(r->out, sizeof r->out, "%s", out);
   const char *g = getenv("GRAINPRESS_GNUPLOT");
   r->gnuplot = g && *g ? g : "gnuplot";
-  if (gp_mkdir_p(out) != 0)
-    return gp_error_set(err, GP_ERR_IO, "report folder %s: cannot create it: %s", out,
-                        strerror(errno));
+  gp_error e;
+  if (gp_mkdir_p(out, &e) != GP_OK)
+    return gp_error_set(err, GP_ERR_IO, "report folder %s: cannot create it: %s", out, e.msg);
   r->html = open_memstream(&r->tables, &r->tables_len);
   if (!r->html) return gp_error_set(err, GP_ERR_IO, "report: open_memstream: %s", strerror(errno));
   return GP_OK;
 }
 
-void gp_report_free(gp_report *r) {
+void gp_report_free(gp_rep *r) {
   if (!r) return;
   if (r->html) fclose(r->html);
   r->html = NULL;
@@ -55,7 +55,7 @@ void gp_report_free(gp_report *r) {
   r->nnotes = 0;
 }
 
-gp_rfig *gp_report_fig(gp_report *r, const char *name, int w, int h, const char *fmt, ...) {
+gp_rfig *gp_report_fig(gp_rep *r, const char *name, int w, int h, const char *fmt, ...) {
   if (r->nfig >= GP_RFIG_MAX) abort(); /* a fixed set of figures: a bug */
   gp_rfig *f = &r->fig[r->nfig++];
   memset(f, 0, sizeof *f);
@@ -70,7 +70,7 @@ gp_rfig *gp_report_fig(gp_report *r, const char *name, int w, int h, const char 
 }
 
 /* Remove f's files (an earlier report's, or a half-written one's). */
-static void rfig_remove(const gp_report *r, const gp_rfig *f, int from) {
+static void rfig_remove(const gp_rep *r, const gp_rfig *f, int from) {
   char p[2200];
   for (size_t k = (size_t)from; k < sizeof EXTS / sizeof EXTS[0]; k++) {
     path_of(r, f->name, EXTS[k], p, sizeof p);
@@ -78,7 +78,7 @@ static void rfig_remove(const gp_report *r, const gp_rfig *f, int from) {
   }
 }
 
-void gp_rfig_missing(gp_report *r, gp_rfig *f, const char *fmt, ...) {
+void gp_rfig_missing(gp_rep *r, gp_rfig *f, const char *fmt, ...) {
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(f->why, sizeof f->why, fmt, ap);
@@ -88,7 +88,7 @@ void gp_rfig_missing(gp_report *r, gp_rfig *f, const char *fmt, ...) {
   fprintf(stderr, "grainpress report: %s (%s) not drawn: %s\n", f->name, f->title, f->why);
 }
 
-void gp_report_note(gp_report *r, const char *fmt, ...) {
+void gp_report_note(gp_rep *r, const char *fmt, ...) {
   char buf[1024];
   va_list ap;
   va_start(ap, fmt);
@@ -99,7 +99,7 @@ void gp_report_note(gp_report *r, const char *fmt, ...) {
   fprintf(stderr, "grainpress report: %s\n", buf);
 }
 
-FILE *gp_rfig_dat(gp_report *r, gp_rfig *f) {
+FILE *gp_rfig_dat(gp_rep *r, gp_rfig *f) {
   char p[2200];
   path_of(r, f->name, "dat", p, sizeof p);
   FILE *d = fopen(p, "w");
@@ -107,7 +107,7 @@ FILE *gp_rfig_dat(gp_report *r, gp_rfig *f) {
   return d;
 }
 
-FILE *gp_rfig_script(gp_report *r, gp_rfig *f, const char *source) {
+FILE *gp_rfig_script(gp_rep *r, gp_rfig *f, const char *source) {
   char p[2200];
   path_of(r, f->name, "gp", p, sizeof p);
   FILE *g = fopen(p, "w");
@@ -138,7 +138,7 @@ FILE *gp_rfig_script(gp_report *r, gp_rfig *f, const char *source) {
   return g;
 }
 
-void gp_rfig_done(gp_report *r, gp_rfig *f, FILE *dat, FILE *gp) {
+void gp_rfig_done(gp_rep *r, gp_rfig *f, FILE *dat, FILE *gp) {
   int bad = 0;
   if (gp) fputs("  unset multiplot\n  unset output\n}\n", gp);
   if (dat && (ferror(dat) | fclose(dat))) bad = 1;
@@ -186,7 +186,7 @@ void gp_html_put(FILE *f, const char *s) {
 
 /* Run gnuplot on NAME.gp in the report folder, its messages appended to
  * log.  Returns the exit status, 127 when gnuplot could not be started. */
-static int run_gnuplot(const gp_report *r, const gp_rfig *f, const char *log) {
+static int run_gnuplot(const gp_rep *r, const gp_rfig *f, const char *log) {
   char script[64];
   snprintf(script, sizeof script, "%s.gp", f->name);
   fflush(NULL);
@@ -222,7 +222,7 @@ static void last_line(const char *path, char *buf, size_t n) {
   fclose(f);
 }
 
-int gp_report_draw(gp_report *r) {
+int gp_report_draw(gp_rep *r) {
   int failed = 0, cannot = 0;
   char log[2200], png[2200], svg[2200], msg[512];
   snprintf(log, sizeof log, "%s/.gnuplot.log", r->out);
@@ -268,7 +268,7 @@ int gp_report_draw(gp_report *r) {
   return failed;
 }
 
-gp_rc gp_report_index(gp_report *r, const char *title, gp_error *err) {
+gp_rc gp_report_index(gp_rep *r, const char *title, gp_error *err) {
   char path[2200], tmp[2300];
   snprintf(path, sizeof path, "%s/index.html", r->out);
   snprintf(tmp, sizeof tmp, "%s.tmp", path);

@@ -26,7 +26,7 @@ typedef struct gp_rfig {
 } gp_rfig;
 
 /* A report being written into the folder out. */
-typedef struct gp_report {
+typedef struct gp_rep {
   char out[2048];       /* the folder (exists once gp_report_begin succeeded) */
   const char *gnuplot;  /* the program, $GRAINPRESS_GNUPLOT or "gnuplot" */
   gp_rfig fig[GP_RFIG_MAX];
@@ -36,33 +36,33 @@ typedef struct gp_report {
   char *tables;         /* HTML of the parameter and summary tables (owned) */
   size_t tables_len;
   FILE *html;           /* memstream onto tables */
-} gp_report;
+} gp_rep;
 
 /* Create out (mkdir -p) and start a report there.  GP_ERR_IO naming the
  * folder when it cannot be created. */
-gp_rc gp_report_begin(gp_report *r, const char *out, gp_error *err);
+gp_rc gp_report_begin(gp_rep *r, const char *out, gp_error *err);
 /* Free what the report holds (the files stay).  NULL is a no-op. */
-void gp_report_free(gp_report *r);
+void gp_report_free(gp_rep *r);
 
 /* A new figure (name: the file stem; the caption printf-style). */
-gp_rfig *gp_report_fig(gp_report *r, const char *name, int w, int h, const char *fmt, ...)
+gp_rfig *gp_report_fig(gp_rep *r, const char *name, int w, int h, const char *fmt, ...)
     __attribute__((format(printf, 5, 6)));
 /* Mark f as not drawn, with the reason (printed to stderr, shown in
  * index.html); its files from an earlier report are removed. */
-void gp_rfig_missing(gp_report *r, gp_rfig *f, const char *fmt, ...)
+void gp_rfig_missing(gp_rep *r, gp_rfig *f, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 /* A message for stderr and index.html. */
-void gp_report_note(gp_report *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+void gp_report_note(gp_rep *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 /* Open NAME.dat for writing (NULL with the figure marked missing). */
-FILE *gp_rfig_dat(gp_report *r, gp_rfig *f);
+FILE *gp_rfig_dat(gp_rep *r, gp_rfig *f);
 /* Open NAME.gp and write its head: a comment naming the data file, the
  * loop over the two terminals (pngcairo and svg, size w x h) and reset.
  * The caller writes the plot commands; gp_rfig_done closes the loop. */
-FILE *gp_rfig_script(gp_report *r, gp_rfig *f, const char *source);
+FILE *gp_rfig_script(gp_rep *r, gp_rfig *f, const char *source);
 /* Close dat and gp (either may be NULL) and mark f ready when both were
  * written; otherwise missing, naming the file. */
-void gp_rfig_done(gp_report *r, gp_rfig *f, FILE *dat, FILE *gp);
+void gp_rfig_done(gp_rep *r, gp_rfig *f, FILE *dat, FILE *gp);
 
 /* A number for a data file: %.17g (reads back exactly), "NaN" when not finite. */
 void gp_dat_num(FILE *f, double v);
@@ -77,11 +77,11 @@ void gp_html_put(FILE *f, const char *src);
  * script fails is marked missing with gnuplot's message; when gnuplot
  * cannot be run at all, every ready figure is, and the note says how to
  * draw them later.  Returns the number of figures that failed. */
-int gp_report_draw(gp_report *r);
+int gp_report_draw(gp_rep *r);
 
 /* Write index.html (atomically): title, the tables, each drawn figure with
  * its caption and links to its SVG, script and data, the missing ones with
  * their reason, the notes.  References only files that exist. */
-gp_rc gp_report_index(gp_report *r, const char *title, gp_error *err);
+gp_rc gp_report_index(gp_rep *r, const char *title, gp_error *err);
 
 #endif

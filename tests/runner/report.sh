@@ -171,7 +171,7 @@ refused "sweep with no done job" 2 "sweep 'later': none of its 1 job.* is done" 
 refused "missing database" 3 'database none.db: No such file' --db none.db --job 1 --out nothing
 refused "no --out" 2 'give --out DIR' --db r.db --job 1
 refused "both --job and --sweep" 2 'one of them' --db r.db --job 1 --sweep tiny --out nothing
-refused "bad job id" 2 'job id x: must be an integer' --db r.db --job x --out nothing
+refused "bad job id" 2 '--job x: must be a job id' --db r.db --job x --out nothing
 check "no database was created" test ! -e none.db
 "$G" report --help >help.txt
 check_eq "--help: exit 0" "$?" 0

@@ -9,9 +9,9 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "checkpoint_h5.h"
 #include "grainpress/alloc.h"
 #include "grainpress/checkpoint.h"
+#include "io/h5.h"
 
 void gp_snapshot_frame_free(gp_snapshot_frame *f) {
   if (!f) return;
