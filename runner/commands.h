@@ -20,7 +20,8 @@ int gp_cmd_enqueue(int argc, char **argv);
 int gp_cmd_cost(int argc, char **argv);
 int gp_cmd_work(int argc, char **argv);
 int gp_cmd_run(int argc, char **argv);
-/* enqueue jobs/demo.ini, run 2 workers until empty, print the summary table */
+/* enqueue jobs/demo.ini, run 2 workers until empty, print the summary table,
+ * draw the report of its sweep (report.h) */
 int gp_cmd_demo(int argc, char **argv);
 
 /* inspect.c */

@@ -133,7 +133,8 @@ static gp_rc rjob_load(gp_queue *q, int64_t id, rjob *j, int *found, gp_error *e
   sqlite3_finalize(st);
   st = NULL;
   if (sqlite3_prepare_v2(d, "SELECT nu_m, phi0_measured, theta_deg, Kz_fit, Kz_fit_err, "
-                         "Ls_slope, sigmaT, Kz_fit_meas, Kz_fit_meas_err FROM summaries WHERE job_id = ?1", -1, &st, NULL) != SQLITE_OK)
+                         "Ls_slope, sigmaT, Kz_fit_meas, Kz_fit_meas_err FROM summaries "
+                         "WHERE job_id = ?1", -1, &st, NULL) != SQLITE_OK)
     goto dberr;
   sqlite3_bind_int64(st, 1, id);
   if ((r = sqlite3_step(st)) == SQLITE_ROW) {
