@@ -364,12 +364,30 @@ gp_rc gp_checkpoint_save(const gp_run *r, const char *path, const gp_provenance 
     snprintf(point, sizeof point, "fsynced %s", tmp);
     if ((rc = gp_h5_fault(err, point))) goto end;
   }
+  /* The .prev rule (docs/formats.md): the last checkpoint that verified is
+   * never deleted or overwritten until a newer one has verified.  So the
+   * new file must verify before anything is rotated, and PATH becomes
+   * PATH.prev only when PATH itself verifies now: a PATH damaged on disk
+   * since it was written is replaced, and the PATH.prev that verified stays. */
+  {
+    gp_error ve = {GP_OK, ""};
+    if (gp_checkpoint_verify(tmp, &ve) != GP_OK) {
+      rc = gp_error_set(err, GP_ERR_IO, "the new file does not verify, nothing replaced: %s",
+                        ve.msg);
+      goto end;
+    }
+  }
   {
     double t = gp_sim_time(r->sim);
     gp_xdmf_desc d = {base_name(path), r->sim->n, 1, &t};
     if ((rc = gp_xdmf_write(xmf, &d, err))) goto end;
   }
-  rc = gp_file_replace(tmp, path, prev, err);
+  {
+    struct stat sb;
+    gp_error ve = {GP_OK, ""};
+    int keep_prev = stat(path, &sb) == 0 && gp_checkpoint_verify(path, &ve) != GP_OK;
+    rc = gp_file_replace(tmp, path, keep_prev ? NULL : prev, err);
+  }
 end:
   if (rc != GP_OK) {
     unlink(tmp);
