@@ -16,6 +16,7 @@
 #include "grainpress/alloc.h"
 #include "netfs.h"
 #include "schema.h"
+#include "sqlguard.h"
 
 struct gp_queue {
   sqlite3 *db;
@@ -25,6 +26,7 @@ struct gp_queue {
   char netfs[32];       /* the network filesystem it is on, "" when local */
   unsigned long ftype;  /* its statfs f_type */
   int taskfile;         /* application_id is GP_TASKFILE_APPID */
+  gp_sqlguard guard; /* why the authorizer refused user SQL (sqlguard.h) */
 };
 
 double gp_now(void) {
@@ -88,8 +90,13 @@ gp_rc gp_queue_end(gp_queue *q, gp_rc rc, gp_error *err) {
 gp_rc gp_queue_prepare_query(gp_queue *q, const char *sql, sqlite3_stmt **st, gp_error *err) {
   const char *tail = NULL;
   *st = NULL;
-  if (sqlite3_prepare_v2(q->db, sql, -1, st, &tail) != SQLITE_OK)
+  if (gp_sqlguard_install(q->db, &q->guard) != 0) return gp_db_error(q->db, err, "query guard");
+  if (sqlite3_prepare_v2(q->db, sql, -1, st, &tail) != SQLITE_OK) {
+    if (q->guard.why[0])
+      return gp_error_set(err, GP_ERR_INVALID, "query: read-only statements only: %s",
+                          q->guard.why);
     return gp_error_set(err, GP_ERR_INVALID, "query: %s", sqlite3_errmsg(q->db));
+  }
   if (!*st) return gp_error_set(err, GP_ERR_INVALID, "query: no SQL statement given");
   if (tail && tail[strspn(tail, " \t\r\n;")])
     return gp_error_set(err, GP_ERR_INVALID, "query: one statement at a time (extra: %.60s)",

@@ -99,8 +99,10 @@ gp_rc gp_queue_prepare(gp_queue *q, const char *sql, sqlite3_stmt **st, const ch
 gp_rc gp_queue_step_done(gp_queue *q, sqlite3_stmt *st, const char *what, gp_error *err);
 int gp_queue_changes(const gp_queue *q);
 gp_rc gp_queue_error(const gp_queue *q, gp_error *err, const char *what);
-/* A user's statement (grainpress query): exactly one, read-only;
- * GP_ERR_INVALID saying why not ("query: ..."). *st NULL on error. */
+/* A user's statement (grainpress query): exactly one, read-only, and
+ * passed by the authorizer of sqlguard.h (no ATTACH, VACUUM INTO, writing
+ * pragmas, load_extension, ...); GP_ERR_INVALID saying why not
+ * ("query: ..."). *st NULL on error. */
 gp_rc gp_queue_prepare_query(gp_queue *q, const char *sql, sqlite3_stmt **st, gp_error *err);
 
 /* Insert the resolved params p as a queued job unless a job with the same
