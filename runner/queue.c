@@ -12,6 +12,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "grainpress/alloc.h"
 #include "netfs.h"
@@ -27,6 +28,9 @@ struct gp_queue {
   unsigned long ftype;  /* its statfs f_type */
   int taskfile;         /* application_id is GP_TASKFILE_APPID */
   gp_sqlguard guard; /* why the authorizer refused user SQL (sqlguard.h) */
+  double busy_since, busy_limit; /* the current wait for a lock; its bound */
+  int busy_logged;
+  uint32_t busy_rng; /* jitter, seeded by the pid */
 };
 
 double gp_now(void) {
@@ -36,8 +40,14 @@ double gp_now(void) {
 }
 
 static gp_rc gp_db_error(sqlite3 *db, gp_error *err, const char *what) {
-  return gp_error_set(err, GP_ERR_DB, "database: %s: %s", what,
-                      db ? sqlite3_errmsg(db) : "out of memory");
+  /* name the file: with several databases in a study, "database disk image
+   * is malformed" alone does not say which one */
+  const char *file = db ? sqlite3_db_filename(db, "main") : NULL;
+  int full = db && (sqlite3_errcode(db) & 0xff) == SQLITE_FULL;
+  return gp_error_set(err, GP_ERR_DB, "database %s: %s: %s%s",
+                      file && file[0] ? file : "?", what,
+                      db ? sqlite3_errmsg(db) : "out of memory",
+                      full ? " (no space left on the device)" : "");
 }
 
 sqlite3 *gp_queue_db(const gp_queue *q) { return q->db; }
@@ -200,6 +210,106 @@ static gp_rc netfs_wal_guard(const char *path, const char *fs, int readonly, gp_
   return GP_OK;
 }
 
+/* Before anything is written to a database opened for writing: refuse a
+ * read-only file or directory (exit 4), a newer schema and an SQLite
+ * database of another program (exit 3), so that none of them is changed
+ * (not even switched to WAL). */
+static gp_rc refuse_foreign(gp_queue *q, const char *path, int v, int readonly,
+                            gp_error *err) {
+  if (readonly) goto schema;
+  if (sqlite3_db_readonly(q->db, "main") == 1)
+    return gp_error_set(err, GP_ERR_IO, "database %s: read-only (the file cannot be written); "
+                        "nothing changed", path);
+  if (access(q->dir, W_OK) != 0)
+    return gp_error_set(err, GP_ERR_IO, "database %s: its directory %s is not writable (%s): "
+                        "the -wal and -shm files and run directories go there; nothing changed",
+                        path, q->dir, strerror(errno));
+  if (v > gp_schema_count)
+    return gp_error_set(err, GP_ERR_CORRUPT,
+                        "database %s: schema version %d is newer than this grainpress "
+                        "(%d); use a newer grainpress", path, v, gp_schema_count);
+schema:
+  if (v == 0) {
+    sqlite3_stmt *st = NULL;
+    int n = 0;
+    if (sqlite3_prepare_v2(q->db, "SELECT count(*) FROM sqlite_master", -1, &st, NULL) ==
+            SQLITE_OK && sqlite3_step(st) == SQLITE_ROW)
+      n = sqlite3_column_int(st, 0);
+    else
+      n = -1;
+    sqlite3_finalize(st);
+    if (n < 0) return gp_db_error(q->db, err, "reading the schema");
+    if (n > 0)
+      return gp_error_set(err, GP_ERR_CORRUPT,
+                          "database %s: an SQLite database of another program (%d schema "
+                          "objects, no grainpress schema version); nothing changed", path, n);
+  }
+  return GP_OK;
+}
+
+gp_rc gp_queue_check(gp_queue *q, gp_error *err) {
+  sqlite3_stmt *st = NULL;
+  gp_rc rc = GP_OK;
+  if (sqlite3_prepare_v2(q->db, "PRAGMA quick_check", -1, &st, NULL) != SQLITE_OK) {
+    rc = gp_db_error(q->db, err, "quick_check");
+    goto end;
+  }
+  int r = sqlite3_step(st);
+  if (r != SQLITE_ROW) {
+    rc = gp_error_set(err, GP_ERR_CORRUPT, "database %s: damaged: %s", q->path,
+                      sqlite3_errmsg(q->db));
+    goto end;
+  }
+  const char *t = (const char *)sqlite3_column_text(st, 0);
+  if (!t || strcmp(t, "ok") != 0)
+    rc = gp_error_set(err, GP_ERR_CORRUPT, "database %s: damaged (PRAGMA quick_check: %.300s)",
+                      q->path, t ? t : "?");
+end:
+  sqlite3_finalize(st);
+  return rc;
+}
+
+/* Busy handler: another process holds the lock.  Retry with a growing
+ * nap (1 ms doubling to 50 ms, jittered so that eight workers do not retry
+ * in step), give up after busy_limit seconds (GP_BUSY_TIMEOUT, default 60;
+ * the statement then fails with SQLITE_BUSY), and say so on stderr when a
+ * wait passes 2 s, so a long wait is seen, not mistaken for a hang. */
+static int on_busy(void *ctx, int count) {
+  gp_queue *q = ctx;
+  double now = gp_now();
+  if (count == 0) {
+    q->busy_since = now;
+    q->busy_logged = 0;
+  }
+  double waited = now - q->busy_since;
+  if (waited >= q->busy_limit) {
+    fprintf(stderr, "grainpress: database %s: still locked by another process after %.1f s; "
+            "giving up (GP_BUSY_TIMEOUT=%g)\n", q->path, waited, q->busy_limit);
+    return 0;
+  }
+  if (waited >= 2 && !q->busy_logged) {
+    fprintf(stderr, "grainpress: database %s: waiting for another process's lock (%.1f s so "
+            "far, at most %g s)\n", q->path, waited, q->busy_limit);
+    q->busy_logged = 1;
+  }
+  int shift = count < 6 ? count : 6;
+  q->busy_rng ^= q->busy_rng << 13;
+  q->busy_rng ^= q->busy_rng >> 17;
+  q->busy_rng ^= q->busy_rng << 5;
+  long ns = (1000000L << shift) + (long)(q->busy_rng % 1000u) * 1000L; /* 1..64 ms + jitter */
+  if (ns > 50000000L) ns = 50000000L;
+  struct timespec ts = {0, ns};
+  nanosleep(&ts, NULL);
+  return 1;
+}
+
+static double busy_limit_env(void) {
+  const char *e = getenv("GP_BUSY_TIMEOUT");
+  char *end;
+  double v = e ? strtod(e, &end) : 0;
+  return e && end != e && *end == 0 && v > 0 && v <= 86400 ? v : 60.0;
+}
+
 gp_rc gp_queue_open(const char *path, int readonly, gp_queue **out, gp_error *err) {
   gp_rc rc = GP_OK;
   gp_queue *q = gp_calloc(1, sizeof *q, "queue");
@@ -213,7 +323,9 @@ gp_rc gp_queue_open(const char *path, int readonly, gp_queue **out, gp_error *er
                       q->db ? sqlite3_errmsg(q->db) : "out of memory");
     goto end;
   }
-  sqlite3_busy_timeout(q->db, 30000);
+  q->busy_limit = busy_limit_env();
+  q->busy_rng = (uint32_t)getpid() * 2654435761u | 1u;
+  sqlite3_busy_handler(q->db, on_busy, q);
   sqlite3_extended_result_codes(q->db, 1);
   /* The directory next to the database, absolute, for run directories. */
   {
@@ -235,11 +347,23 @@ gp_rc gp_queue_open(const char *path, int readonly, gp_queue **out, gp_error *er
     gp_free(copy);
   }
   int v = user_version(q->db);
+  if (v < 0 && (sqlite3_errcode(q->db) & 0xff) == SQLITE_READONLY) {
+    /* WAL mode: even a reader must create or write the -shm file */
+    rc = gp_error_set(err, GP_ERR_IO, "database %s: cannot be read: %s (the file or its "
+                      "directory is read-only; a database in WAL mode needs both writable, or "
+                      "its -wal and -shm files present); nothing changed", path,
+                      sqlite3_errmsg(q->db));
+    goto end;
+  }
   if (v < 0) {
     rc = gp_error_set(err, GP_ERR_CORRUPT, "database %s: not an SQLite database: %s", path,
                       sqlite3_errmsg(q->db));
     goto end;
   }
+  if ((rc = refuse_foreign(q, path, v, readonly, err)) != GP_OK) goto end;
+  /* A writer reads the whole file once before its first write, so that a
+   * damaged database is refused as it is instead of being written to. */
+  if (!readonly && (rc = gp_queue_check(q, err)) != GP_OK) goto end;
   /* A task file (taskfile.h) shares the job directories of its main
    * database, whose runs folder holds it. */
   {

@@ -48,9 +48,15 @@ typedef struct gp_progress {
 /* Open (creating when missing unless readonly) and migrate the database at
  * path.  readonly: SQLITE_OPEN_READONLY and PRAGMA query_only, no
  * migration (an outdated database is refused).  GP_ERR_IO when the file
- * cannot be opened, GP_ERR_CORRUPT when it is not a grainpress database or
- * is newer than this program. */
+ * cannot be opened or (not readonly) the file or its directory cannot be
+ * written, GP_ERR_CORRUPT when it is not a grainpress database or is newer
+ * than this program or damaged (gp_queue_check); none of these is changed. */
 gp_rc gp_queue_open(const char *path, int readonly, gp_queue **out, gp_error *err);
+/* PRAGMA quick_check: GP_ERR_CORRUPT naming the file and the first
+ * problem when the database is damaged.  Reads the whole file; every open
+ * for writing runs it before the first write, so that nothing is written to
+ * a damaged database and no worker starts a job against one. */
+gp_rc gp_queue_check(gp_queue *q, gp_error *err);
 /* Close; NULL is a no-op. */
 void gp_queue_close(gp_queue *q);
 

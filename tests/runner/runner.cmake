@@ -19,7 +19,7 @@ if(GP_BASH AND GP_SQLITE3)
   # kill.sh and failures.sh set GP_FAULT: they run grainpress-fault, the
   # test build with the worker's fault hooks (runner/CMakeLists.txt).
   foreach(name enqueue_cli workers kill resume_signal smoke priority_cancel failures summarize cost
-               slurm_script ingest slurm query_readonly)
+               slurm_script ingest slurm query_readonly db_damaged stress_workers)
     if(NOT EXISTS ${CMAKE_CURRENT_LIST_DIR}/${name}.sh)
       continue()
     endif()
@@ -33,6 +33,22 @@ if(GP_BASH AND GP_SQLITE3)
     set_tests_properties(runner_${name} PROPERTIES LABELS runner TIMEOUT 600
                          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   endforeach()
+  # Random kills across a sweep (stress_kills.sh KILLS): 10 kills in CI, the
+  # 100-kill run labelled stress (ctest -L stress; left out of the presets).
+  if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/stress_kills.sh)
+    foreach(k 10 100)
+      set(tn runner_stress_kills)
+      if(k EQUAL 100)
+        set(tn runner_stress_kills_100)
+      endif()
+      add_test(NAME ${tn}
+               COMMAND ${GP_BASH} ${CMAKE_CURRENT_LIST_DIR}/stress_kills.sh
+                       $<TARGET_FILE:grainpress> ${CMAKE_SOURCE_DIR} ${k})
+      set_tests_properties(${tn} PROPERTIES LABELS runner TIMEOUT 900
+                           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    endforeach()
+    set_tests_properties(runner_stress_kills_100 PROPERTIES LABELS "runner;stress")
+  endif()
   # The smoke sweep is real physics (about a minute of CPU per job in a
   # release build, several under ASan): the sanitizer preset leaves it out;
   # the other shell tests run the same code paths on smaller jobs there.

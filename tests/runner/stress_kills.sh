@@ -1,0 +1,80 @@
+# stress_kills.sh KILLS: random SIGKILLs across a whole sweep lose nothing.
+# 10 small jobs, 3 worker processes; a driver sends SIGKILL to a random
+# worker at random moments (0.05 to 0.6 s apart, so kills land during
+# claims, fills, samples, checkpoint writes -- every chunk is checkpointed --
+# and final summaries) until KILLS kills were sent, restarting each killed
+# worker at once.  Afterwards, against an uninterrupted run of the same
+# sweep (its own database):
+#   - every job done, finished exactly once;
+#   - no duplicate or missing sample rows, profiles present;
+#   - every job's samples, profiles and summary bitwise equal (in SQL);
+#   - the kills were real: KILLS workers died of SIGKILL.
+# ctest runs it with 10 kills (runner_stress_kills, CI) and with 100
+# (runner_stress_kills_100, label stress, not in CI presets).
+source "$(dirname "$0")/lib.sh" "$1" "$2" "runner_stress_kills_${3:-10}"
+KILLS=${3:-10}
+NJ=10
+W=3
+LEASE=1
+JOB=("${SMALL[@]}" --set s_max=3 --set seed="$(seq -s, 1 $NJ)")
+RANDOM=${GP_STRESS_SEED:-12345} # the driver's choices are repeatable
+say "note: $KILLS kills, driver seed ${GP_STRESS_SEED:-12345}"
+
+"$G" enqueue --db ref.db "${JOB[@]}" >/dev/null 2>&1
+t0=$SECONDS
+"$G" work --db ref.db --jobs 2 --until-empty 2>ref.log
+check_eq "reference sweep: $NJ jobs done ($((SECONDS - t0)) s)" \
+  "$(q ref.db "SELECT count(*) FROM jobs WHERE state = 'done'")" $NJ
+
+"$G" enqueue --db k.db "${JOB[@]}" >/dev/null 2>&1
+# far more attempts than kills: a job killed often must not be given up
+q k.db "UPDATE jobs SET max_attempts = 100000"
+declare -a pid
+start() { # SLOT: a polling worker (no --until-empty: a killed worker's job is
+  # leased until its lease runs out, and someone must be there to take it)
+  "$G" work --db k.db --lease $LEASE --checkpoint-every 0 2>>"w$1.log" &
+  pid[$1]=$!
+}
+all_done() { [ "$(q k.db "SELECT count(*) FROM jobs WHERE state = 'done'")" = $NJ ]; }
+for s in $(seq 0 $((W - 1))); do start "$s"; done
+kills=0 sigkilled=0 other=0 t0=$SECONDS
+while [ $kills -lt "$KILLS" ] && ! all_done; do
+  sleep "$(printf '0.%02d' $((5 + RANDOM % 56)))"
+  s=$((RANDOM % W))
+  kill -9 "${pid[$s]}" 2>/dev/null
+  wait "${pid[$s]}" 2>/dev/null
+  rc=$?
+  if [ $rc = 137 ]; then sigkilled=$((sigkilled + 1)); else other=$((other + 1)); fi
+  kills=$((kills + 1))
+  start "$s"
+done
+say "note: $kills kills sent in $((SECONDS - t0)) s ($sigkilled died of SIGKILL, $other had exited)"
+# the sweep may have ended before KILLS kills: that is a test too short, not a pass
+check "$KILLS kills sent before the sweep ended" test $kills -ge "$KILLS"
+check "workers died of SIGKILL ($sigkilled of $kills; the rest had exited: $other)" \
+  test $sigkilled -ge $((KILLS * 9 / 10))
+wait_for 300 all_done
+t1=$SECONDS
+for s in $(seq 0 $((W - 1))); do kill -TERM "${pid[$s]}" 2>/dev/null; done
+for s in $(seq 0 $((W - 1))); do wait "${pid[$s]}" 2>/dev/null; done
+check_eq "every job done ($((t1 - t0)) s after the first worker)" \
+  "$(q k.db "SELECT count(*) FROM jobs WHERE state = 'done'")" $NJ
+check_eq "each job finished exactly once" \
+  "$(q k.db "SELECT count(*) FROM jobs j WHERE (SELECT count(*) FROM events e
+              WHERE e.job_id = j.id AND e.event = 'finished') = 1")" $NJ
+say "note: claims $(q k.db "SELECT count(*) FROM events WHERE event = 'claimed'"), take-overs \
+$(q k.db "SELECT count(*) FROM events WHERE event = 'taken_over'"), resumed from .prev \
+$(q k.db "SELECT count(*) FROM events WHERE event = 'resumed_prev'")"
+check_eq "no job failed" "$(q k.db "SELECT count(*) FROM events WHERE event IN ('failed', 'gave_up')")" 0
+bad=0 diff=0
+for id in $(seq 1 $NJ); do
+  samples_complete k.db "$id" || bad=$((bad + 1))
+  same_results k.db "$id" ref.db "$id" || { diff=$((diff + 1)); say "     (job $id)"; }
+done
+check_eq "jobs with duplicate or missing sample rows" $bad 0
+check_eq "jobs whose samples, profiles or summary differ from the uninterrupted run" $diff 0
+check_eq "sample rows in all equal the reference's" \
+  "$(q k.db "SELECT count(*) FROM sample_data")" "$(q ref.db "SELECT count(*) FROM sample_data")"
+check_eq "profile rows in all equal the reference's" \
+  "$(q k.db "SELECT count(*) FROM profile_data")" "$(q ref.db "SELECT count(*) FROM profile_data")"
+finish
