@@ -11,7 +11,11 @@
  * checkpoint, tears checkpoint.h5 to half its size and dies, so the next
  * worker must fall back to checkpoint.h5.prev; GP_FAULT=snap-kill:N dies
  * by SIGKILL right after appending the Nth particle snapshot, before any
- * checkpoint at that step, so the next worker replays it. */
+ * checkpoint at that step, so the next worker replays it; GP_FAULT=db-full:N
+ * lets the database grow by no further page after the Nth checkpoint and
+ * GP_FAULT=ckpt-nospace:N fails the Nth checkpoint save with ENOSPC before
+ * it starts (the full-disk test's fallbacks where it cannot mount a small
+ * filesystem). */
 #define _XOPEN_SOURCE 700
 #include "worker.h"
 
@@ -112,6 +116,25 @@ static void fault_config(int *kind, int *nth) {
   if (strncmp(f, "ckpt-kill:", 10) == 0) *kind = 1, *nth = atoi(f + 10);
   else if (strncmp(f, "ckpt-torn:", 10) == 0) *kind = 2, *nth = atoi(f + 10);
   else if (strncmp(f, "snap-kill:", 10) == 0) *kind = 3, *nth = atoi(f + 10);
+  else if (strncmp(f, "db-full:", 8) == 0) *kind = 4, *nth = atoi(f + 8);
+  else if (strncmp(f, "ckpt-nospace:", 13) == 0) *kind = 5, *nth = atoi(f + 13);
+}
+
+/* GP_FAULT=db-full:N, after the Nth checkpoint: the database may not grow
+ * by another page (PRAGMA max_page_count), so the next write that needs one
+ * fails with SQLite's own SQLITE_FULL, as on a full disk. */
+static void fault_db_full(gp_queue *q, int count) {
+  int kind, nth;
+  fault_config(&kind, &nth);
+  if (kind != 4 || count != nth) return;
+  sqlite3_stmt *st = NULL;
+  char sql[64];
+  if (sqlite3_prepare_v2(gp_queue_db(q), "PRAGMA page_count", -1, &st, NULL) == SQLITE_OK &&
+      sqlite3_step(st) == SQLITE_ROW) {
+    snprintf(sql, sizeof sql, "PRAGMA max_page_count = %d", sqlite3_column_int(st, 0));
+    sqlite3_exec(gp_queue_db(q), sql, NULL, NULL, NULL);
+  }
+  sqlite3_finalize(st);
 }
 
 static void truncate_copy(const char *from, const char *to, int inplace) {
@@ -148,6 +171,10 @@ static gp_rc checkpoint_save(const gp_run *run, const char *path, int64_t id, in
     remove(scratch);
     raise(SIGKILL);
   }
+  if (kind == 5 && *count == nth) {
+    errno = ENOSPC;
+    return gp_error_set(err, GP_ERR_IO, "saving %s: injected failure: %s", path, strerror(errno));
+  }
   gp_rc rc = gp_checkpoint_save(run, path, &prov, err);
   if (rc == GP_OK && kind == 2 && *count == nth) {
     truncate_copy(path, NULL, 1);
@@ -174,7 +201,17 @@ static gp_rc checkpoint_save(const gp_run *run, const char *path, int64_t id, in
   return gp_checkpoint_save(run, path, &prov, err);
 }
 #define snap_fault(appended) ((void)(appended))
+#define fault_db_full(q, count) ((void)(q), (void)(count))
 #endif
+
+/* 1 when a failed write ran out of room: errno (when the failing call left
+ * it) or the text of HDF5's error stack (its sec2 driver reports "errno =
+ * 28, error message = 'No space left on device'"). EFBIG is RLIMIT_FSIZE. */
+static int no_space(int e, const char *msg) {
+  return e == ENOSPC || e == EDQUOT || e == EFBIG || strstr(msg, "No space left on device") ||
+         strstr(msg, "Disk quota exceeded") || strstr(msg, "File too large") ||
+         strstr(msg, "errno = 28,") || strstr(msg, "errno = 27,");
+}
 
 static void fmt_eta(double s, char *buf, size_t n) {
   if (!isfinite(s) || s < 0) {
@@ -450,14 +487,31 @@ static gp_rc job_heartbeat(job_ctx *c, double t1, int *mine, gp_error *err) {
   return GP_OK;
 }
 
-/* Write the checkpoint (the wall-clock cadence or a signal is due). */
-static gp_rc job_checkpoint(job_ctx *c) {
+/* Write the checkpoint (the wall-clock cadence or a signal is due).  Out
+ * of space: the machine's disk, not the job's fault: the job is given back
+ * (its previous checkpoint is untouched, docs/formats.md), *released is set
+ * and GP_ERR_IO returned in err, which stops the worker. */
+static gp_rc job_checkpoint(job_ctx *c, int *released, gp_error *err) {
   gp_error e;
-  if (checkpoint_save(c->run, c->ckpt, c->job->id, &c->nckpt, &e) != GP_OK)
+  *released = 0;
+  errno = 0;
+  if (checkpoint_save(c->run, c->ckpt, c->job->id, &c->nckpt, &e) == GP_OK) {
+    c->t_ckpt = gp_now();
+    fault_db_full(c->q, c->nckpt);
+    return GP_OK;
+  }
+  if (!no_space(errno, e.msg))
     /* A job whose checkpoints cannot be written cannot be interrupted safely. */
     return job_fail(c, "writing checkpoint %s: %s", c->ckpt, e.msg);
-  c->t_ckpt = gp_now();
-  return GP_OK;
+  snprintf(c->msg, sizeof c->msg, "writing checkpoint %s: no space left on the device (or the "
+           "file-size limit): %s", c->ckpt, e.msg);
+  log_line(c->o, c->worker, "job %lld: %s; releasing it for a later retry",
+           (long long)c->job->id, c->msg);
+  gp_rc rc = gp_queue_release(c->q, c->job->id, c->worker, c->msg, err);
+  if (rc != GP_OK) return rc;
+  *released = 1;
+  return gp_error_set(err, GP_ERR_IO, "job %lld released for a later retry: %s",
+                      (long long)c->job->id, c->msg);
 }
 
 /* The live progress line on the terminal (--progress), at most twice a second. */
@@ -558,7 +612,15 @@ static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
         goto end;
       }
     }
-    if (ckpt_due && (rc = job_checkpoint(c)) != GP_OK) break;
+    if (ckpt_due) {
+      int released = 0;
+      rc = job_checkpoint(c, &released, err);
+      if (released) {
+        out = JOB_STOPPED; /* *dbrc: the GP_ERR_IO in err stops the worker (exit 4) */
+        goto end;
+      }
+      if (rc != GP_OK) break;
+    }
     if (stop) {
       if ((rc = gp_queue_release(q, job->id, worker, "signal", err)) != GP_OK) break;
       log_line(o, worker, "job %lld: signal %d: checkpointed at step %lld and released",
@@ -632,6 +694,19 @@ gp_rc gp_worker_run(const char *dbpath, const gp_worker_opts *o, int *ran, int *
     job_outcome r = job_run(q, &job, worker, o, err, &dbrc);
     if (dbrc != GP_OK) {
       rc = dbrc;
+      if (r != JOB_STOPPED) {
+        /* A database write failed (a full disk, a damaged file): give the
+         * job back if the database still takes that one write; otherwise
+         * its lease runs out and another worker takes it over then. */
+        gp_error re;
+        if (gp_queue_release(q, job.id, worker, err->msg, &re) == GP_OK)
+          log_line(o, worker, "job %lld: %s; released for a later retry", (long long)job.id,
+                   err->msg);
+        else
+          log_line(o, worker, "job %lld: %s; not released either (%s): its lease runs out in "
+                   "%g s, then another worker takes it over", (long long)job.id, err->msg,
+                   re.msg, o->lease_s);
+      }
       goto end;
     }
     if (r == JOB_DONE) (*ran)++;
