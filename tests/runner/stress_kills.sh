@@ -1,5 +1,5 @@
 # stress_kills.sh KILLS: random SIGKILLs across a whole sweep lose nothing.
-# 10 small jobs, 3 worker processes; a driver sends SIGKILL to a random
+# 10 small jobs (s_max 3, or 7 for more than 10 kills), 3 worker processes; a driver sends SIGKILL to a random
 # worker at random moments (0.05 to 0.6 s apart, so kills land during
 # claims, fills, samples, checkpoint writes -- every chunk is checkpointed --
 # and final summaries) until KILLS kills were sent, restarting each killed
@@ -16,7 +16,10 @@ KILLS=${3:-10}
 NJ=10
 W=3
 LEASE=1
-JOB=("${SMALL[@]}" --set s_max=3 --set seed="$(seq -s, 1 $NJ)")
+# longer jobs for more kills, so that the sweep outlasts them (63 of 100
+# kills had been sent when a sweep of s_max = 3 ended)
+SMAX=$((KILLS > 10 ? 7 : 3))
+JOB=("${SMALL[@]}" --set s_max=$SMAX --set seed="$(seq -s, 1 $NJ)")
 RANDOM=${GP_STRESS_SEED:-12345} # the driver's choices are repeatable
 say "note: $KILLS kills, driver seed ${GP_STRESS_SEED:-12345}"
 

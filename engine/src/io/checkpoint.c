@@ -332,6 +332,11 @@ fail:
 end:
   if (g >= 0) H5Gclose(g);
   if (gp >= 0) H5Gclose(gp);
+  /* A failed write (a full disk): the file is discarded anyway, so give its
+   * space back before closing.  H5Fclose flushes the metadata cache; when
+   * that fails too, HDF5 1.10 keeps the file half-closed and crashes on it
+   * later (H5F__close at a second close, H5F__close_cb at exit). */
+  if (rc != GP_OK && h.file >= 0 && truncate(fname, 0) != 0) { /* nothing more to do */ }
   if (h.file >= 0 && H5Fclose(h.file) < 0 && rc == GP_OK) {
     gp_h5_stack_text(hs, sizeof hs);
     rc = gp_error_set(err, GP_ERR_IO, "%s: cannot close %s: %s", label, fname, hs);
