@@ -14,7 +14,7 @@ foreach(t jobfile set snaplist checkpoint)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
   target_link_libraries(fuzz_${t} PRIVATE grainpress_runner)
   add_test(NAME fuzz_replay_${t}
-           COMMAND fuzz_${t} -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t})
+           COMMAND fuzz_${t} -runs=0 -timeout=10 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t})
   set_tests_properties(fuzz_replay_${t} PROPERTIES LABELS fuzz TIMEOUT 300
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endforeach()

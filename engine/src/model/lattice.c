@@ -15,6 +15,16 @@ static int periodic_count(double W, double a) {
   return n;
 }
 
+/* Sites x0, x0 + 1, ... <= X - 0.5 of one lattice row: the count the row
+ * loops below reach by stepping, in closed form (x0 is 0.5 or 1 and every
+ * x0 + k is exact, so this is the same number).  Counting by stepping made
+ * validating one job of a wide cell cost seconds (the fill spacing tries up
+ * to 51 lattices; found by fuzz_set: W = 415, D = 22). */
+static size_t row_sites(double x0, double X) {
+  double room = X - 0.5;
+  return room >= x0 ? (size_t)floor(room - x0) + 1 : 0;
+}
+
 /* Sites of one orientation; returns the count, and the sites when out != NULL. */
 static size_t lattice(double X, double W, double D, int upright, double (*out)[3]) {
   const double s3 = sqrt(3.0), s23 = sqrt(2.0 / 3.0);
@@ -24,29 +34,35 @@ static size_t lattice(double X, double W, double D, int upright, double (*out)[3
     if (nr < 2) return 0;
     double dy = W / nr;
     for (int L = 0; 0.5 + L * s23 <= D - 0.5 + 1e-9; L++)
-      for (int r = 0; r < nr; r++)
+      for (int r = 0; r < nr; r++) {
+        if (!out) {
+          n += row_sites(0.5 + fmod(0.5 * (r % 2) + 0.5 * (L % 2), 1.0), X);
+          continue;
+        }
         for (double x = 0.5 + fmod(0.5 * (r % 2) + 0.5 * (L % 2), 1.0); x <= X - 0.5; x += 1) {
-          if (out) {
-            out[n][0] = x;
-            out[n][1] = (r + (L % 2) / 3.0) * dy;
-            out[n][2] = 0.5 + L * s23;
-          }
+          out[n][0] = x;
+          out[n][1] = (r + (L % 2) / 3.0) * dy;
+          out[n][2] = 0.5 + L * s23;
           n++;
         }
+      }
   } else {
     int nq = periodic_count(W, s23);
     if (nq < 2) return 0;
     double ey = W / nq;
     for (int q = 0; q < nq; q++)
-      for (int k = 0; 0.5 + (q % 2) * s3 / 6 + k * s3 / 2 <= D - 0.5 + 1e-9; k++)
+      for (int k = 0; 0.5 + (q % 2) * s3 / 6 + k * s3 / 2 <= D - 0.5 + 1e-9; k++) {
+        if (!out) {
+          n += row_sites(0.5 + fmod(0.5 * (k % 2) + 0.5 * (q % 2), 1.0), X);
+          continue;
+        }
         for (double x = 0.5 + fmod(0.5 * (k % 2) + 0.5 * (q % 2), 1.0); x <= X - 0.5; x += 1) {
-          if (out) {
-            out[n][0] = x;
-            out[n][1] = q * ey;
-            out[n][2] = 0.5 + (q % 2) * s3 / 6 + k * s3 / 2;
-          }
+          out[n][0] = x;
+          out[n][1] = q * ey;
+          out[n][2] = 0.5 + (q % 2) * s3 / 6 + k * s3 / 2;
           n++;
         }
+      }
   }
   return n;
 }
