@@ -49,6 +49,15 @@ if(GP_BASH AND GP_SQLITE3)
     endforeach()
     set_tests_properties(runner_stress_kills_100 PROPERTIES LABELS "runner;stress")
   endif()
+  # The many-worker and random-kill runs test concurrency, not memory, and
+  # take minutes under ASan (263 s for stress_workers): the default preset
+  # runs them; the sanitizer preset has every code path they take from the
+  # other runner tests (stress_disk included).
+  foreach(t runner_stress_workers runner_stress_kills)
+    if(TEST ${t})
+      set_tests_properties(${t} PROPERTIES LABELS "runner;noasan")
+    endif()
+  endforeach()
   # The smoke sweep is real physics (about a minute of CPU per job in a
   # release build, several under ASan): the sanitizer preset leaves it out;
   # the other shell tests run the same code paths on smaller jobs there.

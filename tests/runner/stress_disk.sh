@@ -105,7 +105,7 @@ if [ $MODE = tmpfs ]; then
   try_mount B/fs 2m || { say "FAIL B: mount"; FAILS=$((FAILS + 1)); }
   ln -s "$PWD/B/runs" B/fs/b.runs # the run directory on the normal disk
   "$G" enqueue --db B/fs/b.db "${JOB[@]}" >/dev/null 2>&1
-  "$G" work --db B/fs/b.db --until-empty --lease 1.5 --checkpoint-every 0 2>B.log &
+  "$G" work --db B/fs/b.db --until-empty --lease 1.5 --checkpoint-every 0.5 2>B.log &
   w=$!
   wait_for 60 test -f B/runs/job-1/checkpoint.h5
   wait_for 60 past_s B/fs/b.db 1 1
