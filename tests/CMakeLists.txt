@@ -5,7 +5,8 @@
 # The tests that inject faults at the engine's write points (io/h5.h
 # gp_h5_fault_hook) link its test build, grainpress_engine_fault; the others
 # the engine the grainpress binary links.
-set(GP_FAULT_TESTS engine_test_checkpoint_kill engine_test_checkpoint_snapshot_atomic)
+set(GP_FAULT_TESTS engine_test_checkpoint_kill engine_test_checkpoint_snapshot_atomic
+                    engine_test_checkpoint_prev)
 function(gp_add_test_program area src)
   get_filename_component(base ${src} NAME_WE)
   set(name ${area}_${base})

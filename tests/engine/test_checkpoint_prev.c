@@ -21,7 +21,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "checkpoint_h5.h"
+#include "h5.h"
 #include "test_checkpoint_util.h"
 
 #define PATH "prev.h5"

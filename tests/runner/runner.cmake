@@ -24,7 +24,7 @@ if(GP_BASH AND GP_SQLITE3)
       continue()
     endif()
     set(bin grainpress)
-    if(name STREQUAL "kill" OR name STREQUAL "failures")
+    if(name STREQUAL "kill" OR name STREQUAL "failures" OR name STREQUAL "stress_disk")
       set(bin grainpress-fault)
     endif()
     add_test(NAME runner_${name}

@@ -15,8 +15,8 @@
 #           RLIMIT_FSIZE is not used: when even the close of the failed
 #           checkpoint cannot write (EFBIG past the limit), HDF5 1.10 crashes
 #           on the half-closed file (docs/reliability.md).
-# Either way, then: the worker exits 4 with a message naming the path and
-# saying there is no space; the job is released for a later retry (queued,
+# Either way, then: the worker exits 4 (A: file system) or 3 (B: database)
+# with a message naming the path and saying there is no space; the job is released for a later retry (queued,
 # or in B, if even the release cannot be written, running with a lease that
 # runs out), not done, not failed; PRAGMA integrity_check is ok; no
 # checkpoint.h5.tmp is left.  After space is freed, a worker resumes the job
@@ -119,7 +119,7 @@ else
     2>B.log
   rc=$?
 fi
-check_eq "B: the worker exits 4" "$rc" 4
+check_eq "B: the worker exits 3 (a database write failed)" "$rc" 3
 check_match "B: the message names the database and says there is no space" B.log \
   "grainpress: database [^ ]*B/fs/b\.db: [^:]+: database or disk is full \(no space left on the device\)"
 rm -f B/fs/filler
