@@ -48,10 +48,11 @@ say "note: jobs per worker: $(q w.db "SELECT group_concat(n, ' ') FROM (SELECT c
 check "the jobs were shared ($nw of $W workers claimed some)" test "$nw" -ge 4
 
 # A lock held by another process for 3 s.
+locked() { ! sqlite3 w.db "PRAGMA busy_timeout = 0; BEGIN IMMEDIATE; ROLLBACK;" 2>/dev/null; }
 hold() { # SECONDS: BEGIN IMMEDIATE in the sqlite3 shell, held, then committed
-  { echo "BEGIN IMMEDIATE;"; sleep "$1"; echo "COMMIT;"; } | sqlite3 w.db &
+  { echo ".timeout 5000"; echo "BEGIN IMMEDIATE;"; sleep "$1"; echo "COMMIT;"; } | sqlite3 w.db &
   holder=$!
-  sleep 0.5
+  wait_for 10 locked # on a loaded machine the shell may take a while to get it
 }
 hold 3
 "$G" enqueue --db w.db "${SMALL[@]}" --set s_max=1 --set seed=100 >wait.out 2>wait.log
