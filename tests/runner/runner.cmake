@@ -16,7 +16,7 @@ endif()
 find_program(GP_BASH bash)
 find_program(GP_SQLITE3 sqlite3)
 if(GP_BASH AND GP_SQLITE3)
-  # kill.sh and failures.sh set GP_FAULT: they run grainpress-fault, the
+  # kill.sh, failures.sh, stress_disk.sh set GP_FAULT: they run grainpress-fault, the
   # test build with the worker's fault hooks (runner/CMakeLists.txt).
   foreach(name enqueue_cli workers kill resume_signal smoke priority_cancel failures summarize cost
                slurm_script ingest slurm query_readonly db_damaged stress_workers stress_disk)
