@@ -31,6 +31,9 @@ if(GP_SANITIZE)
 endif()
 if(GP_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link) # coverage for libFuzzer in every library
+  # clang only (the fuzz build): a long SQL string split over lines in an
+  # array of statements (runner/taskfile.c) is on purpose
+  add_compile_options(-Wno-string-concatenation)
 endif()
 if(GP_DEBUG_CHECKS)
   add_compile_definitions(GP_DEBUG_CHECKS=1)
