@@ -26,7 +26,9 @@ for id in "$@"; do
            round(alpha, 3) alpha, round(Z, 2) Z, round(max_overlap, 4) overlap,
            round(Ls_slope, 3) Ls, round(Ls_slope_err, 3) Ls_err, round(Ls_resid, 2) Ls_res,
            n_Ls, round(Ls_fit_slope, 3) Ls_fit, round(Ls_predicted, 3) Ls_pred,
-           round(L_direct_max / D, 2) \"Lmax/D\", n_samples
+           round(L_direct_max / D, 2) \"Lmax/D\", n_samples,
+           round(sigmaT_Lfit, 2) sT_Lfit, round(sigmaT_Lfit_std, 2) sT_Lfit_sd,
+           round(Kz_fit_Lfit, 3) Kz_fit_Lfit, round(Kz_fit_Lfit_err, 3) Kz_fit_Lfit_err
     FROM summary WHERE job_id = $id"
   sqlite3 -header -column "$db" "
     WITH p AS (SELECT a.s, 0.5 * (a.L_direct + b.L_direct) AS L, a.sigma_p, j.D

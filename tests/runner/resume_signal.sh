@@ -4,7 +4,9 @@
 # and ends with exactly the result of an uninterrupted run.  Also through
 # `work --jobs 2`, whose parent forwards the signal to its workers.
 source "$(dirname "$0")/lib.sh" "$1" "$2" runner_resume_signal
-JOB=("${SMALL[@]}" --set s_max=4)
+# s_max 12: about 3 s of an idle core, so the signal lands mid-job (at s_max 4
+# an idle machine finished the job in 1 s, before the test saw s > 1.5)
+JOB=("${SMALL[@]}" --set s_max=12)
 
 mkdir ref && (cd ref && "$G" enqueue --db ref.db "${JOB[@]}" >/dev/null 2>&1 &&
   "$G" work --db ref.db --until-empty 2>ref.log)
