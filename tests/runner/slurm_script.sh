@@ -8,7 +8,9 @@
 # the restart count; the next task resumes the job to the very result of an
 # uninterrupted run.  --submit without sbatch on PATH fails clearly.
 source "$(dirname "$0")/lib.sh" "$1" "$2" runner_slurm_script
-JOB=("${SMALL[@]}" --set s_max=4)
+# s_max 12: a few seconds of an idle core, so USR1 lands mid-job (s_max 4
+# finished in about 1 s on an idle machine, before the signal)
+JOB=("${SMALL[@]}" --set s_max=12)
 
 "$G" slurm --help >help.out
 check_eq "--help exit status" "$?" 0
