@@ -263,13 +263,9 @@ static gp_rc observer_load(gp_queue *q, int64_t id, const gp_params *p, gp_obser
                           (long long)id, (long long)smp.step, (long long)nb);
         goto end;
       }
-      if (nb == pr.nbins) {
-        size_t want = pr.nbins ? 2 * pr.nbins : 256;
-        gp_profile grown;
-        gp_profile_init(&grown, want, p->cg_dx);
-        if (pr.nbins) memcpy(grown.v, pr.v, pr.nbins * GP_NFIELDS * sizeof(double));
-        gp_profile_free(&pr);
-        pr = grown;
+      if (nb == pr.nbins) { /* one buffer for every sample, grown when a profile is longer */
+        pr.nbins = pr.nbins ? 2 * pr.nbins : 256;
+        pr.v = gp_realloc(pr.v, pr.nbins * GP_NFIELDS * sizeof(double), "profile rows");
       }
       for (int f = 0; f < GP_NFIELDS; f++) pr.v[nb * GP_NFIELDS + (size_t)f] = col_d(ps, f + 1);
       nb++;
