@@ -84,33 +84,15 @@ static int load_which(const char *path, const gp_run *a, const gp_run *b, int *u
   return which;
 }
 
-static int verify_ok(const char *path) {
-  gp_error err = {0};
-  if (gp_checkpoint_verify(path, &err) == GP_OK) return 1;
-  fprintf(stderr, "  verify %s: %s\n", path, err.msg);
-  return 0;
-}
-
 int main(void) {
-  gp_params p;
   gp_error err = {0};
   gp_run *r = NULL, *ra = NULL, *ra0 = NULL;
-  int done = 0;
-  ck_small_params(&p);
   unlink(PATH);
   unlink(PREV);
   unlink(TMP);
 
-  CHECK_OK(gp_run_create(&p, 1, &r, &err), &err);
-  if (!r) TEST_END();
-  CHECK_OK(gp_run_advance(r, 1200, NULL, NULL, &done, &err), &err);
-  CHECK_OK(gp_checkpoint_save(r, "kill_a0.h5", NULL, &err), &err);
-  CHECK_OK(gp_run_advance(r, 10, NULL, NULL, &done, &err), &err);
-  CHECK_OK(gp_checkpoint_save(r, "kill_a.h5", NULL, &err), &err);
-  CHECK_OK(gp_run_advance(r, 10, NULL, NULL, &done, &err), &err); /* r is B now */
-  CHECK_OK(gp_checkpoint_load("kill_a0.h5", 1, &ra0, NULL, &err), &err);
-  CHECK_OK(gp_checkpoint_load("kill_a.h5", 1, &ra, NULL, &err), &err);
-  if (!ra || !ra0) TEST_END();
+  /* r is B now */
+  if (!ck_three_states("kill_a0.h5", "kill_a.h5", &r, &ra0, &ra)) TEST_END();
   fprintf(stderr, "A against B (differences expected):\n");
   CHECK(!ck_runs_equal(ra, r)); /* A and B can be told apart */
   CHECK(ck_open_contacts(r->sim) > 0);
@@ -157,7 +139,7 @@ int main(void) {
               want);
     CHECK(which == want);
     CHECK(used_prev == 0);
-    CHECK(verify_ok(PATH));
+    CHECK(ck_verifies(PATH));
     if (exists(PREV)) {
       int wp = load_which(PREV, ra0, ra, NULL, NULL, 0);
       CHECK(wp == 1 || wp == 2);
@@ -214,7 +196,7 @@ int main(void) {
       midwrite += exists(TMP);
       int which = load_which(PATH, ra, r, NULL, NULL, 0);
       CHECK(which == 1 || which == 2);
-      CHECK(verify_ok(PATH));
+      CHECK(ck_verifies(PATH));
       ok += which == 1 || which == 2;
     }
     fprintf(stderr, "3. %d random kills (%d mid-write, a .tmp left): %d loaded as A or B\n",

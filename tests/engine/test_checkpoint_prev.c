@@ -60,11 +60,6 @@ static int damage_tmp_hook(const char *point) {
   return 0;
 }
 
-static int verifies(const char *path) {
-  gp_error e = {0};
-  return gp_checkpoint_verify(path, &e) == GP_OK;
-}
-
 /* 1 when the file at path loads (no fallback) as exactly run want. */
 static int holds(const char *path, const gp_run *want) {
   gp_error e = {0};
@@ -108,31 +103,21 @@ static void reset(const char *how) {
 }
 
 int main(void) {
-  gp_params p;
   gp_error err = {0};
   gp_run *r = NULL, *ra = NULL, *rb = NULL;
   int done = 0;
-  ck_small_params(&p);
   unlink(PATH);
   unlink(PREV);
   unlink(TMP);
-  CHECK_OK(gp_run_create(&p, 1, &r, &err), &err);
-  if (!r) TEST_END();
-  CHECK_OK(gp_run_advance(r, 1200, NULL, NULL, &done, &err), &err);
-  CHECK_OK(gp_checkpoint_save(r, "prev_a.h5", NULL, &err), &err);
-  CHECK_OK(gp_run_advance(r, 10, NULL, NULL, &done, &err), &err);
-  CHECK_OK(gp_checkpoint_save(r, "prev_b.h5", NULL, &err), &err);
-  CHECK_OK(gp_run_advance(r, 10, NULL, NULL, &done, &err), &err); /* r is C now */
-  CHECK_OK(gp_checkpoint_load("prev_a.h5", 1, &ra, NULL, &err), &err);
-  CHECK_OK(gp_checkpoint_load("prev_b.h5", 1, &rb, NULL, &err), &err);
-  if (!ra || !rb) TEST_END();
+  /* r is C now */
+  if (!ck_three_states("prev_a.h5", "prev_b.h5", &r, &ra, &rb)) TEST_END();
 
   static const char *const hows[] = {"torn", "flipped"};
   for (int h = 0; h < 2; h++) {
     const char *how = hows[h];
     reset(how);
-    CHECK(!verifies(PATH)); /* the damage is one the checks see */
-    CHECK(verifies(PREV));
+    CHECK(!ck_verifies(PATH)); /* the damage is one the checks see */
+    CHECK(ck_verifies(PREV));
     /* the points of one save over a damaged PATH */
     npoints = 0;
     gp_h5_fault_hook = count_hook;

@@ -177,4 +177,34 @@ static inline char *ck_slurp(const char *path, long *n) {
   return s;
 }
 
+/* 1 when the checkpoint at path verifies; else prints why and returns 0. */
+static inline int ck_verifies(const char *path) {
+  gp_error err = {0};
+  if (gp_checkpoint_verify(path, &err) == GP_OK) return 1;
+  fprintf(stderr, "  verify %s: %s\n", path, err.msg);
+  return 0;
+}
+
+/* The fixture of the kill and .prev tests: a small run advanced 1200 steps
+ * and saved as file_a, 10 steps more and saved as file_b, 10 more (so *r
+ * ends in a third state); both files loaded back into *ra and *rb.
+ * Failures are counted as checks; returns 0 when any run is missing. */
+static inline int ck_three_states(const char *file_a, const char *file_b, gp_run **r,
+                                  gp_run **ra, gp_run **rb) {
+  gp_params p;
+  gp_error err = {0};
+  int done = 0;
+  ck_small_params(&p);
+  CHECK_OK(gp_run_create(&p, 1, r, &err), &err);
+  if (!*r) return 0;
+  CHECK_OK(gp_run_advance(*r, 1200, NULL, NULL, &done, &err), &err);
+  CHECK_OK(gp_checkpoint_save(*r, file_a, NULL, &err), &err);
+  CHECK_OK(gp_run_advance(*r, 10, NULL, NULL, &done, &err), &err);
+  CHECK_OK(gp_checkpoint_save(*r, file_b, NULL, &err), &err);
+  CHECK_OK(gp_run_advance(*r, 10, NULL, NULL, &done, &err), &err);
+  CHECK_OK(gp_checkpoint_load(file_a, 1, ra, NULL, &err), &err);
+  CHECK_OK(gp_checkpoint_load(file_b, 1, rb, NULL, &err), &err);
+  return *ra && *rb;
+}
+
 #endif
