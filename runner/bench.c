@@ -62,12 +62,14 @@ typedef struct bench_opts {
   const char *write_lammps;       /* data file of the state at t = 0, or NULL */
   uint64_t seed;
   int64_t samples;     /* sampled steps timed after the plain ones (0: none) */
+  const char *integrator; /* NULL: the engine's default (explicit) */
 } bench_opts;
 
 static const char BENCH_HELP[] =
     "usage: grainpress bench [--threads T] [--steps N] [--dt DT]\n"
     "                        [--settle-time T] [--cache DIR | --no-cache]\n"
     "                        [--seed S] [--write-lammps FILE]\n"
+    "                        [--integrator explicit|implicit_damping]\n"
     "\n"
     "Times N steps (default 2000) of the standard problem: D = 5, W = 10,\n"
     "cell length 60, the densest hexagonal fill (about 3,550 grains),\n"
@@ -85,6 +87,8 @@ static const char BENCH_HELP[] =
     "  --no-cache         settle every time, write no cache\n"
     "  --seed S           fill seed (default 1)\n"
     "  --write-lammps F   write the state at t = 0 as a LIGGGHTS data file\n"
+    "  --integrator I     explicit (default) or implicit_damping; the settled\n"
+    "                     state is that integrator's (cached apart)\n"
     "                     (bench/liggghts/in.bench reads it)\n"
     "  --samples K        after the timed steps, time K sampled steps (contacts\n"
     "                     recorded, coarse graining, front, observer) and report\n"
@@ -121,6 +125,8 @@ static int bench_parse(int argc, char **argv, bench_opts *o, int *code) {
        .rule = "must be a file name", .max_len = BENCH_PATH_MAX},
       {.name = "--samples", .kind = GP_OPT_INT, .out = &samples,
        .rule = "must be an integer in 1..1000", .ilo = 1, .ihi = 1000},
+      {.name = "--integrator", .kind = GP_OPT_TEXT, .out = &o->integrator,
+       .rule = "must be explicit or implicit_damping", .max_len = GP_INTEGRATOR_MAX - 1},
   };
   gp_cmdline cl = {.cmd = "bench", .help = BENCH_HELP, .opts = opts,
                    .nopts = sizeof opts / sizeof opts[0]};
@@ -146,6 +152,7 @@ static gp_rc bench_params(const bench_opts *o, gp_params *out, gp_error *err) {
   p.I = BENCH_I;
   p.seed = o->seed;
   p.dt = o->dt > 0.0 ? o->dt : BENCH_DT;
+  if (o->integrator) snprintf(p.integrator, sizeof p.integrator, "%s", o->integrator);
   if (o->settle_time > 0.0) p.t_settle = o->settle_time;
   p.s_max = BENCH_S_MAX;
   snprintf(p.sweep, sizeof p.sweep, "bench");
@@ -337,7 +344,7 @@ int gp_cmd_bench(int argc, char **argv) {
   if (bench_params(&o, &p, &err) != GP_OK) {
     fprintf(stderr, "grainpress bench: %s\n", err.msg);
     /* a value the user gave (--dt, --settle-time) that the engine refuses */
-    return (o.dt > 0.0 || o.settle_time > 0.0) ? 2 : 1;
+    return (o.dt > 0.0 || o.settle_time > 0.0 || o.integrator) ? 2 : 1;
   }
   double travel = gp_params_piston_speed(&p) * p.dt * (double)o.steps;
   if (travel > p.s_max) {
@@ -361,9 +368,12 @@ int gp_cmd_bench(int argc, char **argv) {
   gp_particles P;
   gp_sim_particles(s, &P);
   int64_t rebuilds0 = gp_sim_rebuilds(s);
+  gp_sim_solver_stats_reset(s);
   double t0 = bench_now();
   gp_rc rc = gp_sim_step(s, o.steps, &err);
   double secs = bench_now() - t0;
+  int64_t solves, iters, unconverged;
+  gp_sim_solver_stats(s, &solves, &iters, &unconverged);
   if (rc != GP_OK) {
     fprintf(stderr, "grainpress bench: timed steps failed: %s\n", err.msg);
     goto end;
@@ -407,6 +417,11 @@ int gp_cmd_bench(int argc, char **argv) {
   printf("steps: %" PRId64 "\n", o.steps);
   printf("threads: %d\n", gp_sim_threads(s));
   printf("dt: %.6g\n", gp_sim_dt(s));
+  printf("integrator: %s\n", gp_sim_params(s)->integrator);
+  if (solves > 0) {
+    printf("cg_iterations_per_step: %.4g\n", (double)iters / (double)solves);
+    printf("cg_unconverged_steps: %" PRId64 "\n", unconverged);
+  }
   printf("seconds: %.6f\n", secs);
   if (o.samples > 0) {
     printf("samples: %" PRId64 "\n", o.samples);
@@ -414,6 +429,8 @@ int gp_cmd_bench(int argc, char **argv) {
     printf("sample_every_steps: %" PRId64 "\n", sample_every);
     printf("sample_share: %.6g\n", sample_share);
   }
+  /* time to solution compares integrators of different dt: simulated time per second */
+  printf("simulated_time_per_s: %.6g\n", secs > 0 ? gp_sim_dt(s) * (double)o.steps / secs : 0.0);
   printf("particle_steps_per_s: %.6g\n", secs > 0 ? (double)P.n * (double)o.steps / secs : 0.0);
   fflush(stdout);
   status = 0;

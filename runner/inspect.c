@@ -347,7 +347,7 @@ static int parse_id(const char *cmd, const char *s, int64_t *id) {
 
 int gp_cmd_show(int argc, char **argv) {
   const char *db = DEFAULT_DB, *pos = NULL;
-  int64_t id;
+  int64_t id = 0;
   int r;
   if (simple_args("show", SHOW_HELP, argc, argv, &db, &pos, &r)) return r;
   if ((r = parse_id("show", pos, &id))) return r;
@@ -366,7 +366,7 @@ static const char RETRY_HELP[] =
 static int transition(const char *cmd, const char *help, int argc, char **argv,
                       gp_rc (*fn)(gp_queue *, int64_t, gp_error *)) {
   const char *db = DEFAULT_DB, *pos = NULL;
-  int64_t id;
+  int64_t id = 0;
   int r;
   if (simple_args(cmd, help, argc, argv, &db, &pos, &r)) return r;
   if ((r = parse_id(cmd, pos, &id))) return r;

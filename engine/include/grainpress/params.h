@@ -13,6 +13,8 @@
 #include "grainpress/error.h"
 
 #define GP_SWEEP_MAX 64
+/* integrator: its text with the NUL ("explicit", "implicit_damping") */
+#define GP_INTEGRATOR_MAX 24
 /* snapshot_s: its text (with the NUL) and the number of displacements it may list */
 #define GP_SNAPSHOT_TEXT_MAX 512
 #define GP_SNAPSHOT_MAX 100
@@ -48,6 +50,12 @@ typedef struct gp_params {
    * ("5, 10, 20"; "" for none): each in (0, s_max], increasing.  Not part of
    * the job hash: snapshots change no result (docs/cli.md). */
   char snapshot_s[GP_SNAPSHOT_TEXT_MAX];
+  /* "explicit" (velocity Verlet, the default; "" reads as it) or
+   * "implicit_damping" (the normal dashpots of pairs and walls solved
+   * backward in time, docs/physics.md "Implicit damping").  Part of the job
+   * hash only when it is not explicit, so the hashes of explicit jobs are
+   * those of the parameter table without it. */
+  char integrator[GP_INTEGRATOR_MAX];
   /* derived, not in the table: snapshot_s parsed by gp_params_resolve
    * (n_snapshot displacements, increasing, each in (0, s_max]); 0 entries
    * until the params are resolved */
@@ -108,10 +116,14 @@ double gp_params_get(const gp_params *p, const gp_param_info *info);
 
 /* Derived quantities. */
 double gp_params_piston_speed(const gp_params *p); /* u = I D^1.5 */
-/* Explicit stability bound of velocity Verlet for the lightest pair
- * (m_eff = m_min / 2) with its spring and over-damped dashpot, and for its
- * sliding and rolling springs: the smallest of them (docs/physics.md). */
+/* Stability bound of velocity Verlet for the lightest pair (m_eff =
+ * m_min / 2) with its spring and over-damped dashpot, and for its sliding
+ * and rolling springs: the smallest of them (docs/physics.md).  With the
+ * implicit_damping integrator the normal dashpot drops out of the bound
+ * (springs only). */
 double gp_params_dt_bound(const gp_params *p);
+/* 1 when p->integrator is implicit_damping (after gp_params_resolve). */
+int gp_params_implicit(const gp_params *p);
 /* Densest phi0 the fill reaches for this D, W, d_min and nu_ref: the lattice
  * of the smallest spacing, or a settled cross-section solid fraction of 0.55,
  * whichever is less. */

@@ -97,6 +97,12 @@ size_t gp_sim_n_contacts(const gp_sim *s);
 double gp_sim_kinetic_energy(const gp_sim *s);
 /* Neighbour-list rebuilds so far (for tests and the benchmark). */
 int64_t gp_sim_rebuilds(const gp_sim *s);
+/* implicit_damping: the solves since the last reset, their conjugate-
+ * gradient iterations and how many stopped at the iteration cap before
+ * reaching the tolerance (all 0 for the explicit integrator). */
+void gp_sim_solver_stats(const gp_sim *s, int64_t *solves, int64_t *iters,
+                         int64_t *unconverged);
+void gp_sim_solver_stats_reset(gp_sim *s);
 
 /* Reference implementation for tests: the O(N^2) contact search and force
  * loop, on a copy of the state, same laws.  Writes per-grain force and

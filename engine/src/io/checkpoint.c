@@ -416,7 +416,11 @@ static gp_rc get_params(gp_h5 *h, hid_t loc, gp_params *p) {
     switch (tab[k].type) {
     case GP_PT_DOUBLE: rc = gp_h5_attr_get_f64(h, loc, tab[k].name, (double *)base, 1); break;
     case GP_PT_U64: rc = gp_h5_attr_get_u64(h, loc, tab[k].name, (uint64_t *)base, 1); break;
-    case GP_PT_STRING: rc = gp_h5_attr_get_str(h, loc, tab[k].name, base, tab[k].size, 1); break;
+    case GP_PT_STRING:
+      /* a checkpoint written before the integrator existed is explicit */
+      if (!strcmp(tab[k].name, "integrator") && !gp_h5_attr_exists(loc, tab[k].name)) break;
+      rc = gp_h5_attr_get_str(h, loc, tab[k].name, base, tab[k].size, 1);
+      break;
     }
   }
   return rc;

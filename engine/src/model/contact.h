@@ -34,6 +34,18 @@ typedef struct gp_hist {
 #define GP_HOT_INLINE static inline
 #endif
 
+/* A hot function compiled for the baseline and for AVX2 and AVX-512
+ * machines, chosen at load time (GCC target_clones); its GP_HOT_INLINE
+ * helpers are compiled into each version.  Every version gives the same
+ * bits: the operations are IEEE ones lane by lane, in the same order, with
+ * no contraction into FMA (ISO C mode: -ffp-contract=off). */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
+    __GNUC__ >= 11
+#define GP_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define GP_CLONES
+#endif
+
 typedef struct gp_law {
   double k_n, gamma_n;
   double k_t, gamma_t, mu_t;

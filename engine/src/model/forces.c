@@ -37,16 +37,8 @@ static void push_record(gp_tbuf *tb, uint32_t i, uint32_t j, int kind, double ov
   memcpy(r->c, c, sizeof r->c);
 }
 
-/* The block kernel, compiled for the baseline and for AVX2 and AVX-512
- * machines, chosen at load time (GCC target_clones).  Every version gives
- * the same bits: the operations are IEEE ones lane by lane, in the same
- * order, with no contraction into FMA (ISO C mode: -ffp-contract=off). */
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
-    __GNUC__ >= 11
-#define GP_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define GP_CLONES
-#endif
+/* The block kernel runs inside gp_forces_in_region, compiled for the
+ * baseline, AVX2 and AVX-512 (GP_CLONES, contact.h). */
 /* One wall contact of grain i, called when the grain reaches the wall
  * (h < r) or was touching it: plane with unit normal nw (into the cell),
  * signed distance h of the centre from the plane, wall velocity vw, r the
@@ -108,10 +100,26 @@ GP_HOT_INLINE void tbuf_reset(gp_tbuf *tb, size_t n) {
   memset(tb->f, 0, n * sizeof *tb->f);
   memset(tb->tq, 0, n * sizeof *tb->tq);
   tb->nrec = 0;
+  tb->ndp = 0;
   tb->piston_fx = 0;
   tb->max_overlap = 0;
   tb->ncontacts = 0;
   tb->bad = -1;
+}
+
+/* The touching pair (i, j) with unit normal n into the thread's damping
+ * network (implicit_damping only). */
+static void push_dpair(gp_tbuf *tb, uint32_t i, uint32_t j, double nx, double ny, double nz) {
+  if (tb->ndp == tb->capdp) {
+    tb->capdp = tb->capdp ? 2 * tb->capdp : 4096;
+    tb->dp = gp_realloc(tb->dp, tb->capdp * sizeof *tb->dp, "damping network");
+  }
+  gp_dpair *d = &tb->dp[tb->ndp++];
+  d->i = i;
+  d->j = j;
+  d->n[0] = nx;
+  d->n[1] = ny;
+  d->n[2] = nz;
 }
 
 /* Step 2: the thread's share lo..hi-1 of the pair list into its buffers.
@@ -124,7 +132,7 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
   double (*restrict tf)[3] = tb->f, (*restrict tt)[3] = tb->tq;
   const double (*restrict x)[3] = (const double (*)[3])s->x;
   const double *restrict r = s->r;
-  const int record = s->record;
+  const int record = s->record, implicit = s->implicit;
   const uint32_t (*restrict pair)[2] = (const uint32_t (*)[2])s->nl.pair;
   unsigned char *restrict touching = s->nl.touching;
   gp_hist *restrict hist = s->nl.hist;
@@ -211,6 +219,7 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
           ov_i = i;
           ov_j = j;
         }
+        if (implicit) push_dpair(tb, i, j, B.nx[e], B.ny[e], B.nz[e]);
         if (record) {
           const double d[3] = {B.dx[e], B.dy[e], B.dz[e]};
           const double c[3] = {x[i][0] - B.aP[e] * B.nx[e], x[i][1] - B.aP[e] * B.ny[e],
@@ -258,6 +267,7 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
         ov_j = j;
       }
       ncontacts++;
+      if (implicit) push_dpair(tb, i, j, nv[0], nv[1], nv[2]);
       if (record) {
         double c[3];
         for (int a = 0; a < 3; a++) c[a] = x[i][a] - aP * nv[a];
@@ -310,9 +320,13 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_
     if (hf < ri || wt[GP_CONTACT_FAR - 1])
       wall_contact(s, law, i, ri, GP_CONTACT_FAR, n_far, hf, still, f, t, tb);
     f[2] -= s->m[i] * g;
+    if (s->implicit) /* the solve's initial guess: the last step's velocity change */
+      for (int a = 0; a < 3; a++) s->dm.x0[i][a] = s->dt * s->f[i][a] * s->inv_m[i];
     memcpy(s->f[i], f, sizeof f);
     memcpy(s->tq[i], t, sizeof t);
-    if (step_end) { /* the closing half kick of velocity Verlet (sim.c), here to save a pass */
+    /* the closing half kick of velocity Verlet (sim.c), here to save a pass
+     * (implicit_damping kicks after its solve, gp_forces_in_region) */
+    if (step_end && !s->implicit) {
       const double hdt = 0.5 * s->dt, im = s->inv_m[i], iI = s->inv_I[i];
       for (int a = 0; a < 3; a++) {
         s->v[i][a] += hdt * f[a] * im;
@@ -333,6 +347,7 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_
 GP_HOT_INLINE int combine(gp_sim *s, int tid, int step_end) {
   double piston_fx = 0, max_overlap = 0;
   long bad = -1;
+  if (s->implicit) piston_fx = s->dm.piston_corr; /* the solve's part of the push */
   for (int b = 0; b < s->ntb; b++) {
     const gp_tbuf *q = &s->tb[b];
     piston_fx += q->piston_fx;
@@ -391,6 +406,21 @@ GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
   tb->ncontacts = pr.ncontacts;
 #pragma omp barrier
   grains_pass(s, &law, rcap, step, step_end, tb);
+  if (s->implicit) {
+    /* the dashpots at the kicked velocity (implicit.c), then the closing half kick */
+#pragma omp single
+    gp_implicit_solve(s);
+    if (step_end) {
+      const double hdt = 0.5 * s->dt;
+      const size_t n = s->n;
+#pragma omp for schedule(static)
+      for (size_t i = 0; i < n; i++)
+        for (int a = 0; a < 3; a++) {
+          s->v[i][a] += hdt * s->f[i][a] * s->inv_m[i];
+          s->w[i][a] += hdt * s->tq[i][a] * s->inv_I[i];
+        }
+    }
+  }
   /* implicit barrier of the per-grain loop: every thread now combines the
    * threads' scalars and returns the same verdict, so no barrier follows */
   return combine(s, tid, step_end);

@@ -50,7 +50,15 @@ static const gp_param_info table[] = {
     {"sweep", GP_PT_STRING, OFF(sweep), 0, 0, 0, 0, 0, "label grouping jobs (not hashed)"},
     {"snapshot_s", GP_PT_STRING, OFF(snapshot_s), 0, 0, 0, 0, 0,
      "piston displacements of particle snapshots, e.g. \"5, 10\" (not hashed)"},
+    {"integrator", GP_PT_STRING, OFF(integrator), 0, 0, 0, 0, 1,
+     "explicit (default) or implicit_damping (normal dashpots solved implicitly)"},
 };
+
+#define GP_INTEGRATOR_EXPLICIT "explicit"
+#define GP_INTEGRATOR_IMPLICIT "implicit_damping"
+/* The default dt of implicit_damping as a share of its (springs only)
+ * bound: measured on chains and beds, docs/physics.md "Implicit damping". */
+#define GP_IMPLICIT_DT_SHARE 0.5
 
 const gp_param_info *gp_params_table(size_t *n) {
   *n = sizeof table / sizeof table[0];
@@ -174,10 +182,15 @@ static double pair_bound(double m, double k, double gamma) {
   return fmin(b_damp, b_spring);
 }
 
+int gp_params_implicit(const gp_params *p) {
+  return strcmp(p->integrator, GP_INTEGRATOR_IMPLICIT) == 0;
+}
+
 double gp_params_dt_bound(const gp_params *p) {
   double m_min = p->d_min * p->d_min * p->d_min;
   double m_pair = 0.5 * m_min; /* two of the lightest grains */
-  double bound = pair_bound(m_pair, p->k_n, p->gamma_n);
+  /* implicit_damping: the normal dashpot is unconditionally stable */
+  double bound = pair_bound(m_pair, p->k_n, gp_params_implicit(p) ? 0.0 : p->gamma_n);
   /* the undamped sliding and rolling springs: omega dt < 2, with the
    * tangential effective mass 2/7 m_eff of two solid spheres */
   if (p->k_t > 0) bound = fmin(bound, pair_bound(m_pair * 2.0 / 7.0, p->k_t, p->gamma_t));
@@ -265,18 +278,25 @@ gp_rc gp_params_resolve(gp_params *p, gp_error *err) {
       return gp_error_set(err, GP_ERR_INVALID, "%s = %.17g: must be %s", t[i].name, v, range);
     }
   }
+  if (!q.integrator[0]) snprintf(q.integrator, sizeof q.integrator, GP_INTEGRATOR_EXPLICIT);
+  if (strcmp(q.integrator, GP_INTEGRATOR_EXPLICIT) && strcmp(q.integrator, GP_INTEGRATOR_IMPLICIT))
+    return gp_error_set(err, GP_ERR_INVALID, "integrator = '%s': must be %s or %s",
+                        q.integrator, GP_INTEGRATOR_EXPLICIT, GP_INTEGRATOR_IMPLICIT);
   if (q.W == 0) q.W = 100.0 / q.D;
   if (q.W < 3)
     return gp_error_set(err, GP_ERR_INVALID,
                         "W = %g (100/D for D = %g): must be >= 3; set W explicitly", q.W, q.D);
   double bound = gp_params_dt_bound(&q);
-  if (q.dt == 0) q.dt = 0.8 * bound;
+  const int implicit = gp_params_implicit(&q);
+  if (q.dt == 0) q.dt = (implicit ? GP_IMPLICIT_DT_SHARE : 0.8) * bound;
   if (q.dt > bound)
     return gp_error_set(err, GP_ERR_INVALID,
                         "dt = %g: above the stability bound %.4g of velocity Verlet for the "
-                        "lightest contact (d_min = %g, k_n, gamma_n; docs/physics.md); use "
+                        "lightest contact (d_min = %g, %s; docs/physics.md); use "
                         "dt <= %.4g",
-                        q.dt, bound, q.d_min, bound);
+                        q.dt, bound, q.d_min,
+                        implicit ? "k_n, k_t, k_r with implicit damping" : "k_n, gamma_n",
+                        bound);
   /* 11 D, not 10 D: the summary window 2D <= L <= 10D and the nu_m window
    * (the plug spanning 5D..10D) stay whole up to the last sample (issue 9) */
   if (q.L_stop == 0 && q.s_max == 0) q.L_stop = 11.0 * q.D;
@@ -350,7 +370,13 @@ size_t gp_params_canonical(const gp_params *p, char *buf, size_t n) {
   for (size_t i = 0; i < nt; i++) {
     if (!t[i].in_hash) continue;
     char item[96];
-    if (t[i].type == GP_PT_U64)
+    if (t[i].type == GP_PT_STRING) {
+      /* the integrator: only when it is not the default, so that explicit
+       * jobs keep the hashes they had before the parameter existed */
+      const char *v = (const char *)p + t[i].offset;
+      if (!v[0] || strcmp(v, GP_INTEGRATOR_EXPLICIT) == 0) continue;
+      snprintf(item, sizeof item, "%s%s=%s", len ? ";" : "", t[i].name, v);
+    } else if (t[i].type == GP_PT_U64)
       snprintf(item, sizeof item, "%s%s=%" PRIu64, len ? ";" : "", t[i].name,
                *(const uint64_t *)((const char *)p + t[i].offset));
     else

@@ -33,6 +33,7 @@ gp_rc gp_sim_create_empty(const gp_params *p, gp_sim **out, gp_error *err) {
   s->box[1] = q.W;
   s->box[2] = q.D;
   s->threads = 1;
+  s->implicit = gp_params_implicit(&q);
   s->bad = -1;
   gp_nlist_init(&s->nl);
   *out = s;
@@ -102,6 +103,19 @@ void gp_sim_piston_force_reset(gp_sim *s) {
 double gp_sim_max_overlap(const gp_sim *s) { return s->max_overlap; }
 size_t gp_sim_n_contacts(const gp_sim *s) { return s->ncontacts; }
 int64_t gp_sim_rebuilds(const gp_sim *s) { return s->nl.nbuilds; }
+
+void gp_sim_solver_stats(const gp_sim *s, int64_t *solves, int64_t *iters,
+                         int64_t *unconverged) {
+  *solves = s->dm.solves;
+  *iters = s->dm.iters_total;
+  *unconverged = s->dm.unconverged;
+}
+
+void gp_sim_solver_stats_reset(gp_sim *s) {
+  s->dm.solves = 0;
+  s->dm.iters_total = 0;
+  s->dm.unconverged = 0;
+}
 
 double gp_sim_kinetic_energy(const gp_sim *s) {
   double e = 0;

@@ -46,11 +46,13 @@ void gp_sim_alloc_grains(gp_sim *s, size_t n) {
 double gp_sim_piston_x(const gp_sim *s) { return gp_sim_piston_at(s, s->step); }
 
 void gp_sim_prepare_threads(gp_sim *s) {
+  if (s->implicit) gp_implicit_prepare(s);
   if (s->ntb == s->threads && s->tb && s->tb_n == s->n) return;
   for (int t = 0; t < s->ntb; t++) {
     gp_free(s->tb[t].f);
     gp_free(s->tb[t].tq);
     gp_free(s->tb[t].rec);
+    gp_free(s->tb[t].dp);
   }
   gp_free(s->tb);
   s->ntb = s->threads;
@@ -94,7 +96,9 @@ void gp_sim_free_arrays(gp_sim *s) {
     gp_free(s->tb[t].f);
     gp_free(s->tb[t].tq);
     gp_free(s->tb[t].rec);
+    gp_free(s->tb[t].dp);
   }
   gp_free(s->tb);
   gp_free(s->rec);
+  gp_implicit_free(s);
 }

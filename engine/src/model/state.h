@@ -38,12 +38,35 @@ typedef struct gp_nlist {
   int *order;         /* scratch permutation for sorting */
 } gp_nlist;
 
+/* One touching pair and its unit normal (from j to i), the damping
+ * network of the implicit_damping solve (model/implicit.c). */
+typedef struct gp_dpair {
+  uint32_t i, j;
+  double n[3];
+} gp_dpair;
+
+/* Scratch and counters of the implicit_damping solve (model/implicit.c).
+ * Nothing here is primary state: the initial guess x0 is the last step's
+ * velocity change dt f / m, read from the forces a checkpoint saves. */
+typedef struct gp_damp {
+  size_t n;                /* grains the arrays were sized for */
+  double (*x0)[3];         /* initial guess */
+  double (*dg)[3], (*dv)[3], (*r)[3], (*z)[3], (*p)[3], (*q)[3];
+  double (*pc)[6];         /* inverse 3x3 diagonal block per grain: xx xy xz yy yz zz */
+  double piston_corr;      /* implicit part of the piston's push on the grains */
+  int iters;               /* CG iterations of the last solve */
+  int64_t iters_total;     /* since gp_sim_implicit_stats was reset */
+  int64_t solves, unconverged;
+} gp_damp;
+
 /* Per-thread scratch of the force loop. */
 typedef struct gp_tbuf {
   double (*f)[3];
   double (*tq)[3];
   gp_contact *rec;
   size_t nrec, caprec;
+  gp_dpair *dp;            /* implicit_damping: this thread's touching pairs, in pair order */
+  size_t ndp, capdp;
   double piston_fx, max_overlap;
   size_t ncontacts;
   /* worst overlap (for the health message) and first bad grain */
@@ -85,6 +108,9 @@ struct gp_sim {
   long bad;            /* first unhealthy grain of the last evaluation, or -1 */
   double pf_sum;       /* running sum of piston_fx since reset */
   int64_t pf_count;
+
+  int implicit;        /* p.integrator is implicit_damping */
+  gp_damp dm;
 
   int threads;
   gp_tbuf *tb;
@@ -128,6 +154,16 @@ void gp_forces_compute(gp_sim *s);
  * region).  step_end: also the closing half kick of the step and the
  * piston-force running sum (gp_sim_step), saving the step loop a pass. */
 int gp_forces_in_region(gp_sim *s, int64_t step, int step_end);
+/* implicit_damping (implicit.c): solve (M + dt C) dv = dt f for the
+ * velocity change dv of a step, C the normal dashpots of the touching
+ * pairs (the threads' dp lists) and of the walls (wall_touch), f = s->f the
+ * total force with the dashpots at the half-step velocity; then s->f =
+ * M dv / dt, the piston correction in s->dm and the contact records
+ * corrected.  Serial; called by one thread. */
+void gp_implicit_solve(gp_sim *s);
+/* Size s->dm for s->n grains (implicit.c); free it. */
+void gp_implicit_prepare(gp_sim *s);
+void gp_implicit_free(gp_sim *s);
 /* Gravity ramp g(t) and piston position / velocity at step k (state.c). */
 double gp_sim_gravity_at(const gp_sim *s, int64_t k);
 double gp_sim_piston_at(const gp_sim *s, int64_t k);
