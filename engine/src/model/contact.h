@@ -201,11 +201,13 @@ typedef struct gp_pair_block {
   /* in and out: the sliding and rolling springs */
   double htx[GP_BLOCK], hty[GP_BLOCK], htz[GP_BLOCK];
   double hrx[GP_BLOCK], hry[GP_BLOCK], hrz[GP_BLOCK];
-  /* out: force on P, torques on P and I, overlap, normal, lever arm of P */
+  /* out: force on P, torques on P and I, overlap, normal, lever arm of P, and the
+   * overlap as a fraction of the smaller diameter */
   double Fx[GP_BLOCK], Fy[GP_BLOCK], Fz[GP_BLOCK];
   double tPx[GP_BLOCK], tPy[GP_BLOCK], tPz[GP_BLOCK];
   double tIx[GP_BLOCK], tIy[GP_BLOCK], tIz[GP_BLOCK];
   double delta[GP_BLOCK], nx[GP_BLOCK], ny[GP_BLOCK], nz[GP_BLOCK], aP[GP_BLOCK];
+  double ov[GP_BLOCK];
 } gp_pair_block;
 
 /* Whether gp_contact_block applies to this law. */
@@ -302,6 +304,113 @@ GP_HOT_INLINE void gp_contact_block(const gp_law *law, double mu_r, double dt, i
     b->ny[e] = ny;
     b->nz[e] = nz;
     b->aP[e] = aP;
+    b->ov[e] = delta / (2.0 * (ri < rj ? ri : rj));
+  }
+}
+
+/* ---- the same law for a block of wall contacts ----
+ *
+ * gp_contact_law as wall_contact (model/forces.c) calls it, for a block of
+ * grains touching a plate, the piston or the far wall: inv_dist = 0 (no
+ * spring rotation), the wall's lever arm and spin 0, r_eff = R.  Written
+ * operation for operation as gp_contact_law with those constants (the
+ * same expressions, so the compiler folds them alike), with the caps'
+ * branches replaced by a scale of 1: the same bits, vectorised across the
+ * block.  For the laws gp_law_blockable takes. */
+typedef struct gp_wall_block {
+  /* in: wall normal (into the cell), overlap, lever arm R - delta/2, R */
+  double nx[GP_BLOCK], ny[GP_BLOCK], nz[GP_BLOCK], delta[GP_BLOCK], aP[GP_BLOCK], r[GP_BLOCK];
+  /* in: the grain's velocity less the wall's, and its spin */
+  double dvx[GP_BLOCK], dvy[GP_BLOCK], dvz[GP_BLOCK];
+  double wx[GP_BLOCK], wy[GP_BLOCK], wz[GP_BLOCK];
+  /* in and out: the sliding and rolling springs */
+  double htx[GP_BLOCK], hty[GP_BLOCK], htz[GP_BLOCK];
+  double hrx[GP_BLOCK], hry[GP_BLOCK], hrz[GP_BLOCK];
+  /* out: force and torque on the grain */
+  double Fx[GP_BLOCK], Fy[GP_BLOCK], Fz[GP_BLOCK];
+  double tx[GP_BLOCK], ty[GP_BLOCK], tz[GP_BLOCK];
+} gp_wall_block;
+
+/* Contacts 0..nb-1 of b, all touching; mu_r the walls' rolling cap. */
+GP_HOT_INLINE void gp_wall_block_law(const gp_law *law, double mu_r, double dt, int nb,
+                                     gp_wall_block *restrict b) {
+  const double k_n = law->k_n, gamma_n = law->gamma_n, k_t = law->k_t, mu_t = law->mu_t;
+  const double k_r = law->k_r, gamma_t = law->gamma_t, gamma_r = law->gamma_r;
+  /* the wall's side of gp_contact_law's arguments */
+  const double inv_dist = 0.0, aI = 0.0, wIx = 0.0, wIy = 0.0, wIz = 0.0;
+  for (int e = 0; e < nb; e++) {
+    const double nx = b->nx[e], ny = b->ny[e], nz = b->nz[e], delta = b->delta[e];
+    const double aP = b->aP[e];
+    const double dvx = b->dvx[e], dvy = b->dvy[e], dvz = b->dvz[e];
+    const double wPx = b->wx[e], wPy = b->wy[e], wPz = b->wz[e];
+    const double wsx = aP * wPx + aI * wIx, wsy = aP * wPy + aI * wIy,
+                 wsz = aP * wPz + aI * wIz;
+    const double vrx = dvx - (wsy * nz - wsz * ny), vry = dvy - (wsz * nx - wsx * nz),
+                 vrz = dvz - (wsx * ny - wsy * nx);
+    const double vn = vrx * nx + vry * ny + vrz * nz;
+    const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
+    const double fn = k_n * delta - gamma_n * vn;
+    const double afn = fabs(fn);
+    /* sliding */
+    const double cap_t = mu_t * afn;
+    double htx = b->htx[e], hty = b->hty[e], htz = b->htz[e];
+    const double rot = (htx * dvx + hty * dvy + htz * dvz) * inv_dist;
+    htx += dt * (vtx - rot * nx);
+    hty += dt * (vty - rot * ny);
+    htz += dt * (vtz - rot * nz);
+    double Ftx = -k_t * htx - gamma_t * vtx, Fty = -k_t * hty - gamma_t * vty,
+           Ftz = -k_t * htz - gamma_t * vtz;
+    double F2 = 0;
+    F2 += Ftx * Ftx;
+    F2 += Fty * Fty;
+    F2 += Ftz * Ftz;
+    const int slip = F2 > cap_t * cap_t;
+    const double sq = sqrt(slip ? F2 : 1.0), sct = cap_t / sq, sc = slip ? sct : 1.0;
+    Ftx *= sc;
+    Fty *= sc;
+    Ftz *= sc;
+    htx *= sc;
+    hty *= sc;
+    htz *= sc;
+    b->Fx[e] = fn * nx + Ftx;
+    b->Fy[e] = fn * ny + Fty;
+    b->Fz[e] = fn * nz + Ftz;
+    /* rolling */
+    const double d = 2.0 * b->r[e];
+    const double dwx = wPx - wIx, dwy = wPy - wIy, dwz = wPz - wIz;
+    const double vrolx = -d * (ny * dwz - nz * dwy), vroly = -d * (nz * dwx - nx * dwz),
+                 vrolz = -d * (nx * dwy - ny * dwx);
+    const double cap_r = mu_r * afn;
+    double hrx = b->hrx[e], hry = b->hry[e], hrz = b->hrz[e];
+    const double rotr = (hrx * dvx + hry * dvy + hrz * dvz) * inv_dist;
+    hrx += dt * (vrolx - rotr * nx);
+    hry += dt * (vroly - rotr * ny);
+    hrz += dt * (vrolz - rotr * nz);
+    double Frx = -k_r * hrx - gamma_r * vrolx, Fry = -k_r * hry - gamma_r * vroly,
+           Frz = -k_r * hrz - gamma_r * vrolz;
+    double R2 = 0;
+    R2 += Frx * Frx;
+    R2 += Fry * Fry;
+    R2 += Frz * Frz;
+    const int roll = R2 > cap_r * cap_r;
+    const double sqr = sqrt(roll ? R2 : 1.0), scr0 = cap_r / sqr, scr = roll ? scr0 : 1.0;
+    Frx *= scr;
+    Fry *= scr;
+    Frz *= scr;
+    hrx *= scr;
+    hry *= scr;
+    hrz *= scr;
+    /* torque on the grain, as gp_contact_law */
+    const double qPx = d * Frx - aP * Ftx, qPy = d * Fry - aP * Fty, qPz = d * Frz - aP * Ftz;
+    b->tx[e] = ny * qPz - nz * qPy;
+    b->ty[e] = nz * qPx - nx * qPz;
+    b->tz[e] = nx * qPy - ny * qPx;
+    b->htx[e] = htx;
+    b->hty[e] = hty;
+    b->htz[e] = htz;
+    b->hrx[e] = hrx;
+    b->hry[e] = hry;
+    b->hrz[e] = hrz;
   }
 }
 

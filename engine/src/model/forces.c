@@ -93,12 +93,13 @@ typedef struct pair_result {
   double max_ov;
   uint32_t ov_i, ov_j;
   size_t ncontacts;
+  uint32_t gmin, gmax; /* the grains whose buffer entries it wrote lie in gmin..gmax */
 } pair_result;
 
-/* Step 1: zero the thread's force and torque buffers and its scalars. */
-GP_HOT_INLINE void tbuf_reset(gp_tbuf *tb, size_t n) {
-  memset(tb->f, 0, n * sizeof *tb->f);
-  memset(tb->tq, 0, n * sizeof *tb->tq);
+/* Step 1: zero the thread's scalars.  Its force and torque buffers are
+ * zero already: allocated zeroed, and zeroed again by the per-grain pass
+ * that reads them (grains_pass), which saves a pass over them a step. */
+GP_HOT_INLINE void tbuf_reset(gp_tbuf *tb) {
   tb->nrec = 0;
   tb->ndp = 0;
   tb->piston_fx = 0;
@@ -140,18 +141,20 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
   const double (*restrict w)[3] = (const double (*)[3])s->w;
   /* the thread's running results in locals: the force stores below may alias *tb */
   double max_ov = 0;
-  uint32_t ov_i = 0, ov_j = 0;
+  uint32_t ov_i = 0, ov_j = 0, gmin = UINT32_MAX, gmax = 0;
   size_t ncontacts = 0;
   if (gp_law_blockable(law)) {
     /* gather touching pairs into a block, run the law on the block, scatter in pair order */
     gp_pair_block B;
     size_t bk[GP_BLOCK];
     uint32_t bi[GP_BLOCK], bj[GP_BLOCK];
-    int nb = 0;
-    for (size_t k = lo; k <= hi; k++) {
-      if (k < hi) {
-        /* branch-free: every pair is written to slot nb, which only a touching pair keeps
-         * (about half the pairs touch, so a branch here is mispredicted half the time) */
+    size_t k = lo;
+    while (k < hi) {
+      /* the distance test over the list, the touching pairs' geometry kept in the block:
+       * branch-free, every pair is written to slot nb, which only a touching pair keeps
+       * (about half the pairs touch, so a branch here is mispredicted half the time) */
+      int nb = 0;
+      for (; k < hi && nb < GP_BLOCK; k++) {
         const uint32_t i = pair[k][0], j = pair[k][1];
         double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
         d[1] = d[1] > halfW ? d[1] - W : (d[1] < -halfW ? d[1] + W : d[1]);
@@ -166,32 +169,39 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
         B.dz[nb] = d[2];
         B.ri[nb] = ri;
         B.rj[nb] = rj;
-        B.dvx[nb] = v[i][0] - v[j][0];
-        B.dvy[nb] = v[i][1] - v[j][1];
-        B.dvz[nb] = v[i][2] - v[j][2];
-        B.wPx[nb] = w[i][0];
-        B.wPy[nb] = w[i][1];
-        B.wPz[nb] = w[i][2];
-        B.wIx[nb] = w[j][0];
-        B.wIy[nb] = w[j][1];
-        B.wIz[nb] = w[j][2];
-        const gp_hist *h = &hist[k];
-        B.htx[nb] = h->t[0];
-        B.hty[nb] = h->t[1];
-        B.htz[nb] = h->t[2];
-        B.hrx[nb] = h->r[0];
-        B.hry[nb] = h->r[1];
-        B.hrz[nb] = h->r[2];
         bk[nb] = k;
         bi[nb] = i;
         bj[nb] = j;
         nb += touch;
-        if (nb < GP_BLOCK) continue;
       }
       if (nb == 0) continue;
+      /* the touching pairs' velocities, spins and springs (only theirs are read) */
+      for (int e = 0; e < nb; e++) {
+        const uint32_t i = bi[e], j = bj[e];
+        B.dvx[e] = v[i][0] - v[j][0];
+        B.dvy[e] = v[i][1] - v[j][1];
+        B.dvz[e] = v[i][2] - v[j][2];
+        B.wPx[e] = w[i][0];
+        B.wPy[e] = w[i][1];
+        B.wPz[e] = w[i][2];
+        B.wIx[e] = w[j][0];
+        B.wIy[e] = w[j][1];
+        B.wIz[e] = w[j][2];
+        const gp_hist *h = &hist[bk[e]];
+        B.htx[e] = h->t[0];
+        B.hty[e] = h->t[1];
+        B.htz[e] = h->t[2];
+        B.hrx[e] = h->r[0];
+        B.hry[e] = h->r[1];
+        B.hrz[e] = h->r[2];
+      }
       gp_contact_block(law, mu_r, dt, nb, &B);
       for (int e = 0; e < nb; e++) {
         const uint32_t i = bi[e], j = bj[e];
+        gmin = i < gmin ? i : gmin;
+        gmin = j < gmin ? j : gmin;
+        gmax = i > gmax ? i : gmax;
+        gmax = j > gmax ? j : gmax;
         gp_hist *h = &hist[bk[e]];
         h->t[0] = B.htx[e];
         h->t[1] = B.hty[e];
@@ -212,8 +222,7 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
         tt[j][0] += B.tIx[e];
         tt[j][1] += B.tIy[e];
         tt[j][2] += B.tIz[e];
-        const double ri = B.ri[e], rj = B.rj[e], delta = B.delta[e];
-        const double ov = delta / (2.0 * (ri < rj ? ri : rj));
+        const double delta = B.delta[e], ov = B.ov[e];
         if (ov > max_ov) {
           max_ov = ov;
           ov_i = i;
@@ -228,7 +237,6 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
         }
       }
       ncontacts += (size_t)nb;
-      nb = 0;
     }
   } else {
     for (size_t k = lo; k < hi; k++) {
@@ -252,6 +260,10 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
       const double reff = ri * rj / rs;
       double F[3], tP[3], tI[3];
       touching[k] = 1;
+      gmin = i < gmin ? i : gmin;
+      gmin = j < gmin ? j : gmin;
+      gmax = i > gmax ? i : gmax;
+      gmax = j > gmax ? j : gmax;
       gp_contact_law(law, nv, delta, inv, aP, aI, v[i], w[i], v[j], w[j], reff, mu_r, dt,
                      &hist[k], F, tP, tI);
       for (int a = 0; a < 3; a++) {
@@ -279,65 +291,183 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
   o->ov_i = ov_i;
   o->ov_j = ov_j;
   o->ncontacts = ncontacts;
+  o->gmin = gmin;
+  o->gmax = gmax;
 }
 
 
-/* Step 3 (after the barrier), the per-grain pass over this thread's static
- * share of the grains: the threads' buffers added in thread order, the
- * plate, piston and far-wall contacts, gravity, the closing half kick when
- * step_end, and the health check.  Ends with the loop's implicit barrier. */
+/* Grains the per-grain pass takes at a time: their forces stay in L1 while
+ * their wall contacts go through the block kernel. */
+#define GP_GRAIN_CHUNK 64
+
+/* The wall contacts of the chunk's grains, through gp_wall_block_law in
+ * blocks: added to f, t (chunk-local) in grain order, each grain's in the
+ * order bottom, top, piston, far (wall_contact's order, so the same sums). */
+typedef struct wall_entry {
+  uint32_t i;    /* grain */
+  int kind;
+  double h, r;   /* distance of the centre from the wall, the grain's radius */
+} wall_entry;
+
+static const double wall_normal[GP_NWALLS][3] = {
+    {0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {-1, 0, 0}}; /* bottom, top, piston, far */
+
+GP_HOT_INLINE void wall_blocks(gp_sim *s, const gp_law *law, const wall_entry *we, int nwe,
+                               size_t c0, double vp, double (*f)[3], double (*t)[3],
+                               gp_tbuf *tb) {
+  gp_wall_block B;
+  const double (*restrict v)[3] = (const double (*)[3])s->v;
+  const double (*restrict w)[3] = (const double (*)[3])s->w;
+  for (int e0 = 0; e0 < nwe; e0 += GP_BLOCK) {
+    const int nb = nwe - e0 < GP_BLOCK ? nwe - e0 : GP_BLOCK;
+    for (int e = 0; e < nb; e++) {
+      const wall_entry *q = &we[e0 + e];
+      const double *nw = wall_normal[q->kind - 1];
+      const double delta = q->r - q->h;
+      const double vw0 = q->kind == GP_CONTACT_PISTON ? vp : 0.0;
+      B.nx[e] = nw[0];
+      B.ny[e] = nw[1];
+      B.nz[e] = nw[2];
+      B.delta[e] = delta;
+      B.aP[e] = q->r - 0.5 * delta;
+      B.r[e] = q->r;
+      B.dvx[e] = v[q->i][0] - vw0;
+      B.dvy[e] = v[q->i][1] - 0.0;
+      B.dvz[e] = v[q->i][2] - 0.0;
+      B.wx[e] = w[q->i][0];
+      B.wy[e] = w[q->i][1];
+      B.wz[e] = w[q->i][2];
+      const gp_hist *h = &s->wall[q->i][q->kind - 1];
+      B.htx[e] = h->t[0];
+      B.hty[e] = h->t[1];
+      B.htz[e] = h->t[2];
+      B.hrx[e] = h->r[0];
+      B.hry[e] = h->r[1];
+      B.hrz[e] = h->r[2];
+    }
+    gp_wall_block_law(law, s->p.mu_r_wall, s->dt, nb, &B);
+    for (int e = 0; e < nb; e++) {
+      const wall_entry *q = &we[e0 + e];
+      const size_t i = q->i, l = i - c0;
+      gp_hist *h = &s->wall[i][q->kind - 1];
+      h->t[0] = B.htx[e];
+      h->t[1] = B.hty[e];
+      h->t[2] = B.htz[e];
+      h->r[0] = B.hrx[e];
+      h->r[1] = B.hry[e];
+      h->r[2] = B.hrz[e];
+      const double F[3] = {B.Fx[e], B.Fy[e], B.Fz[e]};
+      f[l][0] += F[0];
+      f[l][1] += F[1];
+      f[l][2] += F[2];
+      t[l][0] += B.tx[e];
+      t[l][1] += B.ty[e];
+      t[l][2] += B.tz[e];
+      const double delta = B.delta[e], ov = delta / (2.0 * q->r);
+      if (ov > tb->max_overlap) {
+        tb->max_overlap = ov;
+        tb->ov_i = (uint32_t)i;
+        tb->ov_j = (uint32_t)i;
+        tb->ov_kind = q->kind;
+      }
+      tb->ncontacts++;
+      if (q->kind == GP_CONTACT_PISTON) tb->piston_fx += F[0]; /* the push on the grains */
+      if (s->record) {
+        const double *nw = wall_normal[q->kind - 1];
+        double c[3], br[3];
+        for (int a = 0; a < 3; a++) {
+          c[a] = s->x[i][a] - (q->r - 0.5 * delta) * nw[a];
+          br[a] = s->x[i][a] - c[a];
+        }
+        push_record(tb, (uint32_t)i, (uint32_t)i, q->kind, delta, F, br, c);
+      }
+    }
+  }
+}
+
+/* Step 3 (after the barrier), the per-grain pass over this thread's share
+ * of the grains (gp_share, the step loop's drift has the same): the
+ * threads' buffers added in thread order, the plate, piston and far-wall
+ * contacts, gravity, the closing half kick when step_end, and the health
+ * check.  Ends with a barrier. */
 GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_t step,
-                               int step_end, gp_tbuf *tb) {
-  const size_t n = s->n;
+                               int step_end, gp_tbuf *tb, int tid, int nth) {
   const double (*restrict x)[3] = (const double (*)[3])s->x;
   const double *restrict r = s->r;
   const double g = gp_sim_gravity_at(s, step);
   const double xp = gp_sim_piston_at(s, step);
-  const double vpist[3] = {gp_sim_piston_speed_at(s, step), 0, 0};
+  const double vp = gp_sim_piston_speed_at(s, step);
+  const double vpist[3] = {vp, 0, 0};
   static const double still[3] = {0, 0, 0};
-  static const double n_bot[3] = {0, 0, 1}, n_top[3] = {0, 0, -1};
-  static const double n_pis[3] = {1, 0, 0}, n_far[3] = {-1, 0, 0};
   const double X = s->box[0], D = s->box[2];
-#pragma omp for schedule(static)
-  for (size_t i = 0; i < n; i++) {
-    double f[3] = {0, 0, 0}, t[3] = {0, 0, 0};
-    for (int b = 0; b < s->ntb; b++) {
-      for (int a = 0; a < 3; a++) {
-        f[a] += s->tb[b].f[i][a];
-        t[a] += s->tb[b].tq[i][a];
+  const int blocked = gp_law_blockable(law);
+  size_t lo, hi;
+  gp_share(s->n, tid, nth, &lo, &hi);
+  double f[GP_GRAIN_CHUNK][3], t[GP_GRAIN_CHUNK][3];
+  wall_entry we[GP_NWALLS * GP_GRAIN_CHUNK];
+  for (size_t c0 = lo; c0 < hi; c0 += GP_GRAIN_CHUNK) {
+    const size_t c1 = hi - c0 < GP_GRAIN_CHUNK ? hi : c0 + GP_GRAIN_CHUNK;
+    int nwe = 0;
+    for (size_t i = c0; i < c1; i++) {
+      double *fi = f[i - c0], *ti = t[i - c0];
+      fi[0] = fi[1] = fi[2] = ti[0] = ti[1] = ti[2] = 0;
+      for (int b = 0; b < s->ntb; b++) {
+        if (i < s->tb[b].gmin || i > s->tb[b].gmax) continue; /* untouched: zero */
+        double *bf = s->tb[b].f[i], *bt = s->tb[b].tq[i];
+        for (int a = 0; a < 3; a++) {
+          fi[a] += bf[a];
+          ti[a] += bt[a];
+          bf[a] = 0; /* ready for the next evaluation */
+          bt[a] = 0;
+        }
+      }
+      /* the radius min(r, rcap) of the growth phase (r itself once it is over) */
+      const double ri = r[i] < rcap ? r[i] : rcap;
+      unsigned char *wt = s->wall_touch[i];
+      const double hw[GP_NWALLS] = {x[i][2], D - x[i][2], x[i][0] - xp, X - x[i][0]};
+      for (int k = 0; k < GP_NWALLS; k++) {
+        if (hw[k] < ri) {
+          if (blocked) {
+            wt[k] = 1;
+            we[nwe].i = (uint32_t)i;
+            we[nwe].kind = k + 1;
+            we[nwe].h = hw[k];
+            we[nwe].r = ri;
+            nwe++;
+          } else {
+            wall_contact(s, law, i, ri, k + 1, wall_normal[k], hw[k],
+                         k + 1 == GP_CONTACT_PISTON ? vpist : still, fi, ti, tb);
+          }
+        } else if (wt[k]) { /* the contact opened */
+          wt[k] = 0;
+          memset(&s->wall[i][k], 0, sizeof s->wall[i][k]);
+        }
       }
     }
-    /* the radius min(r, rcap) of the growth phase (r itself once it is over) */
-    const double ri = r[i] < rcap ? r[i] : rcap;
-    const unsigned char *wt = s->wall_touch[i];
-    const double hb = x[i][2], htop = D - x[i][2], hp = x[i][0] - xp, hf = X - x[i][0];
-    if (hb < ri || wt[GP_CONTACT_BOTTOM - 1])
-      wall_contact(s, law, i, ri, GP_CONTACT_BOTTOM, n_bot, hb, still, f, t, tb);
-    if (htop < ri || wt[GP_CONTACT_TOP - 1])
-      wall_contact(s, law, i, ri, GP_CONTACT_TOP, n_top, htop, still, f, t, tb);
-    if (hp < ri || wt[GP_CONTACT_PISTON - 1])
-      wall_contact(s, law, i, ri, GP_CONTACT_PISTON, n_pis, hp, vpist, f, t, tb);
-    if (hf < ri || wt[GP_CONTACT_FAR - 1])
-      wall_contact(s, law, i, ri, GP_CONTACT_FAR, n_far, hf, still, f, t, tb);
-    f[2] -= s->m[i] * g;
-    if (s->implicit) /* the solve's initial guess: the last step's velocity change */
-      for (int a = 0; a < 3; a++) s->dm.x0[i][a] = s->dt * s->f[i][a] * s->inv_m[i];
-    memcpy(s->f[i], f, sizeof f);
-    memcpy(s->tq[i], t, sizeof t);
-    /* the closing half kick of velocity Verlet (sim.c), here to save a pass
-     * (implicit_damping kicks after its solve, gp_forces_in_region) */
-    if (step_end && !s->implicit) {
-      const double hdt = 0.5 * s->dt, im = s->inv_m[i], iI = s->inv_I[i];
-      for (int a = 0; a < 3; a++) {
-        s->v[i][a] += hdt * f[a] * im;
-        s->w[i][a] += hdt * t[a] * iI;
+    if (nwe) wall_blocks(s, law, we, nwe, c0, vp, f, t, tb);
+    for (size_t i = c0; i < c1; i++) {
+      double *fi = f[i - c0], *ti = t[i - c0];
+      fi[2] -= s->m[i] * g;
+      if (s->implicit) /* the solve's initial guess: the last step's velocity change */
+        for (int a = 0; a < 3; a++) s->dm.x0[i][a] = s->dt * s->f[i][a] * s->inv_m[i];
+      memcpy(s->f[i], fi, sizeof s->f[i]);
+      memcpy(s->tq[i], ti, sizeof s->tq[i]);
+      /* the closing half kick of velocity Verlet (sim.c), here to save a pass
+       * (implicit_damping kicks after its solve, gp_forces_in_region) */
+      if (step_end && !s->implicit) {
+        const double hdt = 0.5 * s->dt, im = s->inv_m[i], iI = s->inv_I[i];
+        for (int a = 0; a < 3; a++) {
+          s->v[i][a] += hdt * fi[a] * im;
+          s->w[i][a] += hdt * ti[a] * iI;
+        }
       }
+      int ok = isfinite(x[i][0]) && isfinite(x[i][1]) && isfinite(x[i][2]) && isfinite(fi[0]) &&
+               isfinite(fi[1]) && isfinite(fi[2]) && x[i][2] > 0 && x[i][2] < D &&
+               x[i][0] > xp && x[i][0] < X;
+      if (!ok && tb->bad < 0) tb->bad = (long)i;
     }
-    int ok = isfinite(x[i][0]) && isfinite(x[i][1]) && isfinite(x[i][2]) && isfinite(f[0]) &&
-             isfinite(f[1]) && isfinite(f[2]) && x[i][2] > 0 && x[i][2] < D && x[i][0] > xp &&
-             x[i][0] < X;
-    if (!ok && tb->bad < 0) tb->bad = (long)i;
   }
+#pragma omp barrier
 }
 
 /* Step 4: combine the threads' scalars, in thread order, into the same
@@ -391,7 +521,7 @@ GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
   gp_tbuf *tb = &s->tb[tid];
   gp_law law;
   law_of(&s->p, &law);
-  tbuf_reset(tb, s->n);
+  tbuf_reset(tb);
   const double rcap = gp_sim_radius_cap_at(s, step); /* growth phase of the fill */
   const size_t np = s->nl.npairs;
   const size_t lo = np * (size_t)tid / (size_t)nth, hi = np * (size_t)(tid + 1) / (size_t)nth;
@@ -404,8 +534,10 @@ GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
     tb->ov_kind = GP_CONTACT_PAIR;
   }
   tb->ncontacts = pr.ncontacts;
+  tb->gmin = pr.gmin;
+  tb->gmax = pr.gmax;
 #pragma omp barrier
-  grains_pass(s, &law, rcap, step, step_end, tb);
+  grains_pass(s, &law, rcap, step, step_end, tb, tid, nth);
   if (s->implicit) {
     /* the dashpots at the kicked velocity (implicit.c), then the closing half kick */
 #pragma omp single

@@ -187,15 +187,16 @@ gp_rc gp_sim_step(gp_sim *s, int64_t nsteps, gp_error *err) {
    * after the pair forces, after the per-grain pass (inside the force
    * evaluation, which also does the closing half kick).  The drift of the
    * next step needs only the grains' own forces, computed by the same thread
-   * (the same static schedule), so it follows without a barrier; the rebuild
+   * (the same share, gp_share), so it follows without a barrier; the rebuild
    * decision and the health verdict are computed alike by every thread. */
 #pragma omp parallel num_threads(s->threads)
   {
     const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
     for (int64_t k = 0; k < nsteps; k++) {
       double m = 0;
-#pragma omp for schedule(static) nowait
-      for (size_t i = 0; i < n; i++) {
+      size_t lo, hi;
+      gp_share(n, tid, nth, &lo, &hi);
+      for (size_t i = lo; i < hi; i++) {
         double *x = s->x[i], *v = s->v[i], *w = s->w[i];
         const double im = s->inv_m[i], iI = s->inv_I[i];
         for (int a = 0; a < 3; a++) {

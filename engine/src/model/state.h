@@ -65,6 +65,7 @@ typedef struct gp_tbuf {
   double (*tq)[3];
   gp_contact *rec;
   size_t nrec, caprec;
+  uint32_t gmin, gmax;     /* its pairs of the last evaluation wrote f, tq only in gmin..gmax */
   gp_dpair *dp;            /* implicit_damping: this thread's touching pairs, in pair order */
   size_t ndp, capdp;
   double piston_fx, max_overlap;
@@ -180,6 +181,14 @@ void gp_sim_free_arrays(gp_sim *s);
 gp_rc gp_sim_create_empty(const gp_params *p, gp_sim **out, gp_error *err);
 /* Fill the cell (fill.c). */
 gp_rc gp_fill(gp_sim *s, gp_error *err);
+
+/* Thread tid's contiguous share lo..hi-1 of n grains out of nth threads:
+ * the drift (sim.c) and the per-grain pass of the forces (forces.c) use
+ * the same, so a thread drifts the grains whose forces it finished. */
+static inline void gp_share(size_t n, int tid, int nth, size_t *lo, size_t *hi) {
+  *lo = n * (size_t)tid / (size_t)nth;
+  *hi = n * (size_t)(tid + 1) / (size_t)nth;
+}
 
 /* The radius cap of the growth phase at step k (INFINITY when none). */
 static inline double gp_sim_radius_cap_at(const gp_sim *s, int64_t k) {
