@@ -57,8 +57,10 @@ static const gp_param_info table[] = {
 #define GP_INTEGRATOR_EXPLICIT "explicit"
 #define GP_INTEGRATOR_IMPLICIT "implicit_damping"
 /* The default dt of implicit_damping as a share of its (springs only)
- * bound: measured on chains and beds, docs/physics.md "Implicit damping". */
-#define GP_IMPLICIT_DT_SHARE 0.5
+ * bound, 3.97e-4 for the defaults: the base case matched the explicit run
+ * at dt = 4e-4 and read the piston stress 12% low at 8e-4
+ * (docs/performance.md "Fewer steps"). */
+#define GP_IMPLICIT_DT_SHARE 0.42
 
 const gp_param_info *gp_params_table(size_t *n) {
   *n = sizeof table / sizeof table[0];
