@@ -24,9 +24,11 @@
 #include "grainpress/alloc.h"
 #include "model/state.h"
 
-/* relative residual, in the preconditioner's norm, at which CG stops
- * (docs/physics.md "Implicit damping": 1e-3, 1e-5 and 1e-8 took 5.3, 9.5
- * and 16 iterations a step on the benchmark bed at dt = 2e-4) */
+/* relative residual, in the preconditioner's norm, at which CG stops.  On
+ * the benchmark bed at dt = 3.97e-4: 22, 10.2, 7.3 and 4.7 iterations a step
+ * at 1e-8, 1e-4, 1e-3 and 1e-2; at 1e-2 the base case's piston stress came
+ * out 5.9 +- 2.2% low against 3.2 +- 2.5% at 1e-4 (docs/performance.md
+ * "Fewer steps"), so 1e-4. */
 #define GP_IMPLICIT_TOL 1e-4
 #define GP_IMPLICIT_MAX_ITERS 500
 
@@ -133,16 +135,6 @@ GP_HOT_INLINE double pass_direction(size_t m, double beta, const double *restric
   return lanes_sum(a);
 }
 
-/* Over the m = 3n entries: x += alpha p, r -= alpha q. */
-GP_HOT_INLINE void pass_update(size_t m, double alpha, const double *restrict p,
-                               const double *restrict q, double *restrict x,
-                               double *restrict r) {
-  for (size_t k = 0; k < m; k++) {
-    x[k] += alpha * p[k];
-    r[k] -= alpha * q[k];
-  }
-}
-
 /* The inverse of each grain's 3x3 diagonal block of M + c C. */
 static void preconditioner(const gp_sim *s, double c, const double (*dg)[3], double (*pc)[6]) {
   const size_t n = s->n;
@@ -185,6 +177,23 @@ GP_HOT_INLINE void precondition1(const double P[6], const double r[3], double z[
   z[0] = P[0] * r[0] + P[1] * r[1] + P[2] * r[2];
   z[1] = P[1] * r[0] + P[3] * r[1] + P[4] * r[2];
   z[2] = P[2] * r[0] + P[4] * r[1] + P[5] * r[2];
+}
+
+/* Over the grains: x += alpha p, r -= alpha q, z = P r; returns r . z. */
+GP_HOT_INLINE double pass_update(size_t n, double alpha, const double (*restrict pc)[6],
+                                 const double (*restrict p)[3], const double (*restrict q)[3],
+                                 double (*restrict x)[3], double (*restrict r)[3],
+                                 double (*restrict z)[3]) {
+  double acc[4] = {0, 0, 0, 0};
+  for (size_t i = 0; i < n; i++) {
+    for (int a = 0; a < 3; a++) {
+      x[i][a] += alpha * p[i][a];
+      r[i][a] -= alpha * q[i][a];
+    }
+    precondition1(pc[i], r[i], z[i]);
+    acc[i & 3] += r[i][0] * z[i][0] + r[i][1] * z[i][1] + r[i][2] * z[i][2];
+  }
+  return lanes_sum(acc);
 }
 
 /* z = P r over the grains; returns r . z. */
@@ -244,16 +253,16 @@ GP_CLONES void gp_implicit_solve(gp_sim *s) {
   double beta = 0;
   int it = 0;
   memset(p, 0, n * sizeof *p);
-  /* four passes an iteration: the direction with its mass-and-wall
-   * product, the pairs' product, the updates of x and r, the
+  /* three passes an iteration: the direction with its mass-and-wall
+   * product, the pairs' product, the updates of x, r and the
    * preconditioned residual */
   while (rz > stop && it < GP_IMPLICIT_MAX_ITERS) {
     const double pq = pass_direction(m, beta, &z[0][0], &dg[0][0], &p[0][0], &q[0][0]) +
                       apply_pairs(s, c, (const double (*)[3])p, q);
     if (!(pq > 0)) break; /* p = 0 or a non-finite state: the health check reports it */
     const double alpha = rz / pq;
-    pass_update(m, alpha, &p[0][0], &q[0][0], &x[0][0], &r[0][0]);
-    const double rz1 = pass_precondition(n, pc, (const double (*)[3])r, z);
+    const double rz1 = pass_update(n, alpha, pc, (const double (*)[3])p,
+                                   (const double (*)[3])q, x, r, z);
     beta = rz1 / rz;
     rz = rz1;
     it++;
