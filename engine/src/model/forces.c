@@ -449,7 +449,8 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_
       double *fi = f[i - c0], *ti = t[i - c0];
       fi[2] -= s->m[i] * g;
       if (s->implicit) /* the solve's initial guess: the last step's velocity change */
-        for (int a = 0; a < 3; a++) s->dm.x0[i][a] = s->dt * s->f[i][a] * s->inv_m[i];
+        for (int a = 0; a < 3; a++)
+          s->dm.x0[(size_t)a * s->dm.ld + i] = s->dt * s->f[i][a] * s->inv_m[i];
       memcpy(s->f[i], fi, sizeof s->f[i]);
       memcpy(s->tq[i], ti, sizeof s->tq[i]);
       /* the closing half kick of velocity Verlet (sim.c), here to save a pass

@@ -42,17 +42,17 @@ void gp_implicit_free(gp_sim *s) {
   gp_free(d->p);
   gp_free(d->q);
   gp_free(d->pc);
-  d->x0 = d->dg = d->dv = d->r = d->z = d->p = d->q = NULL;
-  d->pc = NULL;
-  d->n = 0;
+  d->x0 = d->dg = d->dv = d->r = d->z = d->p = d->q = d->pc = NULL;
+  d->n = d->ld = 0;
 }
 
 void gp_implicit_prepare(gp_sim *s) {
   gp_damp *d = &s->dm;
   if (d->x0 && d->n == s->n) return;
   gp_implicit_free(s);
-  size_t m = s->n ? s->n : 1;
   d->n = s->n;
+  d->ld = s->n ? (s->n + 7) & ~(size_t)7 : 8;
+  const size_t m = 3 * d->ld;
   d->x0 = gp_calloc(m, sizeof *d->x0, "implicit guess");
   d->dg = gp_calloc(m, sizeof *d->dg, "implicit diagonal");
   d->dv = gp_calloc(m, sizeof *d->dv, "implicit solution");
@@ -60,30 +60,37 @@ void gp_implicit_prepare(gp_sim *s) {
   d->z = gp_calloc(m, sizeof *d->z, "implicit preconditioned residual");
   d->p = gp_calloc(m, sizeof *d->p, "implicit direction");
   d->q = gp_calloc(m, sizeof *d->q, "implicit product");
-  d->pc = gp_calloc(m, sizeof *d->pc, "implicit preconditioner");
+  d->pc = gp_calloc(6 * d->ld, sizeof *d->pc, "implicit preconditioner");
 }
+
+/* Every vector is 3 ld doubles, component a of grain i at [a ld + i]; the
+ * padding (i = n .. ld-1) is 0 in every vector and in the preconditioner,
+ * so the passes may run over it (0 terms) in whole blocks of 4 grains. */
 
 /* The diagonal of M + c C's wall and mass part per grain: m + c (plates
  * touched) on z, m + c (end walls touched) on x, m on y. */
-static void mass_walls(const gp_sim *s, double c, double (*dg)[3]) {
+static void mass_walls(const gp_sim *s, double c, size_t ld, double *restrict dg) {
   for (size_t i = 0; i < s->n; i++) {
     const unsigned char *t = s->wall_touch[i];
     const double cz = (double)(t[GP_CONTACT_BOTTOM - 1] + t[GP_CONTACT_TOP - 1]);
     const double cx = (double)(t[GP_CONTACT_PISTON - 1] + t[GP_CONTACT_FAR - 1]);
-    dg[i][0] = s->m[i] + c * cx;
-    dg[i][1] = s->m[i];
-    dg[i][2] = s->m[i] + c * cz;
+    dg[i] = s->m[i] + c * cx;
+    dg[ld + i] = s->m[i];
+    dg[2 * ld + i] = s->m[i] + c * cz;
   }
 }
 
-/* The sums of the solve are kept in four partial sums, term k in lane
- * k % 4, added in lane order at the end: a fixed order (the same bits
- * every run and every clone), which the compiler may vectorise. */
+/* The sums of the solve are kept in four partial sums (term k in lane
+ * k % 4 of a flat pass, grain i in lane i % 4 of a pass over grains), added
+ * in lane order at the end: a fixed order, the same bits every run and
+ * every clone, which the compiler vectorises. */
 GP_HOT_INLINE double lanes_sum(const double a[4]) { return (a[0] + a[1]) + (a[2] + a[3]); }
 
 /* The pairs' part of y = (M + c C) p: y += c C_pairs p; returns p . c C_pairs p. */
-GP_HOT_INLINE double apply_pairs(const gp_sim *s, double c, const double (*restrict p)[3],
-                                 double (*restrict y)[3]) {
+GP_HOT_INLINE double apply_pairs(const gp_sim *s, double c, size_t ld, const double *restrict p,
+                                 double *restrict y) {
+  const double *restrict px = p, *restrict py = p + ld, *restrict pz = p + 2 * ld;
+  double *restrict yx = y, *restrict yy = y + ld, *restrict yz = y + 2 * ld;
   double acc[4] = {0, 0, 0, 0};
   for (int b = 0; b < s->ntb; b++) {
     const gp_dpair *restrict dp = s->tb[b].dp;
@@ -91,60 +98,47 @@ GP_HOT_INLINE double apply_pairs(const gp_sim *s, double c, const double (*restr
     for (size_t k = 0; k < nd; k++) {
       const uint32_t i = dp[k].i, j = dp[k].j;
       const double n0 = dp[k].n[0], n1 = dp[k].n[1], n2 = dp[k].n[2];
-      const double u = n0 * (p[i][0] - p[j][0]) + n1 * (p[i][1] - p[j][1]) +
-                       n2 * (p[i][2] - p[j][2]);
+      const double u = n0 * (px[i] - px[j]) + n1 * (py[i] - py[j]) + n2 * (pz[i] - pz[j]);
       const double t = c * u;
       acc[k & 3] += t * u;
-      y[i][0] += t * n0;
-      y[i][1] += t * n1;
-      y[i][2] += t * n2;
-      y[j][0] -= t * n0;
-      y[j][1] -= t * n1;
-      y[j][2] -= t * n2;
+      yx[i] += t * n0;
+      yy[i] += t * n1;
+      yz[i] += t * n2;
+      yx[j] -= t * n0;
+      yy[j] -= t * n1;
+      yz[j] -= t * n2;
     }
   }
   return lanes_sum(acc);
 }
 
-/* Over the m = 3n entries: p = z + beta p, q = dg p; returns p . q. */
+/* Over the m = 3 ld entries: p = z + beta p, q = dg p; returns p . q. */
 GP_HOT_INLINE double pass_direction(size_t m, double beta, const double *restrict z,
                                     const double *restrict dg, double *restrict p,
                                     double *restrict q) {
-  double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
-  size_t k = 0;
-  for (; k + 4 <= m; k += 4) {
-    p[k] = z[k] + beta * p[k];
-    p[k + 1] = z[k + 1] + beta * p[k + 1];
-    p[k + 2] = z[k + 2] + beta * p[k + 2];
-    p[k + 3] = z[k + 3] + beta * p[k + 3];
-    q[k] = dg[k] * p[k];
-    q[k + 1] = dg[k + 1] * p[k + 1];
-    q[k + 2] = dg[k + 2] * p[k + 2];
-    q[k + 3] = dg[k + 3] * p[k + 3];
-    a0 += p[k] * q[k];
-    a1 += p[k + 1] * q[k + 1];
-    a2 += p[k + 2] * q[k + 2];
-    a3 += p[k + 3] * q[k + 3];
-  }
-  for (; k < m; k++) {
-    p[k] = z[k] + beta * p[k];
-    q[k] = dg[k] * p[k];
-    a0 += p[k] * q[k];
-  }
-  const double a[4] = {a0, a1, a2, a3};
-  return lanes_sum(a);
+  double acc[4] = {0, 0, 0, 0};
+  for (size_t k = 0; k < m; k += 4)
+    for (int l = 0; l < 4; l++) {
+      p[k + l] = z[k + l] + beta * p[k + l];
+      q[k + l] = dg[k + l] * p[k + l];
+      acc[l] += p[k + l] * q[k + l];
+    }
+  return lanes_sum(acc);
 }
 
 /* The inverse of each grain's 3x3 diagonal block of M + c C. */
-static void preconditioner(const gp_sim *s, double c, const double (*dg)[3], double (*pc)[6]) {
+static void preconditioner(const gp_sim *s, double c, size_t ld, const double *restrict dg,
+                           double *restrict pc) {
   const size_t n = s->n;
+  double *restrict xx = pc, *restrict xy = pc + ld, *restrict xz = pc + 2 * ld;
+  double *restrict yy = pc + 3 * ld, *restrict yz = pc + 4 * ld, *restrict zz = pc + 5 * ld;
   for (size_t i = 0; i < n; i++) {
-    pc[i][0] = dg[i][0]; /* xx */
-    pc[i][1] = 0;        /* xy */
-    pc[i][2] = 0;        /* xz */
-    pc[i][3] = dg[i][1]; /* yy */
-    pc[i][4] = 0;        /* yz */
-    pc[i][5] = dg[i][2]; /* zz */
+    xx[i] = dg[i];
+    xy[i] = 0;
+    xz[i] = 0;
+    yy[i] = dg[ld + i];
+    yz[i] = 0;
+    zz[i] = dg[2 * ld + i];
   }
   for (int b = 0; b < s->ntb; b++) {
     const gp_dpair *dp = s->tb[b].dp;
@@ -152,65 +146,63 @@ static void preconditioner(const gp_sim *s, double c, const double (*dg)[3], dou
       const double *nv = dp[k].n;
       const double nn[6] = {c * nv[0] * nv[0], c * nv[0] * nv[1], c * nv[0] * nv[2],
                             c * nv[1] * nv[1], c * nv[1] * nv[2], c * nv[2] * nv[2]};
-      for (int e = 0; e < 6; e++) {
-        pc[dp[k].i][e] += nn[e];
-        pc[dp[k].j][e] += nn[e];
+      const uint32_t ij[2] = {dp[k].i, dp[k].j};
+      for (int g = 0; g < 2; g++) {
+        xx[ij[g]] += nn[0];
+        xy[ij[g]] += nn[1];
+        xz[ij[g]] += nn[2];
+        yy[ij[g]] += nn[3];
+        yz[ij[g]] += nn[4];
+        zz[ij[g]] += nn[5];
       }
     }
   }
   for (size_t i = 0; i < n; i++) { /* symmetric 3x3 inverse by cofactors */
-    const double a = pc[i][0], bb = pc[i][1], cc = pc[i][2], d = pc[i][3], e = pc[i][4],
-                 f = pc[i][5];
+    const double a = xx[i], bb = xy[i], cc = xz[i], d = yy[i], e = yz[i], f = zz[i];
     const double A = d * f - e * e, B = cc * e - bb * f, C = bb * e - cc * d;
     const double det = a * A + bb * B + cc * C, inv = 1.0 / det;
-    pc[i][0] = A * inv;
-    pc[i][1] = B * inv;
-    pc[i][2] = C * inv;
-    pc[i][3] = (a * f - cc * cc) * inv;
-    pc[i][4] = (bb * cc - a * e) * inv;
-    pc[i][5] = (a * d - bb * bb) * inv;
+    xx[i] = A * inv;
+    xy[i] = B * inv;
+    xz[i] = C * inv;
+    yy[i] = (a * f - cc * cc) * inv;
+    yz[i] = (bb * cc - a * e) * inv;
+    zz[i] = (a * d - bb * bb) * inv;
   }
 }
 
-/* z = P r for one grain. */
-GP_HOT_INLINE void precondition1(const double P[6], const double r[3], double z[3]) {
-  z[0] = P[0] * r[0] + P[1] * r[1] + P[2] * r[2];
-  z[1] = P[1] * r[0] + P[3] * r[1] + P[4] * r[2];
-  z[2] = P[2] * r[0] + P[4] * r[1] + P[5] * r[2];
-}
-
-/* Over the grains: x += alpha p, r -= alpha q, z = P r; returns r . z. */
-GP_HOT_INLINE double pass_update(size_t n, double alpha, const double (*restrict pc)[6],
-                                 const double (*restrict p)[3], const double (*restrict q)[3],
-                                 double (*restrict x)[3], double (*restrict r)[3],
-                                 double (*restrict z)[3]) {
+/* Over the grains (blocks of 4, padding included): when alpha is not 0,
+ * x += alpha p and r -= alpha q; then z = P r; returns r . z. */
+GP_HOT_INLINE double pass_update(size_t ld, int update, double alpha, const double *restrict pc,
+                                 const double *restrict p, const double *restrict q,
+                                 double *restrict x, double *restrict r, double *restrict z) {
+  const double *restrict xx = pc, *restrict xy = pc + ld, *restrict xz = pc + 2 * ld;
+  const double *restrict yy = pc + 3 * ld, *restrict yz = pc + 4 * ld, *restrict zz = pc + 5 * ld;
   double acc[4] = {0, 0, 0, 0};
-  for (size_t i = 0; i < n; i++) {
-    for (int a = 0; a < 3; a++) {
-      x[i][a] += alpha * p[i][a];
-      r[i][a] -= alpha * q[i][a];
+  for (size_t i0 = 0; i0 < ld; i0 += 4)
+    for (int l = 0; l < 4; l++) {
+      const size_t i = i0 + (size_t)l;
+      if (update)
+        for (int a = 0; a < 3; a++) {
+          x[a * ld + i] += alpha * p[a * ld + i];
+          r[a * ld + i] -= alpha * q[a * ld + i];
+        }
+      const double r0 = r[i], r1 = r[ld + i], r2 = r[2 * ld + i];
+      const double z0 = xx[i] * r0 + xy[i] * r1 + xz[i] * r2;
+      const double z1 = xy[i] * r0 + yy[i] * r1 + yz[i] * r2;
+      const double z2 = xz[i] * r0 + yz[i] * r1 + zz[i] * r2;
+      z[i] = z0;
+      z[ld + i] = z1;
+      z[2 * ld + i] = z2;
+      acc[l] += r0 * z0 + r1 * z1 + r2 * z2;
     }
-    precondition1(pc[i], r[i], z[i]);
-    acc[i & 3] += r[i][0] * z[i][0] + r[i][1] * z[i][1] + r[i][2] * z[i][2];
-  }
-  return lanes_sum(acc);
-}
-
-/* z = P r over the grains; returns r . z. */
-GP_HOT_INLINE double pass_precondition(size_t n, const double (*restrict pc)[6],
-                                       const double (*restrict r)[3], double (*restrict z)[3]) {
-  double acc[4] = {0, 0, 0, 0};
-  for (size_t i = 0; i < n; i++) {
-    precondition1(pc[i], r[i], z[i]);
-    acc[i & 3] += r[i][0] * z[i][0] + r[i][1] * z[i][1] + r[i][2] * z[i][2];
-  }
   return lanes_sum(acc);
 }
 
 /* The dashpot part of a record's force with the solved velocities: the
  * explicit loop used the half-step velocity, the step uses v + dv. */
 static void correct_records(gp_sim *s, double gamma) {
-  const double (*dv)[3] = (const double (*)[3])s->dm.dv;
+  const double *dv = s->dm.dv;
+  const size_t ld = s->dm.ld;
   for (int b = 0; b < s->ntb; b++) {
     gp_tbuf *tb = &s->tb[b];
     for (size_t k = 0; k < tb->nrec; k++) {
@@ -219,9 +211,9 @@ static void correct_records(gp_sim *s, double gamma) {
       const double len = sqrt(br[0] * br[0] + br[1] * br[1] + br[2] * br[2]);
       if (!(len > 0)) continue;
       const double nv[3] = {br[0] / len, br[1] / len, br[2] / len};
-      double rel[3] = {dv[c->i][0], dv[c->i][1], dv[c->i][2]};
+      double rel[3] = {dv[c->i], dv[ld + c->i], dv[2 * ld + c->i]};
       if (c->kind == GP_CONTACT_PAIR)
-        for (int a = 0; a < 3; a++) rel[a] -= dv[c->j][a];
+        for (int a = 0; a < 3; a++) rel[a] -= dv[a * ld + c->j];
       const double t = -gamma * (nv[0] * rel[0] + nv[1] * rel[1] + nv[2] * rel[2]);
       for (int a = 0; a < 3; a++) c->f[a] += t * nv[a];
     }
@@ -230,39 +222,34 @@ static void correct_records(gp_sim *s, double gamma) {
 
 GP_CLONES void gp_implicit_solve(gp_sim *s) {
   gp_damp *d = &s->dm;
-  const size_t n = s->n, m = 3 * n;
+  const size_t n = s->n, ld = d->ld, m = 3 * ld;
   const double dt = s->dt, gamma = s->p.gamma_n, c = dt * gamma;
-  double (*x)[3] = d->dv, (*r)[3] = d->r, (*z)[3] = d->z, (*p)[3] = d->p, (*q)[3] = d->q;
-  double (*dg)[3] = d->dg;
-  mass_walls(s, c, dg);
-  preconditioner(s, c, (const double (*)[3])dg, d->pc);
-  const double (*pc)[6] = (const double (*)[6])d->pc;
+  double *x = d->dv, *r = d->r, *z = d->z, *p = d->p, *q = d->q, *dg = d->dg;
+  mass_walls(s, c, ld, dg);
+  preconditioner(s, c, ld, dg, d->pc);
+  const double *pc = d->pc;
   /* the stopping norm is the right-hand side's (dt f), preconditioned */
   for (size_t i = 0; i < n; i++)
-    for (int a = 0; a < 3; a++) r[i][a] = dt * s->f[i][a];
-  const double bz = pass_precondition(n, pc, (const double (*)[3])r, z);
+    for (int a = 0; a < 3; a++) r[a * ld + i] = dt * s->f[i][a];
+  const double bz = pass_update(ld, 0, 0.0, pc, p, q, x, r, z);
   /* r = dt f - A x0 */
-  memcpy(x, d->x0, n * sizeof *x);
-  for (size_t i = 0; i < n; i++)
-    for (int a = 0; a < 3; a++) q[i][a] = dg[i][a] * x[i][a];
-  apply_pairs(s, c, (const double (*)[3])x, q);
-  for (size_t i = 0; i < n; i++)
-    for (int a = 0; a < 3; a++) r[i][a] -= q[i][a];
-  double rz = pass_precondition(n, pc, (const double (*)[3])r, z);
+  memcpy(x, d->x0, m * sizeof *x);
+  for (size_t k = 0; k < m; k++) q[k] = dg[k] * x[k];
+  apply_pairs(s, c, ld, x, q);
+  for (size_t k = 0; k < m; k++) r[k] -= q[k];
+  double rz = pass_update(ld, 0, 0.0, pc, p, q, x, r, z);
   const double stop = GP_IMPLICIT_TOL * GP_IMPLICIT_TOL * bz;
   double beta = 0;
   int it = 0;
-  memset(p, 0, n * sizeof *p);
+  memset(p, 0, m * sizeof *p);
   /* three passes an iteration: the direction with its mass-and-wall
    * product, the pairs' product, the updates of x, r and the
    * preconditioned residual */
   while (rz > stop && it < GP_IMPLICIT_MAX_ITERS) {
-    const double pq = pass_direction(m, beta, &z[0][0], &dg[0][0], &p[0][0], &q[0][0]) +
-                      apply_pairs(s, c, (const double (*)[3])p, q);
+    const double pq = pass_direction(m, beta, z, dg, p, q) + apply_pairs(s, c, ld, p, q);
     if (!(pq > 0)) break; /* p = 0 or a non-finite state: the health check reports it */
     const double alpha = rz / pq;
-    const double rz1 = pass_update(n, alpha, pc, (const double (*)[3])p,
-                                   (const double (*)[3])q, x, r, z);
+    const double rz1 = pass_update(ld, 1, alpha, pc, p, q, x, r, z);
     beta = rz1 / rz;
     rz = rz1;
     it++;
@@ -274,8 +261,8 @@ GP_CLONES void gp_implicit_solve(gp_sim *s) {
   /* the effective force, and the implicit part of the piston's push */
   double pc_x = 0;
   for (size_t i = 0; i < n; i++) {
-    for (int a = 0; a < 3; a++) s->f[i][a] = s->m[i] * x[i][a] / dt;
-    if (s->wall_touch[i][GP_CONTACT_PISTON - 1]) pc_x += -gamma * x[i][0];
+    for (int a = 0; a < 3; a++) s->f[i][a] = s->m[i] * x[a * ld + i] / dt;
+    if (s->wall_touch[i][GP_CONTACT_PISTON - 1]) pc_x += -gamma * x[i];
   }
   d->piston_corr = pc_x;
   if (s->record) correct_records(s, gamma);

@@ -50,9 +50,13 @@ typedef struct gp_dpair {
  * velocity change dt f / m, read from the forces a checkpoint saves. */
 typedef struct gp_damp {
   size_t n;                /* grains the arrays were sized for */
-  double (*x0)[3];         /* initial guess */
-  double (*dg)[3], (*dv)[3], (*r)[3], (*z)[3], (*p)[3], (*q)[3];
-  double (*pc)[6];         /* inverse 3x3 diagonal block per grain: xx xy xz yy yz zz */
+  size_t ld;               /* n rounded up to 8: the stride between components */
+  /* vectors of 3 ld doubles, component-major (x of grain i at [i], y at
+   * [ld + i], z at [2 ld + i]; the padding stays 0), so that the solve's
+   * passes over the grains vectorise */
+  double *x0;              /* initial guess */
+  double *dg, *dv, *r, *z, *p, *q;
+  double *pc;              /* inverse 3x3 diagonal block per grain, 6 ld: xx xy xz yy yz zz */
   double piston_corr;      /* implicit part of the piston's push on the grains */
   int iters;               /* CG iterations of the last solve */
   int64_t iters_total;     /* since gp_sim_implicit_stats was reset */
