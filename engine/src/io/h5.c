@@ -45,6 +45,19 @@ gp_rc gp_h5_fault(gp_error *err, const char *point) {
 
 void gp_h5_quiet(void) { H5Eset_auto2(H5E_DEFAULT, NULL, NULL); }
 
+/* No HDF5 clean-up at exit.  A checkpoint write that fails for a full disk
+ * inside H5Fflush can leave HDF5 1.10 holding the file half-closed even after
+ * the space is given back (write_file in checkpoint.c truncates before
+ * closing); its atexit handler then crashes on it (SIGSEGV in
+ * H5F__close_cb), and the worker that gave the job back cleanly would exit
+ * 139 instead of 4 (tests/runner/stress_disk.sh).  Every file grainpress
+ * opens is closed by the code that opened it, so the handler has nothing
+ * else to do; H5dont_atexit must run before the library initialises, hence
+ * a constructor. */
+#if defined(__GNUC__)
+__attribute__((constructor)) static void gp_h5_no_atexit(void) { H5dont_atexit(); }
+#endif
+
 typedef struct stack_acc {
   char *buf;
   size_t n, len;
