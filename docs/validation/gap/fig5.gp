@@ -1,5 +1,5 @@
-# fig5.gp: Figure 5: descriptors against the gap spacing D, sweep val-gap [2 of 4 jobs done, drawn from those]
-# Written by grainpress report from sweep val-gap of final.db; the numbers are in fig5.dat.
+# fig5.gp: Figure 5: descriptors against the gap spacing D, sweep val-gap
+# Written by grainpress report from sweep val-gap of docs/validation/validation-sweeps.db; the numbers are in fig5.dat.
 # Redraw (after editing): gnuplot fig5.gp in this folder writes fig5.png and fig5.svg.
 do for [out in "png svg"] {
   if (out eq "png") {
@@ -12,8 +12,8 @@ do for [out in "png svg"] {
   set encoding utf8
   set key top right spacing 1.1 samplen 2.5
   set grid lc rgb "#dddddd"
-  set multiplot layout 2,2 title "Figure 5: sweep val-gap, against the gap spacing D [2 of 4 jobs done, drawn from those]" font ",13"
-  set xrange [1.88:3.12]
+  set multiplot layout 2,2 title "Figure 5: sweep val-gap, against the gap spacing D" font ",13"
+  set xrange [0.16:8.84]
   set xlabel "D"
   set key top left
   set autoscale y

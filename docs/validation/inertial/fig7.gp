@@ -1,5 +1,5 @@
-# fig7.gp: Figure 7: descriptors against the inertial number I, sweep val-inertial [3 of 9 jobs done, drawn from those]
-# Written by grainpress report from sweep val-inertial of final.db; the numbers are in fig7.dat.
+# fig7.gp: Figure 7: descriptors against the inertial number I, sweep val-inertial [4 of 9 jobs done, drawn from those]
+# Written by grainpress report from sweep val-inertial of docs/validation/validation.db; the numbers are in fig7.dat.
 # Redraw (after editing): gnuplot fig7.gp in this folder writes fig7.png and fig7.svg.
 do for [out in "png svg"] {
   if (out eq "png") {
@@ -12,9 +12,9 @@ do for [out in "png svg"] {
   set encoding utf8
   set key top right spacing 1.1 samplen 2.5
   set grid lc rgb "#dddddd"
-  set multiplot layout 2,3 title "Figure 7: sweep val-inertial, against the inertial number I [3 of 9 jobs done, drawn from those]" font ",13"
+  set multiplot layout 2,3 title "Figure 7: sweep val-inertial, against the inertial number I [4 of 9 jobs done, drawn from those]" font ",13"
   set logscale x
-  set xrange [0.05:2]
+  set xrange [0.015:2]
   set xlabel "I"
   set key top left
   set autoscale y
