@@ -215,11 +215,88 @@ static inline int gp_law_blockable(const gp_law *law) {
   return law->k_t > 0 && law->k_r > 0 && law->gamma_t == 0 && law->gamma_r == 0;
 }
 
+/* The law for one contact of a block kernel, lane by lane: gp_contact_law
+ * operation for operation, with the caps' branches replaced by a scale of
+ * 1 (x * 1.0 == x), so it gives the same bits.  n the unit normal, delta
+ * the overlap, aP, aI the lever arms, d = 2 R_eff the rolling lever, inv =
+ * 1/dist (0 for a wall: no spring rotation), dv = v_P - v_I, wP, wI the
+ * spins; the springs ht, hr are advanced; out: the force F on P, the
+ * torques tP, tI. */
+GP_HOT_INLINE void gp_contact_lane(const gp_law *law, double mu_r, double dt, double nx,
+                                   double ny, double nz, double delta, double aP, double aI,
+                                   double d, double inv, const double dv[3], const double wP[3],
+                                   const double wI[3], double ht[3], double hr[3], double F[3],
+                                   double tP[3], double tI[3]) {
+  const double k_n = law->k_n, gamma_n = law->gamma_n, k_t = law->k_t, mu_t = law->mu_t;
+  const double k_r = law->k_r, gamma_t = law->gamma_t, gamma_r = law->gamma_r;
+  const double dvx = dv[0], dvy = dv[1], dvz = dv[2];
+  const double wPx = wP[0], wPy = wP[1], wPz = wP[2];
+  const double wIx = wI[0], wIy = wI[1], wIz = wI[2];
+  /* v_rel = dv - (aP wP + aI wI) x n */
+  const double wsx = aP * wPx + aI * wIx, wsy = aP * wPy + aI * wIy, wsz = aP * wPz + aI * wIz;
+  const double vrx = dvx - (wsy * nz - wsz * ny), vry = dvy - (wsz * nx - wsx * nz),
+               vrz = dvz - (wsx * ny - wsy * nx);
+  const double vn = vrx * nx + vry * ny + vrz * nz;
+  const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
+  const double fn = k_n * delta - gamma_n * vn;
+  const double afn = fabs(fn);
+  /* sliding */
+  const double cap_t = mu_t * afn;
+  double htx = ht[0], hty = ht[1], htz = ht[2];
+  const double rot = (htx * dvx + hty * dvy + htz * dvz) * inv;
+  htx += dt * (vtx - rot * nx);
+  hty += dt * (vty - rot * ny);
+  htz += dt * (vtz - rot * nz);
+  double Ftx = -k_t * htx - gamma_t * vtx, Fty = -k_t * hty - gamma_t * vty,
+         Ftz = -k_t * htz - gamma_t * vtz;
+  /* (0 + a) + b + c of gp_contact_law is a + b + c: a = Ftx^2 >= 0 */
+  const double F2 = Ftx * Ftx + Fty * Fty + Ftz * Ftz;
+  const int slip = F2 > cap_t * cap_t;
+  const double sq = sqrt(slip ? F2 : 1.0), sct = cap_t / sq, sc = slip ? sct : 1.0;
+  Ftx *= sc;
+  Fty *= sc;
+  Ftz *= sc;
+  ht[0] = htx * sc;
+  ht[1] = hty * sc;
+  ht[2] = htz * sc;
+  F[0] = fn * nx + Ftx;
+  F[1] = fn * ny + Fty;
+  F[2] = fn * nz + Ftz;
+  /* rolling */
+  const double dwx = wPx - wIx, dwy = wPy - wIy, dwz = wPz - wIz;
+  const double vrolx = -d * (ny * dwz - nz * dwy), vroly = -d * (nz * dwx - nx * dwz),
+               vrolz = -d * (nx * dwy - ny * dwx);
+  const double cap_r = mu_r * afn;
+  double hrx = hr[0], hry = hr[1], hrz = hr[2];
+  const double rotr = (hrx * dvx + hry * dvy + hrz * dvz) * inv;
+  hrx += dt * (vrolx - rotr * nx);
+  hry += dt * (vroly - rotr * ny);
+  hrz += dt * (vrolz - rotr * nz);
+  double Frx = -k_r * hrx - gamma_r * vrolx, Fry = -k_r * hry - gamma_r * vroly,
+         Frz = -k_r * hrz - gamma_r * vrolz;
+  const double R2 = Frx * Frx + Fry * Fry + Frz * Frz;
+  const int roll = R2 > cap_r * cap_r;
+  const double sqr = sqrt(roll ? R2 : 1.0), scr0 = cap_r / sqr, scr = roll ? scr0 : 1.0;
+  Frx *= scr;
+  Fry *= scr;
+  Frz *= scr;
+  hr[0] = hrx * scr;
+  hr[1] = hry * scr;
+  hr[2] = hrz * scr;
+  /* torques, as gp_contact_law */
+  const double qPx = d * Frx - aP * Ftx, qPy = d * Fry - aP * Fty, qPz = d * Frz - aP * Ftz;
+  const double qIx = -aI * Ftx - d * Frx, qIy = -aI * Fty - d * Fry, qIz = -aI * Ftz - d * Frz;
+  tP[0] = ny * qPz - nz * qPy;
+  tP[1] = nz * qPx - nx * qPz;
+  tP[2] = nx * qPy - ny * qPx;
+  tI[0] = ny * qIz - nz * qIy;
+  tI[1] = nz * qIx - nx * qIz;
+  tI[2] = nx * qIy - ny * qIx;
+}
+
 /* Pairs 0..nb-1 of b, all touching (|d| < ri + rj); mu_r the rolling cap. */
 GP_HOT_INLINE void gp_contact_block(const gp_law *law, double mu_r, double dt, int nb,
                                     gp_pair_block *restrict b) {
-  const double k_n = law->k_n, gamma_n = law->gamma_n, k_t = law->k_t, mu_t = law->mu_t;
-  const double k_r = law->k_r, gamma_t = law->gamma_t, gamma_r = law->gamma_r;
   for (int e = 0; e < nb; e++) {
     const double dx = b->dx[e], dy = b->dy[e], dz = b->dz[e];
     const double r2 = dx * dx + dy * dy + dz * dz;
@@ -228,77 +305,29 @@ GP_HOT_INLINE void gp_contact_block(const gp_law *law, double mu_r, double dt, i
     const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
     const double aP = ri - 0.5 * delta, aI = rj - 0.5 * delta;
     const double reff = ri * rj / rs;
-    const double dvx = b->dvx[e], dvy = b->dvy[e], dvz = b->dvz[e];
-    const double wPx = b->wPx[e], wPy = b->wPy[e], wPz = b->wPz[e];
-    const double wIx = b->wIx[e], wIy = b->wIy[e], wIz = b->wIz[e];
-    /* v_rel = dv - (aP wP + aI wI) x n */
-    const double wsx = aP * wPx + aI * wIx, wsy = aP * wPy + aI * wIy,
-                 wsz = aP * wPz + aI * wIz;
-    const double vrx = dvx - (wsy * nz - wsz * ny), vry = dvy - (wsz * nx - wsx * nz),
-                 vrz = dvz - (wsx * ny - wsy * nx);
-    const double vn = vrx * nx + vry * ny + vrz * nz;
-    const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
-    const double fn = k_n * delta - gamma_n * vn;
-    const double afn = fabs(fn);
-    /* sliding */
-    const double cap_t = mu_t * afn;
-    double htx = b->htx[e], hty = b->hty[e], htz = b->htz[e];
-    const double rot = (htx * dvx + hty * dvy + htz * dvz) * inv;
-    htx += dt * (vtx - rot * nx);
-    hty += dt * (vty - rot * ny);
-    htz += dt * (vtz - rot * nz);
-    double Ftx = -k_t * htx - gamma_t * vtx, Fty = -k_t * hty - gamma_t * vty,
-           Ftz = -k_t * htz - gamma_t * vtz;
-    const double F2 = Ftx * Ftx + Fty * Fty + Ftz * Ftz;
-    const int slip = F2 > cap_t * cap_t;
-    const double sq = sqrt(slip ? F2 : 1.0), sct = cap_t / sq, sc = slip ? sct : 1.0;
-    Ftx *= sc;
-    Fty *= sc;
-    Ftz *= sc;
-    htx *= sc;
-    hty *= sc;
-    htz *= sc;
-    b->Fx[e] = fn * nx + Ftx;
-    b->Fy[e] = fn * ny + Fty;
-    b->Fz[e] = fn * nz + Ftz;
-    /* rolling */
-    const double d = 2.0 * reff;
-    const double dwx = wPx - wIx, dwy = wPy - wIy, dwz = wPz - wIz;
-    const double vrolx = -d * (ny * dwz - nz * dwy), vroly = -d * (nz * dwx - nx * dwz),
-                 vrolz = -d * (nx * dwy - ny * dwx);
-    const double cap_r = mu_r * afn;
-    double hrx = b->hrx[e], hry = b->hry[e], hrz = b->hrz[e];
-    const double rotr = (hrx * dvx + hry * dvy + hrz * dvz) * inv;
-    hrx += dt * (vrolx - rotr * nx);
-    hry += dt * (vroly - rotr * ny);
-    hrz += dt * (vrolz - rotr * nz);
-    double Frx = -k_r * hrx - gamma_r * vrolx, Fry = -k_r * hry - gamma_r * vroly,
-           Frz = -k_r * hrz - gamma_r * vrolz;
-    const double R2 = Frx * Frx + Fry * Fry + Frz * Frz;
-    const int roll = R2 > cap_r * cap_r;
-    const double sqr = sqrt(roll ? R2 : 1.0), scr0 = cap_r / sqr, scr = roll ? scr0 : 1.0;
-    Frx *= scr;
-    Fry *= scr;
-    Frz *= scr;
-    hrx *= scr;
-    hry *= scr;
-    hrz *= scr;
-    /* torques, as gp_contact_law */
-    const double qPx = d * Frx - aP * Ftx, qPy = d * Fry - aP * Fty, qPz = d * Frz - aP * Ftz;
-    const double qIx = -aI * Ftx - d * Frx, qIy = -aI * Fty - d * Fry,
-                 qIz = -aI * Ftz - d * Frz;
-    b->tPx[e] = ny * qPz - nz * qPy;
-    b->tPy[e] = nz * qPx - nx * qPz;
-    b->tPz[e] = nx * qPy - ny * qPx;
-    b->tIx[e] = ny * qIz - nz * qIy;
-    b->tIy[e] = nz * qIx - nx * qIz;
-    b->tIz[e] = nx * qIy - ny * qIx;
-    b->htx[e] = htx;
-    b->hty[e] = hty;
-    b->htz[e] = htz;
-    b->hrx[e] = hrx;
-    b->hry[e] = hry;
-    b->hrz[e] = hrz;
+    const double dv[3] = {b->dvx[e], b->dvy[e], b->dvz[e]};
+    const double wP[3] = {b->wPx[e], b->wPy[e], b->wPz[e]};
+    const double wI[3] = {b->wIx[e], b->wIy[e], b->wIz[e]};
+    double ht[3] = {b->htx[e], b->hty[e], b->htz[e]};
+    double hr[3] = {b->hrx[e], b->hry[e], b->hrz[e]};
+    double F[3], tP[3], tI[3];
+    gp_contact_lane(law, mu_r, dt, nx, ny, nz, delta, aP, aI, 2.0 * reff, inv, dv, wP, wI, ht,
+                    hr, F, tP, tI);
+    b->Fx[e] = F[0];
+    b->Fy[e] = F[1];
+    b->Fz[e] = F[2];
+    b->tPx[e] = tP[0];
+    b->tPy[e] = tP[1];
+    b->tPz[e] = tP[2];
+    b->tIx[e] = tI[0];
+    b->tIy[e] = tI[1];
+    b->tIz[e] = tI[2];
+    b->htx[e] = ht[0];
+    b->hty[e] = ht[1];
+    b->htz[e] = ht[2];
+    b->hrx[e] = hr[0];
+    b->hry[e] = hr[1];
+    b->hrz[e] = hr[2];
     b->delta[e] = delta;
     b->nx[e] = nx;
     b->ny[e] = ny;
@@ -311,12 +340,9 @@ GP_HOT_INLINE void gp_contact_block(const gp_law *law, double mu_r, double dt, i
 /* ---- the same law for a block of wall contacts ----
  *
  * gp_contact_law as wall_contact (model/forces.c) calls it, for a block of
- * grains touching a plate, the piston or the far wall: inv_dist = 0 (no
- * spring rotation), the wall's lever arm and spin 0, r_eff = R.  Written
- * operation for operation as gp_contact_law with those constants (the
- * same expressions, so the compiler folds them alike), with the caps'
- * branches replaced by a scale of 1: the same bits, vectorised across the
- * block.  For the laws gp_law_blockable takes. */
+ * grains touching a plate, the piston or the far wall, through the same
+ * lane as the pairs: the same bits, vectorised across the block.  For the
+ * laws gp_law_blockable takes. */
 typedef struct gp_wall_block {
   /* in: wall normal (into the cell), overlap, lever arm R - delta/2, R */
   double nx[GP_BLOCK], ny[GP_BLOCK], nz[GP_BLOCK], delta[GP_BLOCK], aP[GP_BLOCK], r[GP_BLOCK];
@@ -331,86 +357,32 @@ typedef struct gp_wall_block {
   double tx[GP_BLOCK], ty[GP_BLOCK], tz[GP_BLOCK];
 } gp_wall_block;
 
-/* Contacts 0..nb-1 of b, all touching; mu_r the walls' rolling cap. */
+/* Contacts 0..nb-1 of b, all touching; mu_r the walls' rolling cap.  The
+ * wall's side of gp_contact_law's arguments: lever arm and spin 0, inv_dist
+ * 0, r_eff = R (the same constants, so the compiler folds them alike). */
 GP_HOT_INLINE void gp_wall_block_law(const gp_law *law, double mu_r, double dt, int nb,
                                      gp_wall_block *restrict b) {
-  const double k_n = law->k_n, gamma_n = law->gamma_n, k_t = law->k_t, mu_t = law->mu_t;
-  const double k_r = law->k_r, gamma_t = law->gamma_t, gamma_r = law->gamma_r;
-  /* the wall's side of gp_contact_law's arguments */
-  const double inv_dist = 0.0, aI = 0.0, wIx = 0.0, wIy = 0.0, wIz = 0.0;
+  static const double still[3] = {0, 0, 0};
   for (int e = 0; e < nb; e++) {
-    const double nx = b->nx[e], ny = b->ny[e], nz = b->nz[e], delta = b->delta[e];
-    const double aP = b->aP[e];
-    const double dvx = b->dvx[e], dvy = b->dvy[e], dvz = b->dvz[e];
-    const double wPx = b->wx[e], wPy = b->wy[e], wPz = b->wz[e];
-    const double wsx = aP * wPx + aI * wIx, wsy = aP * wPy + aI * wIy,
-                 wsz = aP * wPz + aI * wIz;
-    const double vrx = dvx - (wsy * nz - wsz * ny), vry = dvy - (wsz * nx - wsx * nz),
-                 vrz = dvz - (wsx * ny - wsy * nx);
-    const double vn = vrx * nx + vry * ny + vrz * nz;
-    const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
-    const double fn = k_n * delta - gamma_n * vn;
-    const double afn = fabs(fn);
-    /* sliding */
-    const double cap_t = mu_t * afn;
-    double htx = b->htx[e], hty = b->hty[e], htz = b->htz[e];
-    const double rot = (htx * dvx + hty * dvy + htz * dvz) * inv_dist;
-    htx += dt * (vtx - rot * nx);
-    hty += dt * (vty - rot * ny);
-    htz += dt * (vtz - rot * nz);
-    double Ftx = -k_t * htx - gamma_t * vtx, Fty = -k_t * hty - gamma_t * vty,
-           Ftz = -k_t * htz - gamma_t * vtz;
-    double F2 = 0;
-    F2 += Ftx * Ftx;
-    F2 += Fty * Fty;
-    F2 += Ftz * Ftz;
-    const int slip = F2 > cap_t * cap_t;
-    const double sq = sqrt(slip ? F2 : 1.0), sct = cap_t / sq, sc = slip ? sct : 1.0;
-    Ftx *= sc;
-    Fty *= sc;
-    Ftz *= sc;
-    htx *= sc;
-    hty *= sc;
-    htz *= sc;
-    b->Fx[e] = fn * nx + Ftx;
-    b->Fy[e] = fn * ny + Fty;
-    b->Fz[e] = fn * nz + Ftz;
-    /* rolling */
-    const double d = 2.0 * b->r[e];
-    const double dwx = wPx - wIx, dwy = wPy - wIy, dwz = wPz - wIz;
-    const double vrolx = -d * (ny * dwz - nz * dwy), vroly = -d * (nz * dwx - nx * dwz),
-                 vrolz = -d * (nx * dwy - ny * dwx);
-    const double cap_r = mu_r * afn;
-    double hrx = b->hrx[e], hry = b->hry[e], hrz = b->hrz[e];
-    const double rotr = (hrx * dvx + hry * dvy + hrz * dvz) * inv_dist;
-    hrx += dt * (vrolx - rotr * nx);
-    hry += dt * (vroly - rotr * ny);
-    hrz += dt * (vrolz - rotr * nz);
-    double Frx = -k_r * hrx - gamma_r * vrolx, Fry = -k_r * hry - gamma_r * vroly,
-           Frz = -k_r * hrz - gamma_r * vrolz;
-    double R2 = 0;
-    R2 += Frx * Frx;
-    R2 += Fry * Fry;
-    R2 += Frz * Frz;
-    const int roll = R2 > cap_r * cap_r;
-    const double sqr = sqrt(roll ? R2 : 1.0), scr0 = cap_r / sqr, scr = roll ? scr0 : 1.0;
-    Frx *= scr;
-    Fry *= scr;
-    Frz *= scr;
-    hrx *= scr;
-    hry *= scr;
-    hrz *= scr;
-    /* torque on the grain, as gp_contact_law */
-    const double qPx = d * Frx - aP * Ftx, qPy = d * Fry - aP * Fty, qPz = d * Frz - aP * Ftz;
-    b->tx[e] = ny * qPz - nz * qPy;
-    b->ty[e] = nz * qPx - nx * qPz;
-    b->tz[e] = nx * qPy - ny * qPx;
-    b->htx[e] = htx;
-    b->hty[e] = hty;
-    b->htz[e] = htz;
-    b->hrx[e] = hrx;
-    b->hry[e] = hry;
-    b->hrz[e] = hrz;
+    const double dv[3] = {b->dvx[e], b->dvy[e], b->dvz[e]};
+    const double wP[3] = {b->wx[e], b->wy[e], b->wz[e]};
+    double ht[3] = {b->htx[e], b->hty[e], b->htz[e]};
+    double hr[3] = {b->hrx[e], b->hry[e], b->hrz[e]};
+    double F[3], tP[3], tI[3];
+    gp_contact_lane(law, mu_r, dt, b->nx[e], b->ny[e], b->nz[e], b->delta[e], b->aP[e], 0.0,
+                    2.0 * b->r[e], 0.0, dv, wP, still, ht, hr, F, tP, tI);
+    b->Fx[e] = F[0];
+    b->Fy[e] = F[1];
+    b->Fz[e] = F[2];
+    b->tx[e] = tP[0];
+    b->ty[e] = tP[1];
+    b->tz[e] = tP[2];
+    b->htx[e] = ht[0];
+    b->hty[e] = ht[1];
+    b->htz[e] = ht[2];
+    b->hrx[e] = hr[0];
+    b->hry[e] = hr[1];
+    b->hrz[e] = hr[2];
   }
 }
 

@@ -254,7 +254,6 @@ GP_CLONES void gp_implicit_solve(gp_sim *s) {
     rz = rz1;
     it++;
   }
-  d->iters = it;
   d->iters_total += it;
   d->solves++;
   if (rz > stop) d->unconverged++;

@@ -58,8 +58,7 @@ typedef struct gp_damp {
   double *dg, *dv, *r, *z, *p, *q;
   double *pc;              /* inverse 3x3 diagonal block per grain, 6 ld: xx xy xz yy yz zz */
   double piston_corr;      /* implicit part of the piston's push on the grains */
-  int iters;               /* CG iterations of the last solve */
-  int64_t iters_total;     /* since gp_sim_implicit_stats was reset */
+  int64_t iters_total;     /* CG iterations since gp_sim_solver_stats_reset */
   int64_t solves, unconverged;
 } gp_damp;
 
