@@ -561,12 +561,8 @@ static void fig3a(fig3ctx *c) {
     gp_rfig_missing(r, f, "%s", c->why);
     return;
   }
-  FILE *dat = gp_rfig_dat(r, f);
-  FILE *gp = gp_rfig_script(r, f, c->source);
-  if (!dat || !gp) {
-    gp_rfig_done(r, f, dat, gp);
-    return;
-  }
+  FILE *dat, *gp;
+  if (!gp_rfig_open(r, f, c->source, &dat, &gp)) return;
   double nu_m = j->sum.nu_m, phi0 = j->sum.phi0;
   fprintf(dat, "# %s\n# phi = nu / nu_m, nu_m = %.17g; per sample three blocks (gnuplot index "
           "3k, 3k+1, 3k+2): x phi; the front fit phi = (b - x tan(theta)) / D; the point "
@@ -675,12 +671,8 @@ static void fig3b(const fig3ctx *c) {
     gp_rfig_missing(r, f, "no sample has a plug yet (L_direct > 0; %zu samples)", j->ns);
     return;
   }
-  FILE *dat = gp_rfig_dat(r, f);
-  FILE *gp = gp_rfig_script(r, f, c->source);
-  if (!dat || !gp) {
-    gp_rfig_done(r, f, dat, gp);
-    return;
-  }
+  FILE *dat, *gp;
+  if (!gp_rfig_open(r, f, c->source, &dat, &gp)) return;
   double phi0 = j->sum.has && isfinite(j->sum.phi0) ? j->sum.phi0 : j->job.p.phi0;
   double pred = phi0 / (1 - phi0), a, b, s0, s1;
   int fit = ls_fit(j, &a, &b, &s0, &s1);
@@ -743,12 +735,8 @@ static void fig3d(const fig3ctx *c) {
     gp_rfig_missing(r, f, "no sample with a positive piston stress yet (%zu samples)", j->ns);
     return;
   }
-  FILE *dat = gp_rfig_dat(r, f);
-  FILE *gp = gp_rfig_script(r, f, c->source);
-  if (!dat || !gp) {
-    gp_rfig_done(r, f, dat, gp);
-    return;
-  }
+  FILE *dat, *gp;
+  if (!gp_rfig_open(r, f, c->source, &dat, &gp)) return;
   int model = j->sum.has && isfinite(j->sum.Kz_fit) && isfinite(j->sum.nu_m) &&
               isfinite(j->sum.phi0) && isfinite(j->sum.theta_deg);
   double tt = model ? tan(j->sum.theta_deg * GP_PI / 180.0) : NAN;
@@ -988,12 +976,8 @@ static void sweep_figure(gp_rep *r, sqlite3 *d, const char *sweep, rpoint *pt, s
     }
   }
   qsort(pt, n, sizeof *pt, cmp_x);
-  FILE *dat = gp_rfig_dat(r, f);
-  FILE *gp = gp_rfig_script(r, f, source);
-  if (!dat || !gp) {
-    gp_rfig_done(r, f, dat, gp);
-    return;
-  }
+  FILE *dat, *gp;
+  if (!gp_rfig_open(r, f, source, &dat, &gp)) return;
   fprintf(dat, "# %s\n# columns: x(%s) job_id " SWEEP_COLS " Ls_band_lo Ls_band_hi\n", f->title,
           which == 1 ? "phi0_measured" : which == 0 ? "D" : "I");
   double xmin = INFINITY, xmax = -INFINITY;

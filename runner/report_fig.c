@@ -107,6 +107,14 @@ FILE *gp_rfig_dat(gp_rep *r, gp_rfig *f) {
   return d;
 }
 
+int gp_rfig_open(gp_rep *r, gp_rfig *f, const char *source, FILE **dat, FILE **gp) {
+  *dat = gp_rfig_dat(r, f);
+  *gp = gp_rfig_script(r, f, source);
+  if (*dat && *gp) return 1;
+  gp_rfig_done(r, f, *dat, *gp);
+  return 0;
+}
+
 FILE *gp_rfig_script(gp_rep *r, gp_rfig *f, const char *source) {
   char p[2200];
   path_of(r, f->name, "gp", p, sizeof p);

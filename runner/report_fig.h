@@ -63,6 +63,9 @@ FILE *gp_rfig_script(gp_rep *r, gp_rfig *f, const char *source);
 /* Close dat and gp (either may be NULL) and mark f ready when both were
  * written; otherwise missing, naming the file. */
 void gp_rfig_done(gp_rep *r, gp_rfig *f, FILE *dat, FILE *gp);
+/* Both files of a figure: gp_rfig_dat and gp_rfig_script.  1 when both
+ * are open; 0 when either failed (both closed and f marked missing). */
+int gp_rfig_open(gp_rep *r, gp_rfig *f, const char *source, FILE **dat, FILE **gp);
 
 /* A number for a data file: %.17g (reads back exactly), "NaN" when not finite. */
 void gp_dat_num(FILE *f, double v);
