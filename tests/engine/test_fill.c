@@ -72,5 +72,23 @@ int main(void) {
   CHECK(gp_params_resolve(&p, &e) == GP_ERR_INVALID);
   CHECK(strstr(e.msg, "phi0 = 0.69") && strstr(e.msg, "at most phi0 ="));
   fprintf(stderr, "refused: %s\n", e.msg);
+
+  /* a tiny phi0 derives a travel far beyond s_max's range (fuzz_jobfile:
+   * the lattice site count overflowed); refused with the derived field
+   * named, and p untouched */
+  gp_params_defaults(&p);
+  p.phi0 = 1e-30;
+  gp_params before = p;
+  CHECK(gp_params_resolve(&p, &e) == GP_ERR_INVALID);
+  CHECK(strstr(e.msg, "s_max = ") && strstr(e.msg, "derived") && strstr(e.msg, "<= 100000"));
+  CHECK(memcmp(&p, &before, sizeof p) == 0);
+  fprintf(stderr, "refused: %s\n", e.msg);
+  /* an explicit s_max in range can still derive an X beyond its own */
+  gp_params_defaults(&p);
+  p.phi0 = 0.7;
+  p.s_max = 9e4;
+  CHECK(gp_params_resolve(&p, &e) == GP_ERR_INVALID);
+  CHECK(strstr(e.msg, "X = ") && strstr(e.msg, "derived"));
+  fprintf(stderr, "refused: %s\n", e.msg);
   TEST_END();
 }

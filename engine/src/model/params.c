@@ -317,6 +317,20 @@ gp_rc gp_params_resolve(gp_params *p, gp_error *err) {
   if (X_min < X_window) X_min = X_window;
   if (q.X == 0) q.X = ceil(q.s_max + L_reach + 6.0 * q.D * (1.0 - q.phi0) + 2.0 * q.D);
   if (q.X < X_window) q.X = ceil(X_window);
+  /* A derived s_max or X can leave its own range: phi0 = 1e-30 asks for a
+   * travel of 1e31 (found by fuzz_jobfile, an overflow counting lattice
+   * sites).  A derived field answers to the table, as a set one does. */
+  const gp_param_info *s_info = gp_params_find("s_max"), *x_info = gp_params_find("X");
+  if (p->s_max == 0 && !in_range(s_info, q.s_max))
+    return gp_error_set(err, GP_ERR_INVALID,
+                        "s_max = %.6g, derived from L_stop = %g and phi0 = %g: must be <= %g; "
+                        "set s_max, or use a larger phi0",
+                        q.s_max, q.L_stop, q.phi0, s_info->max);
+  if (p->X == 0 && !in_range(x_info, q.X))
+    return gp_error_set(err, GP_ERR_INVALID,
+                        "X = %.6g, derived from s_max = %g and a plug of up to %g: must be <= "
+                        "%g; use a smaller s_max or L_stop",
+                        q.X, q.s_max, L_reach, x_info->max);
   if (q.X < X_min)
     return gp_error_set(err, GP_ERR_INVALID,
                         "X = %g: too short for s_max = %g and a plug of up to %g (needs "
