@@ -3,6 +3,7 @@
  * process aborts (the queue then sees an expired lease and retries). */
 #include "grainpress/alloc.h"
 
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -22,6 +23,17 @@ void *gp_malloc(size_t size, const char *label) {
 void *gp_calloc(size_t count, size_t size, const char *label) {
   void *p = calloc(count ? count : 1, size ? size : 1);
   if (!p) gp_oom(count * size, label);
+  return p;
+}
+
+void *gp_calloc_lines(size_t count, size_t size, const char *label) {
+  size_t bytes = count * size;
+  if (count && bytes / count != size) gp_oom(SIZE_MAX, label);
+  bytes = (bytes + GP_CACHE_LINE - 1) / GP_CACHE_LINE * GP_CACHE_LINE; /* aligned_alloc wants it */
+  if (!bytes) bytes = GP_CACHE_LINE;
+  void *p = aligned_alloc(GP_CACHE_LINE, bytes);
+  if (!p) gp_oom(bytes, label);
+  memset(p, 0, bytes);
   return p;
 }
 

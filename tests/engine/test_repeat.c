@@ -1,7 +1,9 @@
 /* Repeatability: the same parameters and seed give a bitwise identical
  * trajectory (1 thread twice, 2 threads twice); 1 and 2 threads agree to
- * 1e-9 relative after 300 steps (the sums are added in another order). */
+ * 1e-9 relative after 300 steps (the sums are added in another order).
+ * The threads' buffers start on cache lines and fill whole ones. */
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "gp_test.h"
@@ -41,6 +43,9 @@ int main(void) {
   CHECK(same(a, b));
   gp_sim *c = run(2, steps), *d = run(2, steps);
   CHECK(same(c, d));
+  /* the threads' counters share no cache line (false sharing, issue 11) */
+  CHECK(c->ntb == 2 && (uintptr_t)c->tb % GP_CACHE_LINE == 0 &&
+        sizeof *c->tb % GP_CACHE_LINE == 0);
   gp_sim_destroy(a);
   gp_sim_destroy(b);
   gp_sim_destroy(c);

@@ -57,7 +57,7 @@ void gp_sim_prepare_threads(gp_sim *s) {
   gp_free(s->tb);
   s->ntb = s->threads;
   s->tb_n = s->n;
-  s->tb = gp_calloc((size_t)s->ntb, sizeof *s->tb, "thread buffers");
+  s->tb = gp_calloc_lines((size_t)s->ntb, sizeof *s->tb, "thread buffers");
   for (int t = 0; t < s->ntb; t++) {
     s->tb[t].f = gp_calloc(s->n ? s->n : 1, sizeof *s->tb[t].f, "thread forces");
     s->tb[t].tq = gp_calloc(s->n ? s->n : 1, sizeof *s->tb[t].tq, "thread torques");

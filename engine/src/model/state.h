@@ -16,6 +16,7 @@
 #include <math.h>
 #include <stdint.h>
 
+#include "grainpress/alloc.h"
 #include "grainpress/sim.h"
 #include "model/contact.h"
 
@@ -63,8 +64,12 @@ typedef struct gp_damp {
 } gp_damp;
 
 /* Per-thread scratch of the force loop. */
+/* One thread's buffers and counters.  The array s->tb is cache-line
+ * aligned and each entry a whole number of lines, so a thread's counters
+ * share no line with the pointers the other threads read for every grain
+ * of the per-grain pass (docs/performance.md, issue 11). */
 typedef struct gp_tbuf {
-  double (*f)[3];
+  _Alignas(GP_CACHE_LINE) double (*f)[3];
   double (*tq)[3];
   gp_contact *rec;
   size_t nrec, caprec;
