@@ -90,5 +90,25 @@ int main(void) {
   CHECK(gp_params_resolve(&p, &e) == GP_ERR_INVALID);
   CHECK(strstr(e.msg, "X = ") && strstr(e.msg, "derived"));
   fprintf(stderr, "refused: %s\n", e.msg);
+  /* a vanishing k_n derives dt = 0 (the bound rounds to 0) */
+  gp_params_defaults(&p);
+  p.k_n = 1e-300;
+  CHECK(gp_params_resolve(&p, &e) == GP_ERR_INVALID);
+  CHECK(strstr(e.msg, "dt = 0, derived") != NULL);
+  fprintf(stderr, "refused: %s\n", e.msg);
+  /* a tiny I or dt asks for more steps than an int64 run counter holds
+   * (before: llround overflowed and the sample interval was called short) */
+  const double tiny[][2] = {{1e-300, 0}, {1e-12, 0}, {0.01, 1e-300}};
+  for (size_t k = 0; k < sizeof tiny / sizeof tiny[0]; k++) {
+    gp_params_defaults(&p);
+    p.I = tiny[k][0];
+    p.dt = tiny[k][1];
+    CHECK(gp_params_resolve(&p, &e) == GP_ERR_INVALID);
+    CHECK(strstr(e.msg, "steps") && strstr(e.msg, "at most 1e+15"));
+    fprintf(stderr, "refused: %s\n", e.msg);
+  }
+  gp_params_defaults(&p);
+  p.I = 1e-6; /* slow but countable: 9e11 steps */
+  CHECK_OK(gp_params_resolve(&p, &e), &e);
   TEST_END();
 }

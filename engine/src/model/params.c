@@ -54,6 +54,10 @@ static const gp_param_info table[] = {
      "explicit (default) or implicit_damping (normal dashpots solved implicitly)"},
 };
 
+/* The most steps a run may take: int64 with room, and about 30 years of
+ * a core at 1e6 particle-steps/s for a single grain. */
+#define GP_STEPS_MAX 1e15
+
 #define GP_INTEGRATOR_EXPLICIT "explicit"
 #define GP_INTEGRATOR_IMPLICIT "implicit_damping"
 /* The default dt of implicit_damping as a share of its (springs only)
@@ -291,6 +295,11 @@ gp_rc gp_params_resolve(gp_params *p, gp_error *err) {
   double bound = gp_params_dt_bound(&q);
   const int implicit = gp_params_implicit(&q);
   if (q.dt == 0) q.dt = (implicit ? GP_IMPLICIT_DT_SHARE : 0.8) * bound;
+  if (p->dt == 0 && !(q.dt > 0 && q.dt <= gp_params_find("dt")->max))
+    return gp_error_set(err, GP_ERR_INVALID,
+                        "dt = %g, derived from the stability bound %g of k_n = %g, gamma_n = %g: "
+                        "must be in (0, %g]; set dt",
+                        q.dt, bound, q.k_n, q.gamma_n, gp_params_find("dt")->max);
   if (q.dt > bound)
     return gp_error_set(err, GP_ERR_INVALID,
                         "dt = %g: above the stability bound %.4g of velocity Verlet for the "
@@ -336,6 +345,15 @@ gp_rc gp_params_resolve(gp_params *p, gp_error *err) {
                         "X = %g: too short for s_max = %g and a plug of up to %g (needs "
                         "X >= %.1f so the front never reaches the far wall)",
                         q.X, q.s_max, L_reach, X_min);
+  /* the step counts (run.c) must be whole int64 numbers: a tiny I or dt
+   * asks for more steps than a run could take (found by fuzzing) */
+  const double u = gp_params_piston_speed(&q);
+  const double nsteps = q.t_settle / q.dt + q.s_max / (u * q.dt);
+  if (!(nsteps <= GP_STEPS_MAX))
+    return gp_error_set(err, GP_ERR_INVALID,
+                        "I = %g, dt = %g: the run would take %.3g steps (t_settle / dt + s_max / "
+                        "(u dt), u = I D^1.5 = %g); at most %g",
+                        q.I, q.dt, nsteps, u, GP_STEPS_MAX);
   double phi_max = gp_params_phi0_max(&q);
   if (q.phi0 > phi_max)
     return gp_error_set(err, GP_ERR_INVALID,
@@ -353,11 +371,10 @@ gp_rc gp_params_resolve(gp_params *p, gp_error *err) {
   if (q.sample_ds > q.s_max)
     return gp_error_set(err, GP_ERR_INVALID, "sample_ds = %g: larger than s_max = %g",
                         q.sample_ds, q.s_max);
-  long steps = lround(q.sample_ds / (gp_params_piston_speed(&q) * q.dt));
-  if (steps < 1)
+  if (!(q.sample_ds / (u * q.dt) >= 0.5)) /* rounds to no step (run.c) */
     return gp_error_set(err, GP_ERR_INVALID,
                         "sample_ds = %g: shorter than one step of the piston (u dt = %g)",
-                        q.sample_ds, gp_params_piston_speed(&q) * q.dt);
+                        q.sample_ds, u * q.dt);
   if (q.cg_dx > q.X / 4)
     return gp_error_set(err, GP_ERR_INVALID, "cg_dx = %g: must be <= X/4 = %g", q.cg_dx,
                         q.X / 4);
