@@ -5,7 +5,10 @@
  * bit for bit, for 1 and for 2 threads.  Also: taking a checkpoint does not
  * perturb the run that took it, and splits before the first sample, in mid
  * interval and right after a sample all resume exactly.  Each second half
- * spans neighbour rebuilds and samples with the piston moving. */
+ * spans neighbour rebuilds and samples with the piston moving.  The thread
+ * count changes nothing: the 1- and 2-thread runs are the same run, and a
+ * checkpoint of one resumes on the other (forces.c sums every grain's
+ * pairs in list order whatever the split). */
 #define _POSIX_C_SOURCE 200809L
 
 #include <stdlib.h>
@@ -117,12 +120,38 @@ static void one_split(const char *self, const gp_params *p, int threads, const g
   unlink(out);
 }
 
+/* Checkpoint after n1 steps on `from` threads, resume on `to`: the run of ref. */
+static void cross_resume(const gp_params *p, int from, int to, const gp_run *ref, int64_t n1) {
+  gp_error err = {0};
+  gp_run *a = NULL, *b = NULL;
+  int done = 0;
+  const char *mid = "resume_cross_mid.h5";
+  unlink(mid);
+  CHECK_OK(gp_run_create(p, from, &a, &err), &err);
+  if (!a) return;
+  CHECK_OK(gp_run_advance(a, n1, NULL, NULL, &done, &err), &err);
+  CHECK_OK(gp_checkpoint_save(a, mid, NULL, &err), &err);
+  CHECK_OK(gp_checkpoint_load(mid, to, &b, NULL, &err), &err);
+  if (b) {
+    CHECK_OK(gp_run_advance(b, TOTAL - n1, NULL, NULL, &done, &err), &err);
+    int same = ck_runs_equal(ref, b);
+    CHECK(same);
+    fprintf(stderr, "checkpoint on %d thread(s) at step %lld, resumed on %d: %s\n", from,
+            (long long)n1, to, same ? "bitwise identical" : "DIFFERENT");
+  }
+  gp_run_destroy(a);
+  gp_run_destroy(b);
+  unlink(mid);
+  unlink("resume_cross_mid.xmf");
+}
+
 int main(int argc, char **argv) {
   if (argc == 6 && strcmp(argv[1], "--child") == 0)
     return child_main(argv[2], argv[3], atoi(argv[4]), atoll(argv[5]));
   gp_params p;
   gp_error err = {0};
   ck_small_params(&p);
+  gp_run *ref1 = NULL;
   for (int threads = 1; threads <= 2; threads++) {
     gp_run *ref = NULL;
     int done = 0;
@@ -138,7 +167,17 @@ int main(int argc, char **argv) {
       one_split(argv[0], &p, threads, ref, TOTAL, &three, 1);
     }
     one_split(argv[0], &p, threads, ref, TOTAL / 2 + 1, NULL, 1);
+    if (threads == 1) {
+      ref1 = ref;
+      continue;
+    }
+    int same = ck_runs_equal(ref1, ref);
+    CHECK(same);
+    fprintf(stderr, "1 and 2 threads: %s\n", same ? "bitwise identical" : "DIFFERENT");
+    cross_resume(&p, 1, 2, ref1, TOTAL / 2 + 7);
+    cross_resume(&p, 2, 1, ref1, TOTAL / 3);
     gp_run_destroy(ref);
   }
+  gp_run_destroy(ref1);
   TEST_END();
 }

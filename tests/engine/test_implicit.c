@@ -220,6 +220,25 @@ static void repeat_and_resume(int threads) {
   unlink(path);
 }
 
+/* The solve is serial and its network in list order, so the thread count
+ * changes nothing here either. */
+static void threads_agree(void) {
+  gp_params p;
+  implicit_params(&p);
+  gp_error e;
+  gp_run *a = NULL, *b = NULL;
+  int done = 0;
+  CHECK_OK(gp_run_create(&p, 1, &a, &e), &e);
+  CHECK_OK(gp_run_create(&p, 2, &b, &e), &e);
+  if (a && b) {
+    CHECK_OK(gp_run_advance(a, 1200, NULL, NULL, &done, &e), &e);
+    CHECK_OK(gp_run_advance(b, 1200, NULL, NULL, &done, &e), &e);
+    CHECK(ck_runs_equal(a, b));
+  }
+  gp_run_destroy(a);
+  gp_run_destroy(b);
+}
+
 int main(void) {
   params_rules();
   chain_stability();
@@ -231,5 +250,6 @@ int main(void) {
   piston_records();
   repeat_and_resume(1);
   repeat_and_resume(2);
+  threads_agree();
   TEST_END();
 }

@@ -1,6 +1,6 @@
 /* Repeatability: the same parameters and seed give a bitwise identical
- * trajectory (1 thread twice, 2 threads twice); 1 and 2 threads agree to
- * 1e-9 relative after 300 steps (the sums are added in another order).
+ * trajectory (1 thread twice, 2 threads twice), and 1 and 2 threads give
+ * the same one (forces.c sums each grain's pairs in list order).
  * The threads' buffers start on cache lines and fill whole ones. */
 #include <math.h>
 #include <stdint.h>
@@ -50,16 +50,8 @@ int main(void) {
   gp_sim_destroy(b);
   gp_sim_destroy(c);
   gp_sim_destroy(d);
-  gp_sim *s1 = run(1, 300), *s2 = run(2, 300);
-  double dx = 0, dv = 0, vmax = 0;
-  for (size_t i = 0; i < s1->n; i++) /* grains are in the same order: same rebuild steps */
-    for (int k = 0; k < 3; k++) {
-      dx = fmax(dx, fabs(s1->x[i][k] - s2->x[i][k]));
-      dv = fmax(dv, fabs(s1->v[i][k] - s2->v[i][k]));
-      vmax = fmax(vmax, fabs(s1->v[i][k]));
-    }
-  CHECK(dx <= 1e-9);
-  CHECK(dv <= 1e-9 * fmax(vmax, 1e-3));
+  gp_sim *s1 = run(1, steps), *s2 = run(2, steps);
+  CHECK(same(s1, s2));
   gp_sim_destroy(s1);
   gp_sim_destroy(s2);
   TEST_END();

@@ -1,8 +1,9 @@
 /* model/forces.c: the fast force loop.  Pairs from the Verlet list are split in
- * contiguous chunks, one per thread, each thread summing into its own
- * buffer; the per-grain pass then adds the buffers in thread order, the
- * plate, piston and far-wall contacts and gravity.  The summation order is
- * fixed for a given thread count, so runs are bitwise repeatable. */
+ * contiguous chunks, one per thread, each pair's force written to the
+ * slots of its two ends (gp_nlist.ef); the per-grain pass then sums each
+ * grain's ends, which are in list order and side by side, and adds the plate, piston and far-wall
+ * contacts and gravity.  No sum depends on how the work is split, so a run
+ * is bitwise the same on any number of threads. */
 #include <math.h>
 #include <omp.h>
 #include <string.h>
@@ -35,6 +36,16 @@ static void push_record(gp_tbuf *tb, uint32_t i, uint32_t j, int kind, double ov
   memcpy(r->f, F, sizeof r->f);
   memcpy(r->branch, branch, sizeof r->branch);
   memcpy(r->c, c, sizeof r->c);
+}
+
+/* A piston contact's x force into the thread's list: combine sums the
+ * lists in grain order, whatever the split. */
+static void push_piston(gp_tbuf *tb, double fx) {
+  if (tb->npist == tb->cappist) {
+    tb->cappist = tb->cappist ? 2 * tb->cappist : 256;
+    tb->pist = gp_realloc(tb->pist, tb->cappist * sizeof *tb->pist, "piston contacts");
+  }
+  tb->pist[tb->npist++] = fx;
 }
 
 /* The block kernel runs inside gp_forces_in_region, compiled for the
@@ -76,7 +87,7 @@ static __attribute__((noinline)) void wall_contact(const gp_sim *s, const gp_law
     tb->ov_kind = kind;
   }
   tb->ncontacts++;
-  if (kind == GP_CONTACT_PISTON) tb->piston_fx += F[0]; /* the push on the grains */
+  if (kind == GP_CONTACT_PISTON) push_piston(tb, F[0]); /* the push on the grains */
   if (s->record) {
     double c[3], br[3];
     for (int a = 0; a < 3; a++) {
@@ -93,16 +104,13 @@ typedef struct pair_result {
   double max_ov;
   uint32_t ov_i, ov_j;
   size_t ncontacts;
-  uint32_t gmin, gmax; /* the grains whose buffer entries it wrote lie in gmin..gmax */
 } pair_result;
 
-/* Step 1: zero the thread's scalars.  Its force and torque buffers are
- * zero already: allocated zeroed, and zeroed again by the per-grain pass
- * that reads them (grains_pass), which saves a pass over them a step. */
+/* Step 1: zero the thread's scalars and lists. */
 GP_HOT_INLINE void tbuf_reset(gp_tbuf *tb) {
   tb->nrec = 0;
   tb->ndp = 0;
-  tb->piston_fx = 0;
+  tb->npist = 0;
   tb->max_overlap = 0;
   tb->ncontacts = 0;
   tb->bad = -1;
@@ -123,14 +131,24 @@ static void push_dpair(gp_tbuf *tb, uint32_t i, uint32_t j, double nx, double ny
   d->n[2] = nz;
 }
 
-/* Step 2: the thread's share lo..hi-1 of the pair list into its buffers.
+/* 1 when the evaluation runs on one thread that sums into s->sf, s->stq
+ * (sized by gp_sim_prepare_threads for threads == 1); else the pairs'
+ * ends take the forces.  Both give the same bits. */
+static inline int one_thread(const gp_sim *s) {
+  return s->threads == 1 && omp_get_num_threads() == 1 && s->sf_n == s->n;
+}
+
+/* Step 2: the thread's share lo..hi-1 of the pair list into the pairs' slots.
  * A law the block kernel takes (gp_law_blockable) gathers the touching
  * pairs into a block, runs the law on the block and scatters in pair
  * order; any other law goes pair by pair through gp_contact_law. */
 GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t lo,
                                size_t hi, gp_tbuf *tb, pair_result *o) {
   const double W = s->box[1], halfW = 0.5 * W, dt = s->dt, mu_r = s->p.mu_r;
-  double (*restrict tf)[3] = tb->f, (*restrict tt)[3] = tb->tq;
+  double (*restrict ef)[6] = s->nl.ef;
+  const uint32_t (*restrict epos)[2] = (const uint32_t (*)[2])s->nl.epos;
+  /* one thread: straight into the grains' sums, in the same order */
+  double (*restrict tf)[3] = one_thread(s) ? s->sf : NULL, (*restrict tt)[3] = s->stq;
   const double (*restrict x)[3] = (const double (*)[3])s->x;
   const double *restrict r = s->r;
   const int record = s->record, implicit = s->implicit;
@@ -141,7 +159,7 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
   const double (*restrict w)[3] = (const double (*)[3])s->w;
   /* the thread's running results in locals: the force stores below may alias *tb */
   double max_ov = 0;
-  uint32_t ov_i = 0, ov_j = 0, gmin = UINT32_MAX, gmax = 0;
+  uint32_t ov_i = 0, ov_j = 0;
   size_t ncontacts = 0;
   if (gp_law_blockable(law)) {
     /* gather touching pairs into a block, run the law on the block, scatter in pair order */
@@ -162,7 +180,11 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
         const double ri = r[i] < rcap ? r[i] : rcap, rj = r[j] < rcap ? r[j] : rcap;
         const double rs = ri + rj;
         const int touch = r2 < rs * rs;
-        if (touching[k] && !touch) memset(&hist[k], 0, sizeof hist[k]); /* the contact opened */
+        if (touching[k] && !touch) { /* the contact opened */
+          memset(&hist[k], 0, sizeof hist[k]);
+          memset(ef[epos[k][0]], 0, sizeof ef[0]);
+          memset(ef[epos[k][1]], 0, sizeof ef[0]);
+        }
         touching[k] = (unsigned char)touch;
         B.dx[nb] = d[0];
         B.dy[nb] = d[1];
@@ -196,12 +218,40 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
         B.hrz[e] = h->r[2];
       }
       gp_contact_block(law, mu_r, dt, nb, &B);
+      if (tf) /* one thread: into the grains' sums */
+        for (int e = 0; e < nb; e++) {
+          const uint32_t i = bi[e], j = bj[e];
+          tf[i][0] += B.Fx[e];
+          tf[i][1] += B.Fy[e];
+          tf[i][2] += B.Fz[e];
+          tf[j][0] -= B.Fx[e];
+          tf[j][1] -= B.Fy[e];
+          tf[j][2] -= B.Fz[e];
+          tt[i][0] += B.tPx[e];
+          tt[i][1] += B.tPy[e];
+          tt[i][2] += B.tPz[e];
+          tt[j][0] += B.tIx[e];
+          tt[j][1] += B.tIy[e];
+          tt[j][2] += B.tIz[e];
+        }
+      else /* into the pairs' ends */
+        for (int e = 0; e < nb; e++) {
+          double *a = ef[epos[bk[e]][0]], *b = ef[epos[bk[e]][1]];
+          a[0] = B.Fx[e];
+          a[1] = B.Fy[e];
+          a[2] = B.Fz[e];
+          a[3] = B.tPx[e];
+          a[4] = B.tPy[e];
+          a[5] = B.tPz[e];
+          b[0] = -B.Fx[e]; /* x + -F is x - F exactly */
+          b[1] = -B.Fy[e];
+          b[2] = -B.Fz[e];
+          b[3] = B.tIx[e];
+          b[4] = B.tIy[e];
+          b[5] = B.tIz[e];
+        }
       for (int e = 0; e < nb; e++) {
         const uint32_t i = bi[e], j = bj[e];
-        gmin = i < gmin ? i : gmin;
-        gmin = j < gmin ? j : gmin;
-        gmax = i > gmax ? i : gmax;
-        gmax = j > gmax ? j : gmax;
         gp_hist *h = &hist[bk[e]];
         h->t[0] = B.htx[e];
         h->t[1] = B.hty[e];
@@ -210,18 +260,6 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
         h->r[1] = B.hry[e];
         h->r[2] = B.hrz[e];
         const double F[3] = {B.Fx[e], B.Fy[e], B.Fz[e]};
-        tf[i][0] += F[0];
-        tf[i][1] += F[1];
-        tf[i][2] += F[2];
-        tf[j][0] -= F[0];
-        tf[j][1] -= F[1];
-        tf[j][2] -= F[2];
-        tt[i][0] += B.tPx[e];
-        tt[i][1] += B.tPy[e];
-        tt[i][2] += B.tPz[e];
-        tt[j][0] += B.tIx[e];
-        tt[j][1] += B.tIy[e];
-        tt[j][2] += B.tIz[e];
         const double delta = B.delta[e], ov = B.ov[e];
         if (ov > max_ov) {
           max_ov = ov;
@@ -251,6 +289,8 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
         if (touching[k]) {
           touching[k] = 0;
           memset(&hist[k], 0, sizeof hist[k]);
+          memset(ef[epos[k][0]], 0, sizeof ef[0]);
+          memset(ef[epos[k][1]], 0, sizeof ef[0]);
         }
         continue;
       }
@@ -260,17 +300,21 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
       const double reff = ri * rj / rs;
       double F[3], tP[3], tI[3];
       touching[k] = 1;
-      gmin = i < gmin ? i : gmin;
-      gmin = j < gmin ? j : gmin;
-      gmax = i > gmax ? i : gmax;
-      gmax = j > gmax ? j : gmax;
       gp_contact_law(law, nv, delta, inv, aP, aI, v[i], w[i], v[j], w[j], reff, mu_r, dt,
                      &hist[k], F, tP, tI);
+      double *ea = ef[epos[k][0]], *eb = ef[epos[k][1]];
       for (int a = 0; a < 3; a++) {
-        tf[i][a] += F[a];
-        tf[j][a] -= F[a];
-        tt[i][a] += tP[a];
-        tt[j][a] += tI[a];
+        if (tf) {
+          tf[i][a] += F[a];
+          tf[j][a] -= F[a];
+          tt[i][a] += tP[a];
+          tt[j][a] += tI[a];
+        } else {
+          ea[a] = F[a];
+          ea[3 + a] = tP[a];
+          eb[a] = -F[a];
+          eb[3 + a] = tI[a];
+        }
       }
       const double ov = delta / (2.0 * (ri < rj ? ri : rj));
       if (ov > max_ov) {
@@ -291,8 +335,6 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
   o->ov_i = ov_i;
   o->ov_j = ov_j;
   o->ncontacts = ncontacts;
-  o->gmin = gmin;
-  o->gmax = gmax;
 }
 
 
@@ -371,7 +413,7 @@ GP_HOT_INLINE void wall_blocks(gp_sim *s, const gp_law *law, const wall_entry *w
         tb->ov_kind = q->kind;
       }
       tb->ncontacts++;
-      if (q->kind == GP_CONTACT_PISTON) tb->piston_fx += F[0]; /* the push on the grains */
+      if (q->kind == GP_CONTACT_PISTON) push_piston(tb, F[0]); /* the push on the grains */
       if (s->record) {
         const double *nw = wall_normal[q->kind - 1];
         double c[3], br[3];
@@ -386,14 +428,17 @@ GP_HOT_INLINE void wall_blocks(gp_sim *s, const gp_law *law, const wall_entry *w
 }
 
 /* Step 3 (after the barrier), the per-grain pass over this thread's share
- * of the grains (gp_share, the step loop's drift has the same): the
- * threads' buffers added in thread order, the plate, piston and far-wall
+ * of the grains (gp_share, the step loop's drift has the same): each
+ * grain's touching pairs summed in list order, the plate, piston and far-wall
  * contacts, gravity, the closing half kick when step_end, and the health
  * check.  Ends with a barrier. */
 GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_t step,
                                int step_end, gp_tbuf *tb, int tid, int nth) {
   const double (*restrict x)[3] = (const double (*)[3])s->x;
   const double *restrict r = s->r;
+  const double (*restrict ef)[6] = (const double (*)[6])s->nl.ef;
+  const uint32_t *restrict gstart = s->nl.gstart;
+  double (*restrict sf)[3] = one_thread(s) ? s->sf : NULL, (*restrict stq)[3] = s->stq;
   const double g = gp_sim_gravity_at(s, step);
   const double xp = gp_sim_piston_at(s, step);
   const double vp = gp_sim_piston_speed_at(s, step);
@@ -410,17 +455,34 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_
     int nwe = 0;
     for (size_t i = c0; i < c1; i++) {
       double *fi = f[i - c0], *ti = t[i - c0];
-      fi[0] = fi[1] = fi[2] = ti[0] = ti[1] = ti[2] = 0;
-      for (int b = 0; b < s->ntb; b++) {
-        if (i < s->tb[b].gmin || i > s->tb[b].gmax) continue; /* untouched: zero */
-        double *bf = s->tb[b].f[i], *bt = s->tb[b].tq[i];
-        for (int a = 0; a < 3; a++) {
-          fi[a] += bf[a];
-          ti[a] += bt[a];
-          bf[a] = 0; /* ready for the next evaluation */
-          bt[a] = 0;
+      double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0;
+      if (sf) { /* one thread: the sums are made (and zeroed for the next time) */
+        f0 = sf[i][0];
+        f1 = sf[i][1];
+        f2 = sf[i][2];
+        t0 = stq[i][0];
+        t1 = stq[i][1];
+        t2 = stq[i][2];
+        memset(sf[i], 0, sizeof sf[i]);
+        memset(stq[i], 0, sizeof stq[i]);
+      } else {
+        /* every end, the open pairs' zero (x + 0 is x: the sums start at +0) */
+        for (uint32_t e = gstart[i]; e < gstart[i + 1]; e++) {
+          const double *c = ef[e];
+          f0 += c[0];
+          f1 += c[1];
+          f2 += c[2];
+          t0 += c[3];
+          t1 += c[4];
+          t2 += c[5];
         }
       }
+      fi[0] = f0;
+      fi[1] = f1;
+      fi[2] = f2;
+      ti[0] = t0;
+      ti[1] = t1;
+      ti[2] = t2;
       /* the radius min(r, rcap) of the growth phase (r itself once it is over) */
       const double ri = r[i] < rcap ? r[i] : rcap;
       unsigned char *wt = s->wall_touch[i];
@@ -478,10 +540,11 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_
 GP_HOT_INLINE int combine(gp_sim *s, int tid, int step_end) {
   double piston_fx = 0, max_overlap = 0;
   long bad = -1;
-  if (s->implicit) piston_fx = s->dm.piston_corr; /* the solve's part of the push */
+  for (int b = 0; b < s->ntb; b++) /* in grain order: the same sum on any split */
+    for (size_t k = 0; k < s->tb[b].npist; k++) piston_fx += s->tb[b].pist[k];
+  if (s->implicit) piston_fx = s->dm.piston_corr + piston_fx; /* the solve's part of the push */
   for (int b = 0; b < s->ntb; b++) {
     const gp_tbuf *q = &s->tb[b];
-    piston_fx += q->piston_fx;
     if (q->max_overlap > max_overlap) max_overlap = q->max_overlap;
     if (bad < 0 && q->bad >= 0) bad = q->bad;
   }
@@ -500,14 +563,21 @@ GP_HOT_INLINE int combine(gp_sim *s, int tid, int step_end) {
         s->ov_j = q->ov_j;
         s->ov_kind = q->ov_kind;
       }
-      if (s->record) {
-        if (s->nrec + q->nrec > s->caprec) {
-          s->caprec = 2 * (s->nrec + q->nrec);
-          s->rec = gp_realloc(s->rec, s->caprec * sizeof *s->rec, "contacts");
-        }
-        if (q->nrec) memcpy(s->rec + s->nrec, q->rec, q->nrec * sizeof *q->rec);
-        s->nrec += q->nrec;
+      if (s->record && s->nrec + q->nrec > s->caprec) {
+        s->caprec = 2 * (s->nrec + q->nrec);
+        s->rec = gp_realloc(s->rec, s->caprec * sizeof *s->rec, "contacts");
       }
+      s->nrec += q->nrec;
+    }
+    if (s->record) { /* the pairs in list order, then the walls in grain order */
+      size_t at = 0;
+      for (int part = 0; part < 2; part++)
+        for (int b = 0; b < s->ntb; b++) {
+          const gp_tbuf *q = &s->tb[b];
+          const size_t from = part ? q->nrec_pairs : 0, to = part ? q->nrec : q->nrec_pairs;
+          if (to > from) memcpy(s->rec + at, q->rec + from, (to - from) * sizeof *q->rec);
+          at += to - from;
+        }
     }
     if (step_end) {
       s->pf_sum += s->piston_fx;
@@ -535,8 +605,7 @@ GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
     tb->ov_kind = GP_CONTACT_PAIR;
   }
   tb->ncontacts = pr.ncontacts;
-  tb->gmin = pr.gmin;
-  tb->gmax = pr.gmax;
+  tb->nrec_pairs = tb->nrec;
 #pragma omp barrier
   grains_pass(s, &law, rcap, step, step_end, tb, tid, nth);
   if (s->implicit) {

@@ -92,15 +92,16 @@ GP_HOT_INLINE double apply_pairs(const gp_sim *s, double c, size_t ld, const dou
   const double *restrict px = p, *restrict py = p + ld, *restrict pz = p + 2 * ld;
   double *restrict yx = y, *restrict yy = y + ld, *restrict yz = y + 2 * ld;
   double acc[4] = {0, 0, 0, 0};
+  size_t lane = 0; /* counted across the threads' lists: the same sums on any split */
   for (int b = 0; b < s->ntb; b++) {
     const gp_dpair *restrict dp = s->tb[b].dp;
     const size_t nd = s->tb[b].ndp;
-    for (size_t k = 0; k < nd; k++) {
+    for (size_t k = 0; k < nd; k++, lane++) {
       const uint32_t i = dp[k].i, j = dp[k].j;
       const double n0 = dp[k].n[0], n1 = dp[k].n[1], n2 = dp[k].n[2];
       const double u = n0 * (px[i] - px[j]) + n1 * (py[i] - py[j]) + n2 * (pz[i] - pz[j]);
       const double t = c * u;
-      acc[k & 3] += t * u;
+      acc[lane & 3] += t * u;
       yx[i] += t * n0;
       yy[i] += t * n1;
       yz[i] += t * n2;

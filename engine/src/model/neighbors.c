@@ -148,6 +148,28 @@ static void push_pair(gp_nlist *nl, uint32_t i, uint32_t j) {
   nl->npairs++;
 }
 
+/* Each grain's pair ends in list order (gp_nlist.gstart, epos), and room
+ * for their forces, zero: a counting sort of the 2 npairs ends. */
+static void build_grain_ends(gp_nlist *nl, size_t n) {
+  gp_free(nl->ef);
+  gp_free(nl->gstart);
+  gp_free(nl->epos);
+  const size_t np = nl->npairs;
+  nl->ef = gp_calloc(np ? 2 * np : 1, sizeof *nl->ef, "pair end forces"); /* open: zero */
+  nl->gstart = gp_calloc(n + 1, sizeof *nl->gstart, "grain pair starts");
+  nl->epos = gp_malloc((np ? np : 1) * sizeof *nl->epos, "pair ends");
+  for (size_t k = 0; k < np; k++) {
+    nl->gstart[nl->pair[k][0] + 1]++;
+    nl->gstart[nl->pair[k][1] + 1]++;
+  }
+  for (size_t i = 0; i < n; i++) nl->gstart[i + 1] += nl->gstart[i];
+  uint32_t *fill = gp_malloc((n ? n : 1) * sizeof *fill, "grain pair fill");
+  memcpy(fill, nl->gstart, n * sizeof *fill);
+  for (size_t k = 0; k < np; k++)
+    for (int side = 0; side < 2; side++) nl->epos[k][side] = fill[nl->pair[k][side]]++;
+  gp_free(fill);
+}
+
 void gp_nlist_build(gp_sim *s) {
   gp_nlist *nl = &s->nl;
   size_t n = s->n;
@@ -224,6 +246,7 @@ void gp_nlist_build(gp_sim *s) {
   gp_free(nl->touching);
   nl->hist = gp_calloc(nl->npairs ? nl->npairs : 1, sizeof *nl->hist, "pair history");
   nl->touching = gp_calloc(nl->npairs ? nl->npairs : 1, 1, "pair touching");
+  build_grain_ends(nl, n);
   nl->valid = 1;
 }
 

@@ -1,8 +1,8 @@
 /* model/state.c: what every part of the model reads of a gp_sim besides
  * its arrays: the kinematics of gravity and the piston as functions of the
  * step counter (docs/physics.md), and the allocation of the grain arrays
- * and of the force loop's per-thread buffers.  No physics of contacts, no
- * stepping (sim.c), no I/O. */
+ * and of the force loop's per-thread lists and one-thread sums.  No
+ * physics of contacts, no stepping (sim.c), no I/O. */
 #include <math.h>
 #include <string.h>
 
@@ -47,21 +47,22 @@ double gp_sim_piston_x(const gp_sim *s) { return gp_sim_piston_at(s, s->step); }
 
 void gp_sim_prepare_threads(gp_sim *s) {
   if (s->implicit) gp_implicit_prepare(s);
-  if (s->ntb == s->threads && s->tb && s->tb_n == s->n) return;
+  if (s->threads == 1 && s->sf_n != s->n) {
+    gp_free(s->sf);
+    gp_free(s->stq);
+    s->sf = gp_calloc(s->n ? s->n : 1, sizeof *s->sf, "one-thread forces");
+    s->stq = gp_calloc(s->n ? s->n : 1, sizeof *s->stq, "one-thread torques");
+    s->sf_n = s->n;
+  }
+  if (s->ntb == s->threads && s->tb) return;
   for (int t = 0; t < s->ntb; t++) {
-    gp_free(s->tb[t].f);
-    gp_free(s->tb[t].tq);
+    gp_free(s->tb[t].pist);
     gp_free(s->tb[t].rec);
     gp_free(s->tb[t].dp);
   }
   gp_free(s->tb);
   s->ntb = s->threads;
-  s->tb_n = s->n;
   s->tb = gp_calloc_lines((size_t)s->ntb, sizeof *s->tb, "thread buffers");
-  for (int t = 0; t < s->ntb; t++) {
-    s->tb[t].f = gp_calloc(s->n ? s->n : 1, sizeof *s->tb[t].f, "thread forces");
-    s->tb[t].tq = gp_calloc(s->n ? s->n : 1, sizeof *s->tb[t].tq, "thread torques");
-  }
 }
 
 void gp_nlist_init(gp_nlist *nl) { memset(nl, 0, sizeof *nl); }
@@ -75,6 +76,9 @@ void gp_nlist_free(gp_nlist *nl) {
   gp_free(nl->cell_head);
   gp_free(nl->cell_next);
   gp_free(nl->order);
+  gp_free(nl->ef);
+  gp_free(nl->gstart);
+  gp_free(nl->epos);
   memset(nl, 0, sizeof *nl);
 }
 
@@ -93,12 +97,13 @@ void gp_sim_free_arrays(gp_sim *s) {
   gp_free(s->wall_touch);
   gp_nlist_free(&s->nl);
   for (int t = 0; t < s->ntb; t++) {
-    gp_free(s->tb[t].f);
-    gp_free(s->tb[t].tq);
+    gp_free(s->tb[t].pist);
     gp_free(s->tb[t].rec);
     gp_free(s->tb[t].dp);
   }
   gp_free(s->tb);
+  gp_free(s->sf);
+  gp_free(s->stq);
   gp_free(s->rec);
   gp_implicit_free(s);
 }

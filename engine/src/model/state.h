@@ -37,6 +37,14 @@ typedef struct gp_nlist {
   double cl[3];
   int *cell_head, *cell_next;
   int *order;         /* scratch permutation for sorting */
+  /* The pairs' forces, written by whichever thread computed the pair and
+   * summed per grain by the per-grain pass in list order, so the sums do
+   * not depend on how the threads split the work (forces.c).  Grain i's
+   * pair ends are gstart[i]..gstart[i+1]-1, in list order: ef[e] the force
+   * and torque on grain i, zero while the pair is open; pair k's two ends
+   * are epos[k][0] (its first grain's) and epos[k][1]. */
+  double (*ef)[6];
+  uint32_t *gstart, (*epos)[2];
 } gp_nlist;
 
 /* One touching pair and its unit normal (from j to i), the damping
@@ -69,14 +77,14 @@ typedef struct gp_damp {
  * share no line with the pointers the other threads read for every grain
  * of the per-grain pass (docs/performance.md, issue 11). */
 typedef struct gp_tbuf {
-  _Alignas(GP_CACHE_LINE) double (*f)[3];
-  double (*tq)[3];
-  gp_contact *rec;
+  _Alignas(GP_CACHE_LINE) gp_contact *rec;
   size_t nrec, caprec;
-  uint32_t gmin, gmax;     /* its pairs of the last evaluation wrote f, tq only in gmin..gmax */
+  size_t nrec_pairs;       /* rec[0..nrec_pairs-1] are pairs, the rest walls */
+  double *pist;            /* the piston contacts' x forces, in grain order */
+  size_t npist, cappist;
   gp_dpair *dp;            /* implicit_damping: this thread's touching pairs, in pair order */
   size_t ndp, capdp;
-  double piston_fx, max_overlap;
+  double max_overlap;
   size_t ncontacts;
   /* worst overlap (for the health message) and first bad grain */
   uint32_t ov_i, ov_j;
@@ -124,7 +132,11 @@ struct gp_sim {
   int threads;
   gp_tbuf *tb;
   int ntb;
-  size_t tb_n;         /* grains the thread buffers were sized for */
+  /* One thread adds its pairs straight into these (n entries, zero
+   * between evaluations: the per-grain pass zeroes what it reads), in the
+   * order the ends (gp_nlist.ef) are summed, so the bits are the same. */
+  double (*sf)[3], (*stq)[3];
+  size_t sf_n;
   int record;
   gp_contact *rec;
   size_t nrec, caprec;
