@@ -1,8 +1,12 @@
 /* Repeatability: the same parameters and seed give a bitwise identical
  * trajectory (1 thread twice, 2 threads twice), and 1 and 2 threads give
- * the same one (forces.c sums each grain's pairs in list order).
+ * the same one (forces.c sums each grain's pairs in list order), also when
+ * OpenMP gives a 2-thread sim fewer threads than it asked for (a call from
+ * inside a parallel region: the seams are then for another split and every
+ * pair goes through its ends).
  * The threads' buffers start on cache lines and fill whole ones. */
 #include <math.h>
+#include <omp.h>
 #include <stdint.h>
 #include <string.h>
 
@@ -35,6 +39,25 @@ static int same(const gp_sim *a, const gp_sim *b) {
          !memcmp(a->nl.hist, b->nl.hist, a->nl.npairs * sizeof *a->nl.hist);
 }
 
+/* run(2, steps) from one thread of a parallel region, nesting off: the
+ * force loop's region gets 1 thread where the sim asks for 2. */
+static gp_sim *run_nested(int64_t steps) {
+  gp_sim *s = NULL;
+  int inner = 0;
+  omp_set_max_active_levels(1);
+#pragma omp parallel num_threads(2)
+  {
+#pragma omp single
+    {
+      s = run(2, steps);
+#pragma omp parallel num_threads(2)
+      inner = omp_get_num_threads();
+    }
+  }
+  CHECK(inner == 1);
+  return s;
+}
+
 int main(void) {
   const int64_t steps = 3000;
   gp_sim *a = run(1, steps), *b = run(1, steps);
@@ -50,9 +73,11 @@ int main(void) {
   gp_sim_destroy(b);
   gp_sim_destroy(c);
   gp_sim_destroy(d);
-  gp_sim *s1 = run(1, steps), *s2 = run(2, steps);
+  gp_sim *s1 = run(1, steps), *s2 = run(2, steps), *s3 = run_nested(steps);
   CHECK(same(s1, s2));
+  CHECK(same(s1, s3));
   gp_sim_destroy(s1);
   gp_sim_destroy(s2);
+  gp_sim_destroy(s3);
   TEST_END();
 }

@@ -1,7 +1,9 @@
 /* model/forces.c: the fast force loop.  Pairs from the Verlet list are split in
- * contiguous chunks, one per thread, each pair's force written to the
- * slots of its two ends (gp_nlist.ef); the per-grain pass then sums each
- * grain's ends, which are in list order and side by side, and adds the plate, piston and far-wall
+ * contiguous chunks, one per thread.  A grain whose pairs all fall in one
+ * thread's chunk gets them added straight into its sum (gp_sim.sf), in
+ * list order; a grain on a seam between chunks gets them written to the
+ * slots of its pair ends (gp_nlist.ef), which the per-grain pass sums in
+ * list order too.  It then adds the plate, piston and far-wall
  * contacts and gravity.  No sum depends on how the work is split, so a run
  * is bitwise the same on any number of threads. */
 #include <math.h>
@@ -131,11 +133,15 @@ static void push_dpair(gp_tbuf *tb, uint32_t i, uint32_t j, double nx, double ny
   d->n[2] = nz;
 }
 
-/* 1 when the evaluation runs on one thread that sums into s->sf, s->stq
- * (sized by gp_sim_prepare_threads for threads == 1); else the pairs'
- * ends take the forces.  Both give the same bits. */
-static inline int one_thread(const gp_sim *s) {
-  return s->threads == 1 && omp_get_num_threads() == 1 && s->sf_n == s->n;
+/* The seam grains for this evaluation's split (gp_nlist.seam), or NULL
+ * when they were marked for another: then every pair goes to its ends,
+ * slower and the same bits. */
+static inline const unsigned char *seams(const gp_sim *s) {
+  const gp_nlist *nl = &s->nl;
+  return nl->seam_version == nl->version && nl->seam_nth == omp_get_num_threads() &&
+                 s->sf_n == s->n
+             ? nl->seam
+             : NULL;
 }
 
 /* Step 2: the thread's share lo..hi-1 of the pair list into the pairs' slots.
@@ -147,8 +153,9 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
   const double W = s->box[1], halfW = 0.5 * W, dt = s->dt, mu_r = s->p.mu_r;
   double (*restrict ef)[6] = s->nl.ef;
   const uint32_t (*restrict epos)[2] = (const uint32_t (*)[2])s->nl.epos;
-  /* one thread: straight into the grains' sums, in the same order */
-  double (*restrict tf)[3] = one_thread(s) ? s->sf : NULL, (*restrict tt)[3] = s->stq;
+  /* off the seams: straight into the grains' sums, in the same order */
+  const unsigned char *restrict seam = seams(s);
+  double (*restrict tf)[3] = s->sf, (*restrict tt)[3] = s->stq;
   const double (*restrict x)[3] = (const double (*)[3])s->x;
   const double *restrict r = s->r;
   const int record = s->record, implicit = s->implicit;
@@ -218,31 +225,33 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
         B.hrz[e] = h->r[2];
       }
       gp_contact_block(law, mu_r, dt, nb, &B);
-      if (tf) /* one thread: into the grains' sums */
-        for (int e = 0; e < nb; e++) {
-          const uint32_t i = bi[e], j = bj[e];
+      for (int e = 0; e < nb; e++) {
+        const uint32_t i = bi[e], j = bj[e];
+        if (seam && !seam[i]) {
           tf[i][0] += B.Fx[e];
           tf[i][1] += B.Fy[e];
           tf[i][2] += B.Fz[e];
-          tf[j][0] -= B.Fx[e];
-          tf[j][1] -= B.Fy[e];
-          tf[j][2] -= B.Fz[e];
           tt[i][0] += B.tPx[e];
           tt[i][1] += B.tPy[e];
           tt[i][2] += B.tPz[e];
-          tt[j][0] += B.tIx[e];
-          tt[j][1] += B.tIy[e];
-          tt[j][2] += B.tIz[e];
-        }
-      else /* into the pairs' ends */
-        for (int e = 0; e < nb; e++) {
-          double *a = ef[epos[bk[e]][0]], *b = ef[epos[bk[e]][1]];
+        } else {
+          double *a = ef[epos[bk[e]][0]];
           a[0] = B.Fx[e];
           a[1] = B.Fy[e];
           a[2] = B.Fz[e];
           a[3] = B.tPx[e];
           a[4] = B.tPy[e];
           a[5] = B.tPz[e];
+        }
+        if (seam && !seam[j]) {
+          tf[j][0] -= B.Fx[e];
+          tf[j][1] -= B.Fy[e];
+          tf[j][2] -= B.Fz[e];
+          tt[j][0] += B.tIx[e];
+          tt[j][1] += B.tIy[e];
+          tt[j][2] += B.tIz[e];
+        } else {
+          double *b = ef[epos[bk[e]][1]];
           b[0] = -B.Fx[e]; /* x + -F is x - F exactly */
           b[1] = -B.Fy[e];
           b[2] = -B.Fz[e];
@@ -250,6 +259,7 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
           b[4] = B.tIy[e];
           b[5] = B.tIz[e];
         }
+      }
       for (int e = 0; e < nb; e++) {
         const uint32_t i = bi[e], j = bj[e];
         gp_hist *h = &hist[bk[e]];
@@ -304,14 +314,17 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
                      &hist[k], F, tP, tI);
       double *ea = ef[epos[k][0]], *eb = ef[epos[k][1]];
       for (int a = 0; a < 3; a++) {
-        if (tf) {
+        if (seam && !seam[i]) {
           tf[i][a] += F[a];
-          tf[j][a] -= F[a];
           tt[i][a] += tP[a];
-          tt[j][a] += tI[a];
         } else {
           ea[a] = F[a];
           ea[3 + a] = tP[a];
+        }
+        if (seam && !seam[j]) {
+          tf[j][a] -= F[a];
+          tt[j][a] += tI[a];
+        } else {
           eb[a] = -F[a];
           eb[3 + a] = tI[a];
         }
@@ -438,7 +451,8 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_
   const double *restrict r = s->r;
   const double (*restrict ef)[6] = (const double (*)[6])s->nl.ef;
   const uint32_t *restrict gstart = s->nl.gstart;
-  double (*restrict sf)[3] = one_thread(s) ? s->sf : NULL, (*restrict stq)[3] = s->stq;
+  const unsigned char *restrict seam = seams(s);
+  double (*restrict sf)[3] = s->sf, (*restrict stq)[3] = s->stq;
   const double g = gp_sim_gravity_at(s, step);
   const double xp = gp_sim_piston_at(s, step);
   const double vp = gp_sim_piston_speed_at(s, step);
@@ -456,7 +470,7 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_
     for (size_t i = c0; i < c1; i++) {
       double *fi = f[i - c0], *ti = t[i - c0];
       double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0;
-      if (sf) { /* one thread: the sums are made (and zeroed for the next time) */
+      if (seam && !seam[i]) { /* off the seams: the sum is made (zeroed for the next time) */
         f0 = sf[i][0];
         f1 = sf[i][1];
         f2 = sf[i][2];
@@ -540,10 +554,10 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_
 GP_HOT_INLINE int combine(gp_sim *s, int tid, int step_end) {
   double piston_fx = 0, max_overlap = 0;
   long bad = -1;
-  for (int b = 0; b < s->ntb; b++) /* in grain order: the same sum on any split */
+  for (int b = 0; b < s->nteam; b++) /* in grain order: the same sum on any split */
     for (size_t k = 0; k < s->tb[b].npist; k++) piston_fx += s->tb[b].pist[k];
   if (s->implicit) piston_fx = s->dm.piston_corr + piston_fx; /* the solve's part of the push */
-  for (int b = 0; b < s->ntb; b++) {
+  for (int b = 0; b < s->nteam; b++) {
     const gp_tbuf *q = &s->tb[b];
     if (q->max_overlap > max_overlap) max_overlap = q->max_overlap;
     if (bad < 0 && q->bad >= 0) bad = q->bad;
@@ -554,7 +568,7 @@ GP_HOT_INLINE int combine(gp_sim *s, int tid, int step_end) {
     s->ncontacts = 0;
     s->bad = bad;
     s->nrec = 0;
-    for (int b = 0; b < s->ntb; b++) {
+    for (int b = 0; b < s->nteam; b++) {
       gp_tbuf *q = &s->tb[b];
       s->ncontacts += q->ncontacts;
       if (q->max_overlap > s->max_overlap) {
@@ -572,7 +586,7 @@ GP_HOT_INLINE int combine(gp_sim *s, int tid, int step_end) {
     if (s->record) { /* the pairs in list order, then the walls in grain order */
       size_t at = 0;
       for (int part = 0; part < 2; part++)
-        for (int b = 0; b < s->ntb; b++) {
+        for (int b = 0; b < s->nteam; b++) {
           const gp_tbuf *q = &s->tb[b];
           const size_t from = part ? q->nrec_pairs : 0, to = part ? q->nrec : q->nrec_pairs;
           if (to > from) memcpy(s->rec + at, q->rec + from, (to - from) * sizeof *q->rec);
@@ -590,6 +604,7 @@ GP_HOT_INLINE int combine(gp_sim *s, int tid, int step_end) {
 GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
   const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
   gp_tbuf *tb = &s->tb[tid];
+  if (tid == 0) s->nteam = nth; /* read after the barrier below */
   gp_law law;
   law_of(&s->p, &law);
   tbuf_reset(tb);

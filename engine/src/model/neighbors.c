@@ -170,6 +170,25 @@ static void build_grain_ends(gp_nlist *nl, size_t n) {
   gp_free(fill);
 }
 
+void gp_nlist_seams(gp_sim *s, int nth) {
+  gp_nlist *nl = &s->nl;
+  const size_t n = s->n, np = nl->npairs;
+  gp_free(nl->seam);
+  nl->seam = gp_calloc(n ? n : 1, 1, "seam grains");
+  int *own = gp_malloc((n ? n : 1) * sizeof *own, "seam owners");
+  for (size_t i = 0; i < n; i++) own[i] = -1;
+  for (int t = 0; t < nth; t++) /* the split of gp_forces_in_region */
+    for (size_t k = np * (size_t)t / (size_t)nth; k < np * (size_t)(t + 1) / (size_t)nth; k++)
+      for (int side = 0; side < 2; side++) {
+        const uint32_t g = nl->pair[k][side];
+        if (own[g] < 0) own[g] = t;
+        else if (own[g] != t) nl->seam[g] = 1;
+      }
+  gp_free(own);
+  nl->seam_nth = nth;
+  nl->seam_version = nl->version;
+}
+
 void gp_nlist_build(gp_sim *s) {
   gp_nlist *nl = &s->nl;
   size_t n = s->n;
@@ -247,6 +266,7 @@ void gp_nlist_build(gp_sim *s) {
   nl->hist = gp_calloc(nl->npairs ? nl->npairs : 1, sizeof *nl->hist, "pair history");
   nl->touching = gp_calloc(nl->npairs ? nl->npairs : 1, 1, "pair touching");
   build_grain_ends(nl, n);
+  nl->version++;
   nl->valid = 1;
 }
 

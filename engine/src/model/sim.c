@@ -224,6 +224,7 @@ gp_rc gp_sim_step(gp_sim *s, int64_t nsteps, gp_error *err) {
         {
           s->step = step; /* the rebuild records its step and piston position */
           gp_nlist_rebuild(s);
+          gp_nlist_seams(s, nth);
         }
       }
       int unhealthy = gp_forces_in_region(s, step, 1);

@@ -47,13 +47,15 @@ double gp_sim_piston_x(const gp_sim *s) { return gp_sim_piston_at(s, s->step); }
 
 void gp_sim_prepare_threads(gp_sim *s) {
   if (s->implicit) gp_implicit_prepare(s);
-  if (s->threads == 1 && s->sf_n != s->n) {
+  if (s->sf_n != s->n) {
     gp_free(s->sf);
     gp_free(s->stq);
-    s->sf = gp_calloc(s->n ? s->n : 1, sizeof *s->sf, "one-thread forces");
-    s->stq = gp_calloc(s->n ? s->n : 1, sizeof *s->stq, "one-thread torques");
+    s->sf = gp_calloc(s->n ? s->n : 1, sizeof *s->sf, "grain force sums");
+    s->stq = gp_calloc(s->n ? s->n : 1, sizeof *s->stq, "grain torque sums");
     s->sf_n = s->n;
   }
+  if (s->nl.valid && (s->nl.seam_version != s->nl.version || s->nl.seam_nth != s->threads))
+    gp_nlist_seams(s, s->threads);
   if (s->ntb == s->threads && s->tb) return;
   for (int t = 0; t < s->ntb; t++) {
     gp_free(s->tb[t].pist);
@@ -79,6 +81,7 @@ void gp_nlist_free(gp_nlist *nl) {
   gp_free(nl->ef);
   gp_free(nl->gstart);
   gp_free(nl->epos);
+  gp_free(nl->seam);
   memset(nl, 0, sizeof *nl);
 }
 

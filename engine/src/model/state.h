@@ -45,6 +45,14 @@ typedef struct gp_nlist {
    * are epos[k][0] (its first grain's) and epos[k][1]. */
   double (*ef)[6];
   uint32_t *gstart, (*epos)[2];
+  /* seam[i]: grain i has pairs in more than one thread's share of the list
+   * for seam_nth threads, so its pairs go to their ends; every other
+   * grain's pairs come from one thread, which adds them straight into the
+   * grain's sum (gp_sim.sf) in list order.  Valid while seam_version is
+   * version (counted by each build). */
+  unsigned char *seam;
+  int seam_nth;
+  uint64_t version, seam_version;
 } gp_nlist;
 
 /* One touching pair and its unit normal (from j to i), the damping
@@ -132,9 +140,13 @@ struct gp_sim {
   int threads;
   gp_tbuf *tb;
   int ntb;
-  /* One thread adds its pairs straight into these (n entries, zero
-   * between evaluations: the per-grain pass zeroes what it reads), in the
-   * order the ends (gp_nlist.ef) are summed, so the bits are the same. */
+  /* threads of the evaluation in progress, at most ntb (OpenMP may give
+   * fewer than asked): its lists are tb[0..nteam-1] */
+  int nteam;
+  /* The sums of the grains off the seams (gp_nlist.seam): their pairs add
+   * straight into these, in list order, like the ends are summed, so the
+   * bits are the same (n entries, zero between evaluations: the per-grain
+   * pass zeroes what it reads). */
   double (*sf)[3], (*stq)[3];
   size_t sf_n;
   int record;
@@ -162,6 +174,8 @@ size_t gp_nlist_set_history(gp_sim *s, size_t nrec, const uint32_t (*ids)[2],
 /* Build the pair list from s->nl.xref (no sorting, no history change except
  * transfer by ids).  Used by update and after a checkpoint load. */
 void gp_nlist_build(gp_sim *s);
+/* Mark the seam grains of the list for nth threads (gp_nlist.seam). */
+void gp_nlist_seams(gp_sim *s, int nth);
 
 /* Forces and torques at the current state, updating histories (forces.c). */
 void gp_forces_compute(gp_sim *s);
