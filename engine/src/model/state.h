@@ -79,11 +79,10 @@ typedef struct gp_damp {
   int64_t solves, unconverged;
 } gp_damp;
 
-/* Per-thread scratch of the force loop. */
-/* One thread's buffers and counters.  The array s->tb is cache-line
- * aligned and each entry a whole number of lines, so a thread's counters
- * share no line with the pointers the other threads read for every grain
- * of the per-grain pass (docs/performance.md, issue 11). */
+/* Per-thread scratch of the force loop: one thread's lists and counters.
+ * The array s->tb is cache-line aligned and each entry a whole number of
+ * lines, so no thread's counters share a line with another's (a false
+ * sharing that cost 2 threads 5%, docs/performance.md, issue 11). */
 typedef struct gp_tbuf {
   _Alignas(GP_CACHE_LINE) gp_contact *rec;
   size_t nrec, caprec;
