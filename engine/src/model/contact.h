@@ -222,6 +222,31 @@ static inline int gp_law_blockable(const gp_law *law) {
  * 1/dist (0 for a wall: no spring rotation), dv = v_P - v_I, wP, wI the
  * spins; the springs ht, hr are advanced; out: the force F on P, the
  * torques tP, tI. */
+/* A tangential spring of gp_contact_lane, sliding (u the sliding velocity)
+ * or rolling (u the rolling one): the history h turned with the contact
+ * (the rotation read off dv, inv = 1/|d|) and grown by dt u, the force
+ * -k h - gamma u, and both scaled to the Coulomb cap when it exceeds it. */
+GP_HOT_INLINE void gp_capped_spring(double k, double gamma, double cap, double dt, double inv,
+                                    double nx, double ny, double nz, const double dv[3],
+                                    const double u[3], double h[3], double Fo[3]) {
+  double hx = h[0], hy = h[1], hz = h[2];
+  const double rot = (hx * dv[0] + hy * dv[1] + hz * dv[2]) * inv;
+  hx += dt * (u[0] - rot * nx);
+  hy += dt * (u[1] - rot * ny);
+  hz += dt * (u[2] - rot * nz);
+  double Fx = -k * hx - gamma * u[0], Fy = -k * hy - gamma * u[1], Fz = -k * hz - gamma * u[2];
+  /* (0 + a) + b + c of gp_contact_law is a + b + c: a = Fx^2 >= 0 */
+  const double F2 = Fx * Fx + Fy * Fy + Fz * Fz;
+  const int slip = F2 > cap * cap;
+  const double sq = sqrt(slip ? F2 : 1.0), sc0 = cap / sq, sc = slip ? sc0 : 1.0;
+  Fo[0] = Fx * sc;
+  Fo[1] = Fy * sc;
+  Fo[2] = Fz * sc;
+  h[0] = hx * sc;
+  h[1] = hy * sc;
+  h[2] = hz * sc;
+}
+
 GP_HOT_INLINE void gp_contact_lane(const gp_law *law, double mu_r, double dt, double nx,
                                    double ny, double nz, double delta, double aP, double aI,
                                    double d, double inv, const double dv[3], const double wP[3],
@@ -241,48 +266,20 @@ GP_HOT_INLINE void gp_contact_lane(const gp_law *law, double mu_r, double dt, do
   const double fn = k_n * delta - gamma_n * vn;
   const double afn = fabs(fn);
   /* sliding */
-  const double cap_t = mu_t * afn;
-  double htx = ht[0], hty = ht[1], htz = ht[2];
-  const double rot = (htx * dvx + hty * dvy + htz * dvz) * inv;
-  htx += dt * (vtx - rot * nx);
-  hty += dt * (vty - rot * ny);
-  htz += dt * (vtz - rot * nz);
-  double Ftx = -k_t * htx - gamma_t * vtx, Fty = -k_t * hty - gamma_t * vty,
-         Ftz = -k_t * htz - gamma_t * vtz;
-  /* (0 + a) + b + c of gp_contact_law is a + b + c: a = Ftx^2 >= 0 */
-  const double F2 = Ftx * Ftx + Fty * Fty + Ftz * Ftz;
-  const int slip = F2 > cap_t * cap_t;
-  const double sq = sqrt(slip ? F2 : 1.0), sct = cap_t / sq, sc = slip ? sct : 1.0;
-  Ftx *= sc;
-  Fty *= sc;
-  Ftz *= sc;
-  ht[0] = htx * sc;
-  ht[1] = hty * sc;
-  ht[2] = htz * sc;
+  double Ft[3];
+  const double vt[3] = {vtx, vty, vtz};
+  gp_capped_spring(k_t, gamma_t, mu_t * afn, dt, inv, nx, ny, nz, dv, vt, ht, Ft);
+  const double Ftx = Ft[0], Fty = Ft[1], Ftz = Ft[2];
   F[0] = fn * nx + Ftx;
   F[1] = fn * ny + Fty;
   F[2] = fn * nz + Ftz;
   /* rolling */
   const double dwx = wPx - wIx, dwy = wPy - wIy, dwz = wPz - wIz;
-  const double vrolx = -d * (ny * dwz - nz * dwy), vroly = -d * (nz * dwx - nx * dwz),
-               vrolz = -d * (nx * dwy - ny * dwx);
-  const double cap_r = mu_r * afn;
-  double hrx = hr[0], hry = hr[1], hrz = hr[2];
-  const double rotr = (hrx * dvx + hry * dvy + hrz * dvz) * inv;
-  hrx += dt * (vrolx - rotr * nx);
-  hry += dt * (vroly - rotr * ny);
-  hrz += dt * (vrolz - rotr * nz);
-  double Frx = -k_r * hrx - gamma_r * vrolx, Fry = -k_r * hry - gamma_r * vroly,
-         Frz = -k_r * hrz - gamma_r * vrolz;
-  const double R2 = Frx * Frx + Fry * Fry + Frz * Frz;
-  const int roll = R2 > cap_r * cap_r;
-  const double sqr = sqrt(roll ? R2 : 1.0), scr0 = cap_r / sqr, scr = roll ? scr0 : 1.0;
-  Frx *= scr;
-  Fry *= scr;
-  Frz *= scr;
-  hr[0] = hrx * scr;
-  hr[1] = hry * scr;
-  hr[2] = hrz * scr;
+  const double vrol[3] = {-d * (ny * dwz - nz * dwy), -d * (nz * dwx - nx * dwz),
+                          -d * (nx * dwy - ny * dwx)};
+  double Fr[3];
+  gp_capped_spring(k_r, gamma_r, mu_r * afn, dt, inv, nx, ny, nz, dv, vrol, hr, Fr);
+  const double Frx = Fr[0], Fry = Fr[1], Frz = Fr[2];
   /* torques, as gp_contact_law */
   const double qPx = d * Frx - aP * Ftx, qPy = d * Fry - aP * Fty, qPz = d * Frz - aP * Ftz;
   const double qIx = -aI * Ftx - d * Frx, qIy = -aI * Fty - d * Fry, qIz = -aI * Ftz - d * Frz;
