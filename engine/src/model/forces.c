@@ -552,12 +552,13 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_
  * in s.  The buffers it reads are rewritten only after the next step's
  * first barrier, which thread 0 reaches last.  Returns the verdict. */
 GP_HOT_INLINE int combine(gp_sim *s, int tid, int step_end) {
+  const int nth = omp_get_num_threads(); /* this evaluation's lists: tb[0..nth-1] */
   double piston_fx = 0, max_overlap = 0;
   long bad = -1;
-  for (int b = 0; b < s->nteam; b++) /* in grain order: the same sum on any split */
+  for (int b = 0; b < nth; b++) /* in grain order: the same sum on any split */
     for (size_t k = 0; k < s->tb[b].npist; k++) piston_fx += s->tb[b].pist[k];
   if (s->implicit) piston_fx = s->dm.piston_corr + piston_fx; /* the solve's part of the push */
-  for (int b = 0; b < s->nteam; b++) {
+  for (int b = 0; b < nth; b++) {
     const gp_tbuf *q = &s->tb[b];
     if (q->max_overlap > max_overlap) max_overlap = q->max_overlap;
     if (bad < 0 && q->bad >= 0) bad = q->bad;
@@ -568,7 +569,7 @@ GP_HOT_INLINE int combine(gp_sim *s, int tid, int step_end) {
     s->ncontacts = 0;
     s->bad = bad;
     s->nrec = 0;
-    for (int b = 0; b < s->nteam; b++) {
+    for (int b = 0; b < nth; b++) {
       gp_tbuf *q = &s->tb[b];
       s->ncontacts += q->ncontacts;
       if (q->max_overlap > s->max_overlap) {
@@ -586,7 +587,7 @@ GP_HOT_INLINE int combine(gp_sim *s, int tid, int step_end) {
     if (s->record) { /* the pairs in list order, then the walls in grain order */
       size_t at = 0;
       for (int part = 0; part < 2; part++)
-        for (int b = 0; b < s->nteam; b++) {
+        for (int b = 0; b < nth; b++) {
           const gp_tbuf *q = &s->tb[b];
           const size_t from = part ? q->nrec_pairs : 0, to = part ? q->nrec : q->nrec_pairs;
           if (to > from) memcpy(s->rec + at, q->rec + from, (to - from) * sizeof *q->rec);
@@ -604,7 +605,6 @@ GP_HOT_INLINE int combine(gp_sim *s, int tid, int step_end) {
 GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
   const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
   gp_tbuf *tb = &s->tb[tid];
-  if (tid == 0) s->nteam = nth; /* read after the barrier below */
   gp_law law;
   law_of(&s->p, &law);
   tbuf_reset(tb);

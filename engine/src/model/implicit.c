@@ -19,6 +19,7 @@
  * The loops run in a fixed order (pairs in list order, thread buffers in
  * thread order), so a run is bitwise repeatable for its thread count. */
 #include <math.h>
+#include <omp.h>
 #include <string.h>
 
 #include "grainpress/alloc.h"
@@ -93,7 +94,7 @@ GP_HOT_INLINE double apply_pairs(const gp_sim *s, double c, size_t ld, const dou
   double *restrict yx = y, *restrict yy = y + ld, *restrict yz = y + 2 * ld;
   double acc[4] = {0, 0, 0, 0};
   size_t lane = 0; /* counted across the threads' lists: the same sums on any split */
-  for (int b = 0; b < s->nteam; b++) {
+  for (int b = 0, nb = omp_get_num_threads(); b < nb; b++) { /* this evaluation's lists */
     const gp_dpair *restrict dp = s->tb[b].dp;
     const size_t nd = s->tb[b].ndp;
     for (size_t k = 0; k < nd; k++, lane++) {
@@ -141,7 +142,7 @@ static void preconditioner(const gp_sim *s, double c, size_t ld, const double *r
     yz[i] = 0;
     zz[i] = dg[2 * ld + i];
   }
-  for (int b = 0; b < s->nteam; b++) {
+  for (int b = 0, nb = omp_get_num_threads(); b < nb; b++) {
     const gp_dpair *dp = s->tb[b].dp;
     for (size_t k = 0; k < s->tb[b].ndp; k++) {
       const double *nv = dp[k].n;
@@ -204,7 +205,7 @@ GP_HOT_INLINE double pass_update(size_t ld, int update, double alpha, const doub
 static void correct_records(gp_sim *s, double gamma) {
   const double *dv = s->dm.dv;
   const size_t ld = s->dm.ld;
-  for (int b = 0; b < s->nteam; b++) {
+  for (int b = 0, nb = omp_get_num_threads(); b < nb; b++) {
     gp_tbuf *tb = &s->tb[b];
     for (size_t k = 0; k < tb->nrec; k++) {
       gp_contact *c = &tb->rec[k];

@@ -137,11 +137,10 @@ struct gp_sim {
   gp_damp dm;
 
   int threads;
+  /* ntb lists; an evaluation uses tb[0..omp_get_num_threads()-1] (OpenMP
+   * may give its region fewer threads than asked) */
   gp_tbuf *tb;
   int ntb;
-  /* threads of the evaluation in progress, at most ntb (OpenMP may give
-   * fewer than asked): its lists are tb[0..nteam-1] */
-  int nteam;
   /* The sums of the grains off the seams (gp_nlist.seam): their pairs add
    * straight into these, in list order, like the ends are summed, so the
    * bits are the same (n entries, zero between evaluations: the per-grain
