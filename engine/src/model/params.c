@@ -128,6 +128,12 @@ static int in_range(const gp_param_info *in, double v) {
   return in->min_exclusive ? v > in->min : v >= in->min;
 }
 
+/* A field left 0 (derived) gets a value its table range allows, as a set
+ * one must: a derived dt of 0 or an s_max of 1e31 is refused, not run. */
+static int derived_in_range(const gp_param_info *in, double set, double v) {
+  return set != 0 || (v != 0 && in_range(in, v));
+}
+
 gp_rc gp_params_set(gp_params *p, const char *name, const char *value, gp_error *err) {
   const gp_param_info *in = gp_params_find(name);
   if (!in) return gp_error_set(err, GP_ERR_INVALID, "unknown parameter '%s'", name);
@@ -295,11 +301,12 @@ gp_rc gp_params_resolve(gp_params *p, gp_error *err) {
   double bound = gp_params_dt_bound(&q);
   const int implicit = gp_params_implicit(&q);
   if (q.dt == 0) q.dt = (implicit ? GP_IMPLICIT_DT_SHARE : 0.8) * bound;
-  if (p->dt == 0 && !(q.dt > 0 && q.dt <= gp_params_find("dt")->max))
+  const gp_param_info *dt_info = gp_params_find("dt");
+  if (!derived_in_range(dt_info, p->dt, q.dt))
     return gp_error_set(err, GP_ERR_INVALID,
                         "dt = %g, derived from the stability bound %g of k_n = %g, gamma_n = %g: "
                         "must be in (0, %g]; set dt",
-                        q.dt, bound, q.k_n, q.gamma_n, gp_params_find("dt")->max);
+                        q.dt, bound, q.k_n, q.gamma_n, dt_info->max);
   if (q.dt > bound)
     return gp_error_set(err, GP_ERR_INVALID,
                         "dt = %g: above the stability bound %.4g of velocity Verlet for the "
@@ -326,16 +333,15 @@ gp_rc gp_params_resolve(gp_params *p, gp_error *err) {
   if (X_min < X_window) X_min = X_window;
   if (q.X == 0) q.X = ceil(q.s_max + L_reach + 6.0 * q.D * (1.0 - q.phi0) + 2.0 * q.D);
   if (q.X < X_window) q.X = ceil(X_window);
-  /* A derived s_max or X can leave its own range: phi0 = 1e-30 asks for a
-   * travel of 1e31 (found by fuzz_jobfile, an overflow counting lattice
-   * sites).  A derived field answers to the table, as a set one does. */
+  /* phi0 = 1e-30 asks for a travel of 1e31 (found by fuzz_jobfile, an
+   * overflow counting lattice sites) */
   const gp_param_info *s_info = gp_params_find("s_max"), *x_info = gp_params_find("X");
-  if (p->s_max == 0 && !in_range(s_info, q.s_max))
+  if (!derived_in_range(s_info, p->s_max, q.s_max))
     return gp_error_set(err, GP_ERR_INVALID,
                         "s_max = %.6g, derived from L_stop = %g and phi0 = %g: must be <= %g; "
                         "set s_max, or use a larger phi0",
                         q.s_max, q.L_stop, q.phi0, s_info->max);
-  if (p->X == 0 && !in_range(x_info, q.X))
+  if (!derived_in_range(x_info, p->X, q.X))
     return gp_error_set(err, GP_ERR_INVALID,
                         "X = %.6g, derived from s_max = %g and a plug of up to %g: must be <= "
                         "%g; use a smaller s_max or L_stop",
