@@ -144,6 +144,13 @@ static inline const unsigned char *seams(const gp_sim *s) {
              : NULL;
 }
 
+/* A pair that opened: no history, and its ends sum as zero. */
+GP_HOT_INLINE void pair_opened(gp_hist *h, double (*ef)[6], const uint32_t epos[2]) {
+  memset(h, 0, sizeof *h);
+  memset(ef[epos[0]], 0, sizeof ef[0]);
+  memset(ef[epos[1]], 0, sizeof ef[0]);
+}
+
 /* Step 2: the thread's share lo..hi-1 of the pair list into the pairs' slots.
  * A law the block kernel takes (gp_law_blockable) gathers the touching
  * pairs into a block, runs the law on the block and scatters in pair
@@ -187,11 +194,7 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
         const double ri = r[i] < rcap ? r[i] : rcap, rj = r[j] < rcap ? r[j] : rcap;
         const double rs = ri + rj;
         const int touch = r2 < rs * rs;
-        if (touching[k] && !touch) { /* the contact opened */
-          memset(&hist[k], 0, sizeof hist[k]);
-          memset(ef[epos[k][0]], 0, sizeof ef[0]);
-          memset(ef[epos[k][1]], 0, sizeof ef[0]);
-        }
+        if (touching[k] && !touch) pair_opened(&hist[k], ef, epos[k]);
         touching[k] = (unsigned char)touch;
         B.dx[nb] = d[0];
         B.dy[nb] = d[1];
@@ -298,9 +301,7 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
       if (r2 >= rs * rs) {
         if (touching[k]) {
           touching[k] = 0;
-          memset(&hist[k], 0, sizeof hist[k]);
-          memset(ef[epos[k][0]], 0, sizeof ef[0]);
-          memset(ef[epos[k][1]], 0, sizeof ef[0]);
+          pair_opened(&hist[k], ef, epos[k]);
         }
         continue;
       }
