@@ -368,6 +368,7 @@ int gp_cmd_bench(int argc, char **argv) {
   gp_particles P;
   gp_sim_particles(s, &P);
   int64_t rebuilds0 = gp_sim_rebuilds(s);
+  int64_t prunes0 = gp_sim_prunes(s);
   gp_sim_solver_stats_reset(s);
   double t0 = bench_now();
   gp_rc rc = gp_sim_step(s, o.steps, &err);
@@ -412,6 +413,10 @@ int gp_cmd_bench(int argc, char **argv) {
   printf("skin: %.6g\n", gp_sim_params(s)->skin);
   printf("contacts: %zu\n", gp_sim_n_contacts(s));
   printf("rebuilds: %" PRId64 "\n", gp_sim_rebuilds(s) - rebuilds0);
+  printf("prunes: %" PRId64 "\n", gp_sim_prunes(s) - prunes0);
+  size_t listed, active;
+  gp_sim_pair_counts(s, &listed, &active);
+  printf("pairs_listed: %zu\npairs_active: %zu\n", listed, active);
   printf("state_hash: %016" PRIx64 "\n", bench_state_hash(s));
   printf("particles: %zu\n", P.n);
   printf("steps: %" PRId64 "\n", o.steps);

@@ -97,6 +97,10 @@ size_t gp_sim_n_contacts(const gp_sim *s);
 double gp_sim_kinetic_energy(const gp_sim *s);
 /* Neighbour-list rebuilds so far (for tests and the benchmark). */
 int64_t gp_sim_rebuilds(const gp_sim *s);
+/* Prunes of the list so far, and the pairs the list and its active part
+ * (the pairs the force loop tests) hold now (for tests and the benchmark). */
+int64_t gp_sim_prunes(const gp_sim *s);
+void gp_sim_pair_counts(const gp_sim *s, size_t *listed, size_t *active);
 /* implicit_damping: the solves since the last reset, their conjugate-
  * gradient iterations and how many stopped at the iteration cap before
  * reaching the tolerance (all 0 for the explicit integrator). */

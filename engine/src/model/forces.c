@@ -6,6 +6,7 @@
  * list order too.  It then adds the plate, piston and far-wall
  * contacts and gravity.  No sum depends on how the work is split, so a run
  * is bitwise the same on any number of threads. */
+#include <float.h>
 #include <math.h>
 #include <omp.h>
 #include <string.h>
@@ -138,7 +139,7 @@ static void push_dpair(gp_tbuf *tb, uint32_t i, uint32_t j, double nx, double ny
  * slower and the same bits. */
 static inline const unsigned char *seams(const gp_sim *s) {
   const gp_nlist *nl = &s->nl;
-  return nl->seam_version == nl->version && nl->seam_nth == omp_get_num_threads() &&
+  return nl->seam_version == nl->act_gen && nl->seam_nth == omp_get_num_threads() &&
                  s->sf_n == s->n
              ? nl->seam
              : NULL;
@@ -151,7 +152,8 @@ GP_HOT_INLINE void pair_opened(gp_hist *h, double (*ef)[6], const uint32_t epos[
   memset(ef[epos[1]], 0, sizeof ef[0]);
 }
 
-/* Step 2: the thread's share lo..hi-1 of the pair list into the pairs' slots.
+/* Step 2: the thread's share lo..hi-1 of the active pairs (gp_nlist.act)
+ * into the grains' sums or the pairs' slots.
  * A law the block kernel takes (gp_law_blockable) gathers the touching
  * pairs into a block, runs the law on the block and scatters in pair
  * order; any other law goes pair by pair through gp_contact_law. */
@@ -167,6 +169,7 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
   const double *restrict r = s->r;
   const int record = s->record, implicit = s->implicit;
   const uint32_t (*restrict pair)[2] = (const uint32_t (*)[2])s->nl.pair;
+  const uint32_t *restrict act = s->nl.act;
   unsigned char *restrict touching = s->nl.touching;
   gp_hist *restrict hist = s->nl.hist;
   const double (*restrict v)[3] = (const double (*)[3])s->v;
@@ -180,13 +183,14 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
     gp_pair_block B;
     size_t bk[GP_BLOCK];
     uint32_t bi[GP_BLOCK], bj[GP_BLOCK];
-    size_t k = lo;
-    while (k < hi) {
+    size_t m = lo;
+    while (m < hi) {
       /* the distance test over the list, the touching pairs' geometry kept in the block:
        * branch-free, every pair is written to slot nb, which only a touching pair keeps
        * (about half the pairs touch, so a branch here is mispredicted half the time) */
       int nb = 0;
-      for (; k < hi && nb < GP_BLOCK; k++) {
+      for (; m < hi && nb < GP_BLOCK; m++) {
+        const size_t k = act[m];
         const uint32_t i = pair[k][0], j = pair[k][1];
         double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
         d[1] = d[1] > halfW ? d[1] - W : (d[1] < -halfW ? d[1] + W : d[1]);
@@ -290,7 +294,8 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
       ncontacts += (size_t)nb;
     }
   } else {
-    for (size_t k = lo; k < hi; k++) {
+    for (size_t m = lo; m < hi; m++) {
+      const size_t k = act[m];
       const uint32_t i = pair[k][0], j = pair[k][1];
       double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
       if (d[1] > halfW) d[1] -= W;
@@ -539,9 +544,11 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_
           s->w[i][a] += hdt * ti[a] * iI;
         }
       }
-      int ok = isfinite(x[i][0]) && isfinite(x[i][1]) && isfinite(x[i][2]) && isfinite(fi[0]) &&
-               isfinite(fi[1]) && isfinite(fi[2]) && x[i][2] > 0 && x[i][2] < D &&
-               x[i][0] > xp && x[i][0] < X;
+      /* isfinite(a) as |a| <= DBL_MAX (false for NaN), and & for &&: no branches */
+      const int ok = (fabs(x[i][0]) <= DBL_MAX) & (fabs(x[i][1]) <= DBL_MAX) &
+                     (fabs(x[i][2]) <= DBL_MAX) & (fabs(fi[0]) <= DBL_MAX) &
+                     (fabs(fi[1]) <= DBL_MAX) & (fabs(fi[2]) <= DBL_MAX) & (x[i][2] > 0) &
+                     (x[i][2] < D) & (x[i][0] > xp) & (x[i][0] < X);
       if (!ok && tb->bad < 0) tb->bad = (long)i;
     }
   }
@@ -610,8 +617,8 @@ GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
   law_of(&s->p, &law);
   tbuf_reset(tb);
   const double rcap = gp_sim_radius_cap_at(s, step); /* growth phase of the fill */
-  const size_t np = s->nl.npairs;
-  const size_t lo = np * (size_t)tid / (size_t)nth, hi = np * (size_t)(tid + 1) / (size_t)nth;
+  const size_t na = s->nl.nact; /* pruned at these positions (gp_sim_prepare_threads, the step loop) */
+  const size_t lo = na * (size_t)tid / (size_t)nth, hi = na * (size_t)(tid + 1) / (size_t)nth;
   pair_result pr;
   pair_forces(s, &law, rcap, lo, hi, tb, &pr);
   if (pr.max_ov > 0) {

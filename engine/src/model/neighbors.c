@@ -170,23 +170,67 @@ static void build_grain_ends(gp_nlist *nl, size_t n) {
   gp_free(fill);
 }
 
-void gp_nlist_seams(gp_sim *s, int nth) {
+/* Mark the seam grains of the active pairs' split for nth threads (the
+ * split of gp_forces_in_region). */
+static void mark_seams(gp_sim *s, int nth) {
   gp_nlist *nl = &s->nl;
-  const size_t n = s->n, np = nl->npairs;
-  gp_free(nl->seam);
-  nl->seam = gp_calloc(n ? n : 1, 1, "seam grains");
+  const size_t n = s->n, na = nl->nact;
+  nl->seam = gp_realloc(nl->seam, n ? n : 1, "seam grains");
+  memset(nl->seam, 0, n);
   int *own = gp_malloc((n ? n : 1) * sizeof *own, "seam owners");
   for (size_t i = 0; i < n; i++) own[i] = -1;
-  for (int t = 0; t < nth; t++) /* the split of gp_forces_in_region */
-    for (size_t k = np * (size_t)t / (size_t)nth; k < np * (size_t)(t + 1) / (size_t)nth; k++)
+  for (int t = 0; t < nth; t++)
+    for (size_t m = na * (size_t)t / (size_t)nth; m < na * (size_t)(t + 1) / (size_t)nth; m++)
       for (int side = 0; side < 2; side++) {
-        const uint32_t g = nl->pair[k][side];
+        const uint32_t g = nl->pair[nl->act[m]][side];
         if (own[g] < 0) own[g] = t;
         else if (own[g] != t) nl->seam[g] = 1;
       }
   gp_free(own);
   nl->seam_nth = nth;
-  nl->seam_version = nl->version;
+  nl->seam_version = nl->act_gen;
+}
+
+void gp_nlist_prune(gp_sim *s, int nth) {
+  gp_nlist *nl = &s->nl;
+  const size_t n = s->n, np = nl->npairs;
+  const double W = s->box[1], halfW = 0.5 * W, ps = gp_nlist_prune_skin(s);
+  nl->act = gp_realloc(nl->act, (np ? np : 1) * sizeof *nl->act, "active pairs");
+  nl->xp = gp_realloc(nl->xp, (n ? n : 1) * sizeof *nl->xp, "prune positions");
+  memcpy(nl->xp, s->x, n * sizeof *s->x);
+  size_t na = 0;
+  for (size_t k = 0; k < np; k++) {
+    const uint32_t i = nl->pair[k][0], j = nl->pair[k][1];
+    double d[3] = {s->x[i][0] - s->x[j][0], s->x[i][1] - s->x[j][1], s->x[i][2] - s->x[j][2]};
+    if (d[1] > halfW) d[1] -= W;
+    else if (d[1] < -halfW) d[1] += W;
+    /* the full radii: the growth phase's capped ones are smaller */
+    const double cut = s->r[i] + s->r[j] + ps;
+    if (nl->prune_all || nl->touching[k] || d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < cut * cut)
+      nl->act[na++] = (uint32_t)k;
+  }
+  nl->nact = na;
+  /* the triangle inequality, with a margin for the rounding of the tests */
+  nl->xp_safe = sqrt(gp_nlist_max_displacement2(s)) + sqrt(gp_nlist_prune_lim(s)) <
+                0.5 * s->p.skin * (1 - 1e-9);
+  nl->act_version = nl->version;
+  nl->act_gen++;
+  nl->nprunes++;
+  mark_seams(s, nth);
+}
+
+int gp_nlist_pruned(const gp_sim *s) {
+  const gp_nlist *nl = &s->nl;
+  if (!nl->valid || !nl->act || nl->act_version != nl->version) return 0;
+  const double W = s->box[1], lim = gp_nlist_prune_lim(s);
+  for (size_t i = 0; i < s->n; i++) {
+    double d[3];
+    for (int k = 0; k < 3; k++) d[k] = s->x[i][k] - nl->xp[i][k];
+    if (d[1] > 0.5 * W) d[1] -= W;
+    else if (d[1] < -0.5 * W) d[1] += W;
+    if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > lim) return 0;
+  }
+  return 1;
 }
 
 void gp_nlist_build(gp_sim *s) {

@@ -103,6 +103,11 @@ void gp_sim_piston_force_reset(gp_sim *s) {
 double gp_sim_max_overlap(const gp_sim *s) { return s->max_overlap; }
 size_t gp_sim_n_contacts(const gp_sim *s) { return s->ncontacts; }
 int64_t gp_sim_rebuilds(const gp_sim *s) { return s->nl.nbuilds; }
+int64_t gp_sim_prunes(const gp_sim *s) { return s->nl.nprunes; }
+void gp_sim_pair_counts(const gp_sim *s, size_t *listed, size_t *active) {
+  *listed = s->nl.npairs;
+  *active = s->nl.act_version == s->nl.version ? s->nl.nact : s->nl.npairs;
+}
 
 void gp_sim_solver_stats(const gp_sim *s, int64_t *solves, int64_t *iters,
                          int64_t *unconverged) {
@@ -179,10 +184,12 @@ gp_rc gp_sim_step(gp_sim *s, int64_t nsteps, gp_error *err) {
   gp_sim_prepare_threads(s);
   const double dt = s->dt, hdt = 0.5 * dt, W = s->box[1];
   const double lim = 0.25 * s->p.skin * s->p.skin; /* (skin / 2)^2 */
+  const double plim = gp_nlist_prune_lim(s);
   const size_t n = s->n;
   const int64_t step0 = s->step;
-  /* each thread's largest squared displacement of the step, read by all */
-  double *tmax = gp_calloc((size_t)s->threads, sizeof *tmax, "step displacements");
+  /* each thread's largest squared displacements of the step from xref and
+   * from the prune's xp, read by all */
+  double (*tmax)[2] = gp_calloc((size_t)s->threads, sizeof *tmax, "step displacements");
   /* Three barriers a step (four when the list is rebuilt): after the drift,
    * after the pair forces, after the per-grain pass (inside the force
    * evaluation, which also does the closing half kick).  The drift of the
@@ -193,7 +200,9 @@ gp_rc gp_sim_step(gp_sim *s, int64_t nsteps, gp_error *err) {
   {
     const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
     for (int64_t k = 0; k < nsteps; k++) {
-      double m = 0;
+      double m = 0, mp = 0;
+      /* read after the last prune's barrier, alike in every thread */
+      const int both = !s->nl.xp_safe;
       size_t lo, hi;
       gp_share(n, tid, nth, &lo, &hi);
       for (size_t i = lo; i < hi; i++) {
@@ -206,25 +215,40 @@ gp_rc gp_sim_step(gp_sim *s, int64_t nsteps, gp_error *err) {
         }
         if (x[1] < 0) x[1] += W;
         else if (x[1] >= W) x[1] -= W;
-        double d[3] = {x[0] - s->nl.xref[i][0], x[1] - s->nl.xref[i][1],
-                       x[2] - s->nl.xref[i][2]};
-        if (d[1] > 0.5 * W) d[1] -= W;
-        else if (d[1] < -0.5 * W) d[1] += W;
-        double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        if (d2 > m) m = d2;
+        if (both) { /* the same test as gp_nlist_max_displacement2 */
+          double d[3] = {x[0] - s->nl.xref[i][0], x[1] - s->nl.xref[i][1],
+                         x[2] - s->nl.xref[i][2]};
+          if (d[1] > 0.5 * W) d[1] -= W;
+          else if (d[1] < -0.5 * W) d[1] += W;
+          double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+          if (d2 > m) m = d2;
+        }
+        double e[3] = {x[0] - s->nl.xp[i][0], x[1] - s->nl.xp[i][1], x[2] - s->nl.xp[i][2]};
+        if (e[1] > 0.5 * W) e[1] -= W;
+        else if (e[1] < -0.5 * W) e[1] += W;
+        double e2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+        if (e2 > mp) mp = e2;
       }
-      tmax[tid] = m;
+      tmax[tid][0] = m;
+      tmax[tid][1] = mp;
 #pragma omp barrier
-      double maxd2 = 0;
-      for (int t = 0; t < nth; t++)
-        if (tmax[t] > maxd2) maxd2 = tmax[t];
+      double maxd2 = 0, maxp2 = 0;
+      for (int t = 0; t < nth; t++) {
+        if (tmax[t][0] > maxd2) maxd2 = tmax[t][0];
+        if (tmax[t][1] > maxp2) maxp2 = tmax[t][1];
+      }
       const int64_t step = step0 + k + 1;
-      if (maxd2 > lim) {
+      /* Rebuild when a grain moved more than skin/2 from xref, else prune
+       * again when one moved half the prune skin from xp.  Without `both`
+       * the first needs the second, and is tested exactly then. */
+      if (maxd2 > lim || maxp2 > plim) {
 #pragma omp single
         {
-          s->step = step; /* the rebuild records its step and piston position */
-          gp_nlist_rebuild(s);
-          gp_nlist_seams(s, nth);
+          if (both ? maxd2 > lim : gp_nlist_max_displacement2(s) > lim) {
+            s->step = step; /* the rebuild records its step and piston position */
+            gp_nlist_rebuild(s);
+          }
+          gp_nlist_prune(s, nth);
         }
       }
       int unhealthy = gp_forces_in_region(s, step, 1);

@@ -45,14 +45,31 @@ typedef struct gp_nlist {
    * are epos[k][0] (its first grain's) and epos[k][1]. */
   double (*ef)[6];
   uint32_t *gstart, (*epos)[2];
-  /* seam[i]: grain i has pairs in more than one thread's share of the list
-   * for seam_nth threads, so its pairs go to their ends; every other
-   * grain's pairs come from one thread, which adds them straight into the
-   * grain's sum (gp_sim.sf) in list order.  Valid while seam_version is
-   * version (counted by each build). */
+  /* seam[i]: grain i has pairs in more than one thread's share of the
+   * active pairs (act, below) for seam_nth threads, so its pairs go to
+   * their ends; every other grain's pairs come from one thread, which adds
+   * them straight into the grain's sum (gp_sim.sf) in list order.  Valid
+   * while seam_version is act_gen. */
   unsigned char *seam;
   int seam_nth;
   uint64_t version, seam_version;
+  /* The active pairs (a pruned list inside the Verlet list): the indices k,
+   * ascending, of the listed pairs within r_i + r_j + the prune skin of
+   * each other at xp, or touching.  A pair left out cannot touch before
+   * some grain moves half the prune skin from xp, when the list is pruned again,
+   * so leaving it out changes no force and no bit; the force loop tests
+   * only these.  Derived: valid while act_version is version; act_gen
+   * counts the prunes (the seams are marked for one, seam_version). */
+  uint32_t *act;
+  size_t nact;
+  double (*xp)[3];
+  uint64_t act_version, act_gen;
+  int64_t nprunes;
+  /* xp lies so close to xref that a grain within half the prune skin of xp
+   * is within skin/2 of xref: while the prune holds, the list does too,
+   * and the step loop tests the displacement from xp alone */
+  int xp_safe;
+  int prune_all; /* tests: every listed pair active, as before the pruning */
 } gp_nlist;
 
 /* One touching pair and its unit normal (from j to i), the damping
@@ -172,8 +189,25 @@ size_t gp_nlist_set_history(gp_sim *s, size_t nrec, const uint32_t (*ids)[2],
 /* Build the pair list from s->nl.xref (no sorting, no history change except
  * transfer by ids).  Used by update and after a checkpoint load. */
 void gp_nlist_build(gp_sim *s);
-/* Mark the seam grains of the list for nth threads (gp_nlist.seam). */
-void gp_nlist_seams(gp_sim *s, int nth);
+/* The pruned list's skin, GP_PRUNE_SKIN or the Verlet skin if that is
+ * smaller: an internal choice, not a job parameter, since it changes no
+ * result (docs/performance.md, issue 11). */
+#define GP_PRUNE_SKIN 0.01
+static inline double gp_nlist_prune_skin(const gp_sim *s) {
+  return s->p.skin < GP_PRUNE_SKIN ? s->p.skin : GP_PRUNE_SKIN;
+}
+/* Prune the list at the current positions (gp_nlist.act, xp) and mark its
+ * seam grains for nth threads (gp_nlist.seam). */
+void gp_nlist_prune(gp_sim *s, int nth);
+/* 1 when the pruned list is of the current list and no grain has moved
+ * GP_PRUNE_SKIN / 2 from xp. */
+int gp_nlist_pruned(const gp_sim *s);
+/* (GP_PRUNE_SKIN / 2)^2, with a margin for rounding: the step loop prunes
+ * again once a grain's squared displacement from xp exceeds it. */
+static inline double gp_nlist_prune_lim(const gp_sim *s) {
+  const double h = 0.5 * 0.99 * gp_nlist_prune_skin(s);
+  return h * h;
+}
 
 /* Forces and torques at the current state, updating histories (forces.c). */
 void gp_forces_compute(gp_sim *s);

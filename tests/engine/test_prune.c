@@ -1,0 +1,85 @@
+/* The pruned list (gp_nlist.act): the force loop tests only the listed
+ * pairs within the prune skin, pruned again once a grain moves half of it.
+ * Leaving the other pairs out must change no bit: a compaction run that
+ * prunes many times gives bitwise the trajectory of the same run with
+ * every listed pair active, on 1 and 2 threads, and the pruned list is
+ * smaller than the list while doing so.  A grain moved between two calls
+ * (not by the step loop) invalidates the prune. */
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "gp_test.h"
+#include "testsim.h"
+
+static gp_sim *make(int threads, int all) {
+  gp_params p;
+  gp_params_defaults(&p);
+  p.D = 3;
+  p.W = 4;
+  p.phi0 = 0.4;
+  p.I = 0.5; /* the piston reaches the grains within the run */
+  p.s_max = 2;
+  p.t_settle = 0.05;
+  gp_error e;
+  gp_sim *s = NULL;
+  CHECK_OK(gp_sim_create(&p, &s, &e), &e);
+  if (!s) exit(1);
+  gp_sim_set_threads(s, threads);
+  if (all) {
+    s->nl.prune_all = 1;
+    s->nl.act_version = s->nl.version - 1; /* prune again before the next evaluation */
+  }
+  return s;
+}
+
+static int same(const gp_sim *a, const gp_sim *b) {
+  return a->n == b->n && !memcmp(a->x, b->x, a->n * sizeof *a->x) &&
+         !memcmp(a->v, b->v, a->n * sizeof *a->v) && !memcmp(a->w, b->w, a->n * sizeof *a->w) &&
+         !memcmp(a->f, b->f, a->n * sizeof *a->f) &&
+         !memcmp(a->wall, b->wall, a->n * sizeof *a->wall) && a->nl.npairs == b->nl.npairs &&
+         !memcmp(a->nl.hist, b->nl.hist, a->nl.npairs * sizeof *a->nl.hist) &&
+         !memcmp(a->nl.touching, b->nl.touching, a->nl.npairs);
+}
+
+int main(void) {
+  gp_error e;
+  for (int threads = 1; threads <= 2; threads++) {
+    gp_sim *a = make(threads, 0), *b = make(threads, 1);
+    int smaller = 0;
+    for (int chunk = 0; chunk < 30; chunk++) { /* 3000 steps in calls of 100 */
+      CHECK_OK(gp_sim_step(a, 100, &e), &e);
+      CHECK_OK(gp_sim_step(b, 100, &e), &e);
+      size_t la, aa, lb, ab;
+      gp_sim_pair_counts(a, &la, &aa);
+      gp_sim_pair_counts(b, &lb, &ab);
+      CHECK(ab == lb);
+      smaller += aa < la;
+      if (!same(a, b)) {
+        fprintf(stderr, "threads %d: pruned run differs after %d steps\n", threads,
+                100 * (chunk + 1));
+        CHECK(0);
+        break;
+      }
+    }
+    CHECK(smaller == 30);
+    CHECK(gp_sim_rebuilds(a) > 1);
+    CHECK(gp_sim_prunes(a) > gp_sim_rebuilds(a) + 5); /* prunes between the rebuilds */
+    fprintf(stderr, "threads %d: %lld prunes, %lld rebuilds\n", threads,
+            (long long)gp_sim_prunes(a), (long long)gp_sim_rebuilds(a));
+    gp_sim_destroy(a);
+    gp_sim_destroy(b);
+  }
+  /* a grain moved from outside the step loop: the prune no longer holds */
+  gp_sim *s = make(1, 0);
+  CHECK_OK(gp_sim_step(s, 10, &e), &e);
+  CHECK(gp_nlist_pruned(s));
+  s->x[0][2] += 0.6 * GP_PRUNE_SKIN;
+  CHECK(!gp_nlist_pruned(s));
+  const int64_t before = gp_sim_prunes(s);
+  CHECK_OK(gp_sim_step(s, 1, &e), &e);
+  CHECK(gp_sim_prunes(s) == before + 1);
+  CHECK(gp_nlist_pruned(s));
+  gp_sim_destroy(s);
+  TEST_END();
+}
