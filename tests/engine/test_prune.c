@@ -3,7 +3,8 @@
  * Leaving the other pairs out must change no bit: a compaction run that
  * prunes many times gives bitwise the trajectory of the same run with
  * every listed pair active, on 1 and 2 threads, and the pruned list is
- * smaller than the list while doing so.  A grain moved between two calls
+ * smaller than the list while doing so.  The AVX-512 distance test
+ * (gp_pair_test8) gives the scalar test's bits.  A grain moved between two calls
  * (not by the step loop) invalidates the prune. */
 #include <math.h>
 #include <stdint.h>
@@ -69,6 +70,21 @@ int main(void) {
             (long long)gp_sim_prunes(a), (long long)gp_sim_rebuilds(a));
     gp_sim_destroy(a);
     gp_sim_destroy(b);
+  }
+  /* the AVX-512 distance test (8 pairs at a time) against the scalar one */
+  gp_pair_test8_init();
+  if (gp_pair_test8) {
+    gp_sim *v8 = make(2, 0);
+    CHECK_OK(gp_sim_step(v8, 3000, &e), &e);
+    gp_pair_test8 = 0;
+    gp_sim *v1 = make(2, 0);
+    CHECK_OK(gp_sim_step(v1, 3000, &e), &e);
+    gp_pair_test8 = 1;
+    CHECK(same(v8, v1));
+    gp_sim_destroy(v8);
+    gp_sim_destroy(v1);
+  } else {
+    fprintf(stderr, "no AVX-512 here: the scalar distance test only\n");
   }
   /* a grain moved from outside the step loop: the prune no longer holds */
   gp_sim *s = make(1, 0);

@@ -152,6 +152,89 @@ GP_HOT_INLINE void pair_opened(gp_hist *h, double (*ef)[6], const uint32_t epos[
   memset(ef[epos[1]], 0, sizeof ef[0]);
 }
 
+/* The distance test of the block path, 8 active pairs at a time, on
+ * AVX-512 machines: gathers, a mask, and the touching pairs compressed
+ * into the block.  The same IEEE operations in the same order as the
+ * scalar test in pair_forces, so the same bits (test_prune compares the
+ * two).  Tests pairs m.. while 8 remain before hi and the block has 8 free
+ * slots; returns the next m, *nb the block's count. */
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+
+__attribute__((target("avx512f,avx512vl,avx512dq"))) static size_t pair_test8(
+    const gp_sim *s, double rcap, size_t m, size_t hi, gp_pair_block *B, uint32_t *bk,
+    uint32_t *bi, uint32_t *bj, int *nbp) {
+  const double W = s->box[1];
+  const double *xb = &s->x[0][0];
+  const uint32_t *act = s->nl.act, *ai = s->nl.ai, *aj = s->nl.aj;
+  unsigned char *touching = s->nl.touching;
+  const __m512d vW = _mm512_set1_pd(W), vhalf = _mm512_set1_pd(0.5 * W),
+                vmhalf = _mm512_set1_pd(-(0.5 * W)), vcap = _mm512_set1_pd(rcap);
+  int nb = *nbp;
+  for (; m + 8 <= hi && nb <= GP_BLOCK - 8; m += 8) {
+    const __m256i vk = _mm256_loadu_si256((const __m256i *)(act + m));
+    const __m256i vi = _mm256_loadu_si256((const __m256i *)(ai + m));
+    const __m256i vj = _mm256_loadu_si256((const __m256i *)(aj + m));
+    const __m256i vi3 = _mm256_add_epi32(_mm256_add_epi32(vi, vi), vi);
+    const __m256i vj3 = _mm256_add_epi32(_mm256_add_epi32(vj, vj), vj);
+    const __m512d dx = _mm512_sub_pd(_mm512_i32gather_pd(vi3, xb, 8),
+                                     _mm512_i32gather_pd(vj3, xb, 8));
+    __m512d dy = _mm512_sub_pd(_mm512_i32gather_pd(vi3, xb + 1, 8),
+                               _mm512_i32gather_pd(vj3, xb + 1, 8));
+    const __m512d dz = _mm512_sub_pd(_mm512_i32gather_pd(vi3, xb + 2, 8),
+                                     _mm512_i32gather_pd(vj3, xb + 2, 8));
+    /* dy > W/2 ? dy - W : (dy < -W/2 ? dy + W : dy), both masks of the first dy */
+    const __mmask8 up = _mm512_cmp_pd_mask(dy, vhalf, _CMP_GT_OQ);
+    const __mmask8 dn = _mm512_cmp_pd_mask(dy, vmhalf, _CMP_LT_OQ);
+    dy = _mm512_mask_sub_pd(dy, up, dy, vW);
+    dy = _mm512_mask_add_pd(dy, dn, dy, vW);
+    const __m512d r2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
+                                     _mm512_mul_pd(dz, dz));
+    /* min_pd(a, b) is a < b ? a : b, as the scalar test */
+    const __m512d ri = _mm512_min_pd(_mm512_i32gather_pd(vi, s->r, 8), vcap);
+    const __m512d rj = _mm512_min_pd(_mm512_i32gather_pd(vj, s->r, 8), vcap);
+    const __m512d rs = _mm512_add_pd(ri, rj);
+    const __mmask8 touch = _mm512_cmp_pd_mask(r2, _mm512_mul_pd(rs, rs), _CMP_LT_OQ);
+    unsigned old = 0;
+    for (int l = 0; l < 8; l++) old |= (unsigned)touching[act[m + (size_t)l]] << l;
+    for (unsigned ch = old ^ (unsigned)touch; ch; ch &= ch - 1) { /* rare: a contact opened or closed */
+      const size_t k = act[m + (size_t)__builtin_ctz(ch)];
+      if (touching[k]) pair_opened(&s->nl.hist[k], s->nl.ef, s->nl.epos[k]);
+      touching[k] ^= 1;
+    }
+    _mm512_storeu_pd(B->dx + nb, _mm512_maskz_compress_pd(touch, dx));
+    _mm512_storeu_pd(B->dy + nb, _mm512_maskz_compress_pd(touch, dy));
+    _mm512_storeu_pd(B->dz + nb, _mm512_maskz_compress_pd(touch, dz));
+    _mm512_storeu_pd(B->ri + nb, _mm512_maskz_compress_pd(touch, ri));
+    _mm512_storeu_pd(B->rj + nb, _mm512_maskz_compress_pd(touch, rj));
+    _mm256_storeu_si256((__m256i *)(bk + nb), _mm256_maskz_compress_epi32(touch, vk));
+    _mm256_storeu_si256((__m256i *)(bi + nb), _mm256_maskz_compress_epi32(touch, vi));
+    _mm256_storeu_si256((__m256i *)(bj + nb), _mm256_maskz_compress_epi32(touch, vj));
+    nb += __builtin_popcount(touch);
+  }
+  *nbp = nb;
+  return m;
+}
+
+int gp_pair_test8 = -1;
+
+void gp_pair_test8_init(void) {
+  if (gp_pair_test8 < 0) {
+    __builtin_cpu_init();
+    gp_pair_test8 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                    __builtin_cpu_supports("avx512dq");
+  }
+}
+#else
+int gp_pair_test8 = 0;
+void gp_pair_test8_init(void) {}
+static size_t pair_test8(const gp_sim *s, double rcap, size_t m, size_t hi, gp_pair_block *B,
+                         uint32_t *bk, uint32_t *bi, uint32_t *bj, int *nbp) {
+  (void)s, (void)rcap, (void)hi, (void)B, (void)bk, (void)bi, (void)bj, (void)nbp;
+  return m; /* never called: gp_pair_test8 is 0 */
+}
+#endif
+
 /* Step 2: the thread's share lo..hi-1 of the active pairs (gp_nlist.act)
  * into the grains' sums or the pairs' slots.
  * A law the block kernel takes (gp_law_blockable) gathers the touching
@@ -168,8 +251,7 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
   const double (*restrict x)[3] = (const double (*)[3])s->x;
   const double *restrict r = s->r;
   const int record = s->record, implicit = s->implicit;
-  const uint32_t (*restrict pair)[2] = (const uint32_t (*)[2])s->nl.pair;
-  const uint32_t *restrict act = s->nl.act;
+  const uint32_t *restrict act = s->nl.act, *restrict ai = s->nl.ai, *restrict aj = s->nl.aj;
   unsigned char *restrict touching = s->nl.touching;
   gp_hist *restrict hist = s->nl.hist;
   const double (*restrict v)[3] = (const double (*)[3])s->v;
@@ -181,17 +263,19 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
   if (gp_law_blockable(law)) {
     /* gather touching pairs into a block, run the law on the block, scatter in pair order */
     gp_pair_block B;
-    size_t bk[GP_BLOCK];
-    uint32_t bi[GP_BLOCK], bj[GP_BLOCK];
+    uint32_t bk[GP_BLOCK], bi[GP_BLOCK], bj[GP_BLOCK];
+    const int test8 = gp_pair_test8 > 0;
     size_t m = lo;
     while (m < hi) {
+      int nb = 0;
+      if (test8) m = pair_test8(s, rcap, m, hi, &B, bk, bi, bj, &nb);
       /* the distance test over the list, the touching pairs' geometry kept in the block:
        * branch-free, every pair is written to slot nb, which only a touching pair keeps
-       * (about half the pairs touch, so a branch here is mispredicted half the time) */
-      int nb = 0;
-      for (; m < hi && nb < GP_BLOCK; m++) {
-        const size_t k = act[m];
-        const uint32_t i = pair[k][0], j = pair[k][1];
+       * (about half the pairs touch, so a branch here is mispredicted half the time).
+       * With pair_test8, only the last pairs (fewer than 8) of the share. */
+      if (!test8 || m + 8 > hi)
+        for (; m < hi && nb < GP_BLOCK; m++) {
+        const uint32_t k = act[m], i = ai[m], j = aj[m];
         double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
         d[1] = d[1] > halfW ? d[1] - W : (d[1] < -halfW ? d[1] + W : d[1]);
         const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
@@ -295,8 +379,7 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
     }
   } else {
     for (size_t m = lo; m < hi; m++) {
-      const size_t k = act[m];
-      const uint32_t i = pair[k][0], j = pair[k][1];
+      const uint32_t k = act[m], i = ai[m], j = aj[m];
       double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
       if (d[1] > halfW) d[1] -= W;
       else if (d[1] < -halfW) d[1] += W;

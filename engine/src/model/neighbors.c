@@ -196,6 +196,8 @@ void gp_nlist_prune(gp_sim *s, int nth) {
   const size_t n = s->n, np = nl->npairs;
   const double W = s->box[1], halfW = 0.5 * W, ps = gp_nlist_prune_skin(s);
   nl->act = gp_realloc(nl->act, (np ? np : 1) * sizeof *nl->act, "active pairs");
+  nl->ai = gp_realloc(nl->ai, (np ? np : 1) * sizeof *nl->ai, "active pairs' grains");
+  nl->aj = gp_realloc(nl->aj, (np ? np : 1) * sizeof *nl->aj, "active pairs' grains");
   nl->xp = gp_realloc(nl->xp, (n ? n : 1) * sizeof *nl->xp, "prune positions");
   memcpy(nl->xp, s->x, n * sizeof *s->x);
   size_t na = 0;
@@ -206,8 +208,12 @@ void gp_nlist_prune(gp_sim *s, int nth) {
     else if (d[1] < -halfW) d[1] += W;
     /* the full radii: the growth phase's capped ones are smaller */
     const double cut = s->r[i] + s->r[j] + ps;
-    if (nl->prune_all || nl->touching[k] || d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < cut * cut)
-      nl->act[na++] = (uint32_t)k;
+    if (nl->prune_all || nl->touching[k] || d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < cut * cut) {
+      nl->act[na] = (uint32_t)k;
+      nl->ai[na] = i;
+      nl->aj[na] = j;
+      na++;
+    }
   }
   nl->nact = na;
   /* the triangle inequality, with a margin for the rounding of the tests */

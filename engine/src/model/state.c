@@ -46,6 +46,7 @@ void gp_sim_alloc_grains(gp_sim *s, size_t n) {
 double gp_sim_piston_x(const gp_sim *s) { return gp_sim_piston_at(s, s->step); }
 
 void gp_sim_prepare_threads(gp_sim *s) {
+  gp_pair_test8_init();
   if (s->implicit) gp_implicit_prepare(s);
   if (s->sf_n != s->n) {
     gp_free(s->sf);
@@ -83,6 +84,8 @@ void gp_nlist_free(gp_nlist *nl) {
   gp_free(nl->epos);
   gp_free(nl->seam);
   gp_free(nl->act);
+  gp_free(nl->ai);
+  gp_free(nl->aj);
   gp_free(nl->xp);
   memset(nl, 0, sizeof *nl);
 }

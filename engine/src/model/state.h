@@ -61,6 +61,7 @@ typedef struct gp_nlist {
    * only these.  Derived: valid while act_version is version; act_gen
    * counts the prunes (the seams are marked for one, seam_version). */
   uint32_t *act;
+  uint32_t *ai, *aj; /* the active pairs' grains, pair[act[m]] */
   size_t nact;
   double (*xp)[3];
   uint64_t act_version, act_gen;
@@ -209,6 +210,12 @@ static inline double gp_nlist_prune_lim(const gp_sim *s) {
   return h * h;
 }
 
+/* Whether the force loop's distance test takes 8 pairs at a time with
+ * AVX-512 (forces.c): -1 until gp_pair_test8_init asks the CPU (called by
+ * gp_sim_prepare_threads), then 1 or 0.  Tests set it to 0 to compare the
+ * two tests' bits. */
+extern int gp_pair_test8;
+void gp_pair_test8_init(void);
 /* Forces and torques at the current state, updating histories (forces.c). */
 void gp_forces_compute(gp_sim *s);
 /* The same, called by every thread inside an enclosing parallel region of
