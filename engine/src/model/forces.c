@@ -135,11 +135,12 @@ static void push_dpair(gp_tbuf *tb, uint32_t i, uint32_t j, double nx, double ny
 }
 
 /* The seam grains for this evaluation's split (gp_nlist.seam), or NULL
- * when they were marked for another: then every pair goes to its ends,
- * slower and the same bits. */
+ * when they were marked for another (or the list was pruned for another):
+ * then every pair goes to its ends, slower and the same bits. */
 static inline const unsigned char *seams(const gp_sim *s) {
   const gp_nlist *nl = &s->nl;
-  return nl->seam_version == nl->act_gen && nl->seam_nth == omp_get_num_threads() &&
+  const int nth = omp_get_num_threads();
+  return nl->seam_version == nl->version && nl->seam_nth == nth && nl->act_nr == nth &&
                  s->sf_n == s->n
              ? nl->seam
              : NULL;
@@ -235,7 +236,7 @@ static size_t pair_test8(const gp_sim *s, double rcap, size_t m, size_t hi, gp_p
 }
 #endif
 
-/* Step 2: the thread's share lo..hi-1 of the active pairs (gp_nlist.act)
+/* Step 2: active pairs lo..hi-1 (gp_nlist.act: a range of the thread's)
  * into the grains' sums or the pairs' slots.
  * A law the block kernel takes (gp_law_blockable) gathers the touching
  * pairs into a block, runs the law on the block and scatters in pair
@@ -700,10 +701,21 @@ GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
   law_of(&s->p, &law);
   tbuf_reset(tb);
   const double rcap = gp_sim_radius_cap_at(s, step); /* growth phase of the fill */
-  const size_t na = s->nl.nact; /* pruned at these positions (gp_sim_prepare_threads, the step loop) */
-  const size_t lo = na * (size_t)tid / (size_t)nth, hi = na * (size_t)(tid + 1) / (size_t)nth;
-  pair_result pr;
-  pair_forces(s, &law, rcap, lo, hi, tb, &pr);
+  /* the list's ranges pruned at these positions (gp_sim_prepare_threads, the
+   * step loop), one a thread, or consecutive ones when OpenMP gave fewer */
+  const size_t np = s->nl.npairs, nr = (size_t)s->nl.act_nr;
+  pair_result pr = {0, 0, 0, 0};
+  for (size_t q = nr * (size_t)tid / (size_t)nth; q < nr * (size_t)(tid + 1) / (size_t)nth; q++) {
+    const size_t lo = np * q / nr;
+    pair_result pq;
+    pair_forces(s, &law, rcap, lo, lo + s->nl.act_n[q], tb, &pq);
+    if (pq.max_ov > pr.max_ov) { /* the first largest, as one pass would keep */
+      pr.max_ov = pq.max_ov;
+      pr.ov_i = pq.ov_i;
+      pr.ov_j = pq.ov_j;
+    }
+    pr.ncontacts += pq.ncontacts;
+  }
   if (pr.max_ov > 0) {
     tb->max_overlap = pr.max_ov;
     tb->ov_i = pr.ov_i;

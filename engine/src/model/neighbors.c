@@ -170,38 +170,43 @@ static void build_grain_ends(gp_nlist *nl, size_t n) {
   gp_free(fill);
 }
 
-/* Mark the seam grains of the active pairs' split for nth threads (the
- * split of gp_forces_in_region). */
-static void mark_seams(gp_sim *s, int nth) {
+void gp_nlist_seams(gp_sim *s, int nth) {
   gp_nlist *nl = &s->nl;
-  const size_t n = s->n, na = nl->nact;
+  const size_t n = s->n, np = nl->npairs;
   nl->seam = gp_realloc(nl->seam, n ? n : 1, "seam grains");
   memset(nl->seam, 0, n);
   int *own = gp_malloc((n ? n : 1) * sizeof *own, "seam owners");
   for (size_t i = 0; i < n; i++) own[i] = -1;
-  for (int t = 0; t < nth; t++)
-    for (size_t m = na * (size_t)t / (size_t)nth; m < na * (size_t)(t + 1) / (size_t)nth; m++)
+  for (int t = 0; t < nth; t++) /* the ranges of the prune, gp_nlist_prune_range */
+    for (size_t k = np * (size_t)t / (size_t)nth; k < np * (size_t)(t + 1) / (size_t)nth; k++)
       for (int side = 0; side < 2; side++) {
-        const uint32_t g = nl->pair[nl->act[m]][side];
+        const uint32_t g = nl->pair[k][side];
         if (own[g] < 0) own[g] = t;
         else if (own[g] != t) nl->seam[g] = 1;
       }
   gp_free(own);
   nl->seam_nth = nth;
-  nl->seam_version = nl->act_gen;
+  nl->seam_version = nl->version;
 }
 
-void gp_nlist_prune(gp_sim *s, int nth) {
+void gp_nlist_prune_begin(gp_sim *s, int nr) {
   gp_nlist *nl = &s->nl;
   const size_t n = s->n, np = nl->npairs;
-  const double W = s->box[1], halfW = 0.5 * W, ps = gp_nlist_prune_skin(s);
   nl->act = gp_realloc(nl->act, (np ? np : 1) * sizeof *nl->act, "active pairs");
   nl->ai = gp_realloc(nl->ai, (np ? np : 1) * sizeof *nl->ai, "active pairs' grains");
   nl->aj = gp_realloc(nl->aj, (np ? np : 1) * sizeof *nl->aj, "active pairs' grains");
+  nl->act_n = gp_realloc(nl->act_n, (size_t)nr * sizeof *nl->act_n, "active pair counts");
   nl->xp = gp_realloc(nl->xp, (n ? n : 1) * sizeof *nl->xp, "prune positions");
-  memcpy(nl->xp, s->x, n * sizeof *s->x);
-  size_t na = 0;
-  for (size_t k = 0; k < np; k++) {
+  nl->act_nr = nr;
+}
+
+double gp_nlist_prune_range(gp_sim *s, int r) {
+  gp_nlist *nl = &s->nl;
+  const size_t n = s->n, np = nl->npairs, nr = (size_t)nl->act_nr;
+  const double W = s->box[1], halfW = 0.5 * W, ps = gp_nlist_prune_skin(s);
+  const size_t k0 = np * (size_t)r / nr, k1 = np * (size_t)(r + 1) / nr;
+  size_t na = k0;
+  for (size_t k = k0; k < k1; k++) {
     const uint32_t i = nl->pair[k][0], j = nl->pair[k][1];
     double d[3] = {s->x[i][0] - s->x[j][0], s->x[i][1] - s->x[j][1], s->x[i][2] - s->x[j][2]};
     if (d[1] > halfW) d[1] -= W;
@@ -215,14 +220,42 @@ void gp_nlist_prune(gp_sim *s, int nth) {
       na++;
     }
   }
-  nl->nact = na;
+  nl->act_n[r] = na - k0;
+  /* the range's grains: xp = x, and their largest squared distance from xref */
+  size_t g0, g1;
+  gp_share(n, r, (int)nr, &g0, &g1);
+  double m = 0;
+  for (size_t i = g0; i < g1; i++) {
+    double d[3];
+    for (int a = 0; a < 3; a++) {
+      nl->xp[i][a] = s->x[i][a];
+      d[a] = s->x[i][a] - nl->xref[i][a];
+    }
+    if (d[1] > 0.5 * W) d[1] -= W;
+    else if (d[1] < -0.5 * W) d[1] += W;
+    const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    if (d2 > m) m = d2;
+  }
+  return m;
+}
+
+void gp_nlist_prune_end(gp_sim *s, double dref2) {
+  gp_nlist *nl = &s->nl;
   /* the triangle inequality, with a margin for the rounding of the tests */
-  nl->xp_safe = sqrt(gp_nlist_max_displacement2(s)) + sqrt(gp_nlist_prune_lim(s)) <
-                0.5 * s->p.skin * (1 - 1e-9);
+  nl->xp_safe =
+      sqrt(dref2) + sqrt(gp_nlist_prune_lim(s)) < 0.5 * s->p.skin * (1 - 1e-9);
   nl->act_version = nl->version;
-  nl->act_gen++;
   nl->nprunes++;
-  mark_seams(s, nth);
+}
+
+void gp_nlist_prune(gp_sim *s, int nr) {
+  gp_nlist_prune_begin(s, nr);
+  double m = 0;
+  for (int r = 0; r < nr; r++) {
+    const double d2 = gp_nlist_prune_range(s, r);
+    if (d2 > m) m = d2;
+  }
+  gp_nlist_prune_end(s, m);
 }
 
 int gp_nlist_pruned(const gp_sim *s) {

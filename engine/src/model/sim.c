@@ -105,8 +105,10 @@ size_t gp_sim_n_contacts(const gp_sim *s) { return s->ncontacts; }
 int64_t gp_sim_rebuilds(const gp_sim *s) { return s->nl.nbuilds; }
 int64_t gp_sim_prunes(const gp_sim *s) { return s->nl.nprunes; }
 void gp_sim_pair_counts(const gp_sim *s, size_t *listed, size_t *active) {
-  *listed = s->nl.npairs;
-  *active = s->nl.act_version == s->nl.version ? s->nl.nact : s->nl.npairs;
+  *listed = *active = s->nl.npairs;
+  if (s->nl.act_version != s->nl.version) return;
+  *active = 0;
+  for (int r = 0; r < s->nl.act_nr; r++) *active += s->nl.act_n[r];
 }
 
 void gp_sim_solver_stats(const gp_sim *s, int64_t *solves, int64_t *iters,
@@ -247,8 +249,18 @@ gp_rc gp_sim_step(gp_sim *s, int64_t nsteps, gp_error *err) {
           if (both ? maxd2 > lim : gp_nlist_max_displacement2(s) > lim) {
             s->step = step; /* the rebuild records its step and piston position */
             gp_nlist_rebuild(s);
+            gp_nlist_seams(s, nth);
           }
-          gp_nlist_prune(s, nth);
+          gp_nlist_prune_begin(s, nth);
+        }
+        tmax[tid][0] = gp_nlist_prune_range(s, tid); /* each thread its range */
+#pragma omp barrier
+#pragma omp single
+        {
+          double dref2 = 0;
+          for (int t = 0; t < nth; t++)
+            if (tmax[t][0] > dref2) dref2 = tmax[t][0];
+          gp_nlist_prune_end(s, dref2);
         }
       }
       int unhealthy = gp_forces_in_region(s, step, 1);

@@ -55,7 +55,9 @@ void gp_sim_prepare_threads(gp_sim *s) {
     s->stq = gp_calloc(s->n ? s->n : 1, sizeof *s->stq, "grain torque sums");
     s->sf_n = s->n;
   }
-  if (s->nl.valid && (!gp_nlist_pruned(s) || s->nl.seam_nth != s->threads))
+  if (s->nl.valid && (s->nl.seam_version != s->nl.version || s->nl.seam_nth != s->threads))
+    gp_nlist_seams(s, s->threads);
+  if (s->nl.valid && (!gp_nlist_pruned(s) || s->nl.act_nr != s->threads))
     gp_nlist_prune(s, s->threads);
   if (s->ntb == s->threads && s->tb) return;
   for (int t = 0; t < s->ntb; t++) {
@@ -86,6 +88,7 @@ void gp_nlist_free(gp_nlist *nl) {
   gp_free(nl->act);
   gp_free(nl->ai);
   gp_free(nl->aj);
+  gp_free(nl->act_n);
   gp_free(nl->xp);
   memset(nl, 0, sizeof *nl);
 }

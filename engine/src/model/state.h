@@ -45,26 +45,29 @@ typedef struct gp_nlist {
    * are epos[k][0] (its first grain's) and epos[k][1]. */
   double (*ef)[6];
   uint32_t *gstart, (*epos)[2];
-  /* seam[i]: grain i has pairs in more than one thread's share of the
-   * active pairs (act, below) for seam_nth threads, so its pairs go to
+  /* seam[i]: grain i has pairs in more than one thread's range of the
+   * list for seam_nth threads (gp_nlist_prune_range), so its pairs go to
    * their ends; every other grain's pairs come from one thread, which adds
    * them straight into the grain's sum (gp_sim.sf) in list order.  Valid
-   * while seam_version is act_gen. */
+   * while seam_version is version (counted by each build). */
   unsigned char *seam;
   int seam_nth;
   uint64_t version, seam_version;
-  /* The active pairs (a pruned list inside the Verlet list): the indices k,
-   * ascending, of the listed pairs within r_i + r_j + the prune skin of
-   * each other at xp, or touching.  A pair left out cannot touch before
-   * some grain moves half the prune skin from xp, when the list is pruned again,
-   * so leaving it out changes no force and no bit; the force loop tests
-   * only these.  Derived: valid while act_version is version; act_gen
-   * counts the prunes (the seams are marked for one, seam_version). */
+  /* The active pairs (a pruned list inside the Verlet list): of the list's
+   * act_nr ranges (range r: pairs np r / act_nr .. np (r + 1) / act_nr - 1,
+   * pruned by thread r), range r's pairs within r_i + r_j + the prune skin
+   * of each other at xp, or touching, are act[np r / act_nr ..] (act_n[r]
+   * of them, ascending), their grains ai, aj.  A pair left out cannot
+   * touch before some grain moves half the prune skin from xp, when the
+   * list is pruned again, so leaving it out changes no force and no bit;
+   * the force loop tests only these.  Derived: valid while act_version is
+   * version. */
   uint32_t *act;
-  uint32_t *ai, *aj; /* the active pairs' grains, pair[act[m]] */
-  size_t nact;
+  uint32_t *ai, *aj;
+  size_t *act_n;
+  int act_nr;
   double (*xp)[3];
-  uint64_t act_version, act_gen;
+  uint64_t act_version;
   int64_t nprunes;
   /* xp lies so close to xref that a grain within half the prune skin of xp
    * is within skin/2 of xref: while the prune holds, the list does too,
@@ -197,9 +200,17 @@ void gp_nlist_build(gp_sim *s);
 static inline double gp_nlist_prune_skin(const gp_sim *s) {
   return s->p.skin < GP_PRUNE_SKIN ? s->p.skin : GP_PRUNE_SKIN;
 }
-/* Prune the list at the current positions (gp_nlist.act, xp) and mark its
- * seam grains for nth threads (gp_nlist.seam). */
-void gp_nlist_prune(gp_sim *s, int nth);
+/* Mark the seam grains of the list's ranges for nth threads (gp_nlist.seam). */
+void gp_nlist_seams(gp_sim *s, int nth);
+/* Prune the list at the current positions into nr ranges (gp_nlist.act,
+ * xp): begin (one thread), then range r = 0..nr-1 (any thread each; returns
+ * the largest squared displacement from xref of its share of the grains),
+ * then end with the largest of those (one thread); gp_nlist_prune does
+ * all three. */
+void gp_nlist_prune_begin(gp_sim *s, int nr);
+double gp_nlist_prune_range(gp_sim *s, int r);
+void gp_nlist_prune_end(gp_sim *s, double dref2);
+void gp_nlist_prune(gp_sim *s, int nr);
 /* 1 when the pruned list is of the current list and no grain has moved
  * GP_PRUNE_SKIN / 2 from xp. */
 int gp_nlist_pruned(const gp_sim *s);
