@@ -14,19 +14,7 @@
 #include "testsim.h"
 
 static gp_sim *make(int threads, int all) {
-  gp_params p;
-  gp_params_defaults(&p);
-  p.D = 3;
-  p.W = 4;
-  p.phi0 = 0.4;
-  p.I = 0.5; /* the piston reaches the grains within the run */
-  p.s_max = 2;
-  p.t_settle = 0.05;
-  gp_error e;
-  gp_sim *s = NULL;
-  CHECK_OK(gp_sim_create(&p, &s, &e), &e);
-  if (!s) exit(1);
-  gp_sim_set_threads(s, threads);
+  gp_sim *s = ts_compaction_sim(threads);
   if (all) {
     s->nl.prune_all = 1;
     s->nl.act_version = s->nl.version - 1; /* prune again before the next evaluation */
@@ -34,14 +22,7 @@ static gp_sim *make(int threads, int all) {
   return s;
 }
 
-static int same(const gp_sim *a, const gp_sim *b) {
-  return a->n == b->n && !memcmp(a->x, b->x, a->n * sizeof *a->x) &&
-         !memcmp(a->v, b->v, a->n * sizeof *a->v) && !memcmp(a->w, b->w, a->n * sizeof *a->w) &&
-         !memcmp(a->f, b->f, a->n * sizeof *a->f) &&
-         !memcmp(a->wall, b->wall, a->n * sizeof *a->wall) && a->nl.npairs == b->nl.npairs &&
-         !memcmp(a->nl.hist, b->nl.hist, a->nl.npairs * sizeof *a->nl.hist) &&
-         !memcmp(a->nl.touching, b->nl.touching, a->nl.npairs);
-}
+#define same ts_same_state
 
 int main(void) {
   gp_error e;

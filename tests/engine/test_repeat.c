@@ -14,30 +14,13 @@
 #include "testsim.h"
 
 static gp_sim *run(int threads, int64_t steps) {
-  gp_params p;
-  gp_params_defaults(&p);
-  p.D = 3;
-  p.W = 4;
-  p.phi0 = 0.4;
-  p.I = 0.5; /* the piston reaches the grains within the run: rebuilds */
-  p.s_max = 2;
-  p.t_settle = 0.05; /* the piston starts moving within the run */
+  gp_sim *s = ts_compaction_sim(threads);
   gp_error e;
-  gp_sim *s = NULL;
-  CHECK_OK(gp_sim_create(&p, &s, &e), &e);
-  if (!s) exit(1);
-  gp_sim_set_threads(s, threads);
   CHECK_OK(gp_sim_step(s, steps, &e), &e);
   return s;
 }
 
-static int same(const gp_sim *a, const gp_sim *b) {
-  return a->n == b->n && !memcmp(a->x, b->x, a->n * sizeof *a->x) &&
-         !memcmp(a->v, b->v, a->n * sizeof *a->v) && !memcmp(a->w, b->w, a->n * sizeof *a->w) &&
-         !memcmp(a->id, b->id, a->n * sizeof *a->id) &&
-         !memcmp(a->wall, b->wall, a->n * sizeof *a->wall) && a->nl.npairs == b->nl.npairs &&
-         !memcmp(a->nl.hist, b->nl.hist, a->nl.npairs * sizeof *a->nl.hist);
-}
+#define same ts_same_state
 
 /* run(2, steps) from one thread of a parallel region, nesting off: the
  * force loop's region gets 1 thread where the sim asks for 2. */

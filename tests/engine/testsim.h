@@ -60,4 +60,41 @@ static inline gp_sim *ts_make(const gp_params *p, size_t n, const double (*x)[3]
   return s;
 }
 
+/* A small compaction (D 3, W 4, phi0 0.4) whose piston, at I = 0.5,
+ * reaches the grains within a few thousand steps: rebuilds and prunes. */
+static inline void ts_compaction_params(gp_params *p) {
+  gp_params_defaults(p);
+  p->D = 3;
+  p->W = 4;
+  p->phi0 = 0.4;
+  p->I = 0.5;
+  p->s_max = 2;
+  p->t_settle = 0.05; /* the piston starts moving within the run */
+}
+
+/* ts_compaction_params' sim on `threads` threads (exits when it fails). */
+static inline gp_sim *ts_compaction_sim(int threads) {
+  gp_params p;
+  ts_compaction_params(&p);
+  gp_error e;
+  gp_sim *s = NULL;
+  if (gp_sim_create(&p, &s, &e)) {
+    fprintf(stderr, "ts_compaction_sim: %s\n", e.msg);
+    exit(2);
+  }
+  gp_sim_set_threads(s, threads);
+  return s;
+}
+
+/* Bitwise the same state: grains, forces, wall and pair histories. */
+static inline int ts_same_state(const gp_sim *a, const gp_sim *b) {
+  const size_t n = a->n, np = a->nl.npairs;
+  return n == b->n && !memcmp(a->id, b->id, n * sizeof *a->id) &&
+         !memcmp(a->x, b->x, n * sizeof *a->x) && !memcmp(a->v, b->v, n * sizeof *a->v) &&
+         !memcmp(a->w, b->w, n * sizeof *a->w) && !memcmp(a->f, b->f, n * sizeof *a->f) &&
+         !memcmp(a->wall, b->wall, n * sizeof *a->wall) && np == b->nl.npairs &&
+         !memcmp(a->nl.hist, b->nl.hist, np * sizeof *a->nl.hist) &&
+         !memcmp(a->nl.touching, b->nl.touching, np);
+}
+
 #endif
