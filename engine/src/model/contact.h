@@ -190,7 +190,9 @@ GP_HOT_INLINE double gp_contact_force(const gp_law *law, const double n[3], doub
  * loop over the block so that the compiler vectorises it across pairs.  It
  * covers the SPEC.md defaults (k_t, k_r > 0, gamma_t = gamma_r = 0, see
  * gp_law_blockable); other laws take gp_contact_law pair by pair. */
-#define GP_BLOCK 32
+/* 64: the vector loops' scalar remainders (up to 7 lanes) weigh half as
+ * much as in blocks of 32, 1.035x on one thread (docs/performance.md). */
+#define GP_BLOCK 64
 
 typedef struct gp_pair_block {
   /* in: branch d = x_P - x_I (minimum image), radii, dv = v_P - v_I, spins */
