@@ -192,6 +192,10 @@ void gp_nlist_seams(gp_sim *s, int nth) {
 void gp_nlist_prune_begin(gp_sim *s, int nr) {
   gp_nlist *nl = &s->nl;
   const size_t n = s->n, np = nl->npairs;
+  if (np > UINT32_MAX) { /* act holds 32-bit pair indices (some 700 million grains) */
+    fprintf(stderr, "grainpress: %zu listed pairs, more than the pruned list indexes\n", np);
+    abort();
+  }
   nl->act = gp_realloc(nl->act, (np ? np : 1) * sizeof *nl->act, "active pairs");
   nl->ai = gp_realloc(nl->ai, (np ? np : 1) * sizeof *nl->ai, "active pairs' grains");
   nl->aj = gp_realloc(nl->aj, (np ? np : 1) * sizeof *nl->aj, "active pairs' grains");
