@@ -317,6 +317,8 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
         B.hrz[e] = h->r[2];
       }
       gp_contact_block(law, mu_r, dt, nb, &B);
+      /* in pair order: the force into the grains' sums or the pair's ends, the
+       * springs back, the largest overlap, the damping network and records */
       for (int e = 0; e < nb; e++) {
         const uint32_t i = bi[e], j = bj[e];
         if (seam && !seam[i]) {
@@ -351,9 +353,6 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
           b[4] = B.tIy[e];
           b[5] = B.tIz[e];
         }
-      }
-      for (int e = 0; e < nb; e++) {
-        const uint32_t i = bi[e], j = bj[e];
         gp_hist *h = &hist[bk[e]];
         h->t[0] = B.htx[e];
         h->t[1] = B.hty[e];
