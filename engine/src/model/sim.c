@@ -180,11 +180,49 @@ static gp_rc health(const gp_sim *s, gp_error *err) {
   return GP_OK;
 }
 
+/* The first half kick and the drift of grains lo..hi-1 of one step, and
+ * their largest squared displacements from the list's xref (when both) and
+ * from the prune's xp, into *m and *mp. */
+static void drift(gp_sim *s, size_t lo, size_t hi, int both, double *m, double *mp) {
+  const double dt = s->dt, hdt = 0.5 * dt, W = s->box[1];
+  double (*restrict X)[3] = s->x, (*restrict V)[3] = s->v, (*restrict Wv)[3] = s->w;
+  const double (*restrict F)[3] = (const double (*)[3])s->f;
+  const double (*restrict TQ)[3] = (const double (*)[3])s->tq;
+  const double *restrict IM = s->inv_m, *restrict II = s->inv_I;
+  const double (*restrict XR)[3] = (const double (*)[3])s->nl.xref;
+  const double (*restrict XP)[3] = (const double (*)[3])s->nl.xp;
+  double md = 0, mq = 0;
+  for (size_t i = lo; i < hi; i++) {
+    double *x = X[i], *v = V[i], *w = Wv[i];
+    const double im = IM[i], iI = II[i];
+    for (int a = 0; a < 3; a++) {
+      v[a] += hdt * F[i][a] * im;
+      w[a] += hdt * TQ[i][a] * iI;
+      x[a] += dt * v[a];
+    }
+    if (x[1] < 0) x[1] += W;
+    else if (x[1] >= W) x[1] -= W;
+    if (both) { /* the same test as gp_nlist_max_displacement2 */
+      double d[3] = {x[0] - XR[i][0], x[1] - XR[i][1], x[2] - XR[i][2]};
+      if (d[1] > 0.5 * W) d[1] -= W;
+      else if (d[1] < -0.5 * W) d[1] += W;
+      double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      if (d2 > md) md = d2;
+    }
+    double e[3] = {x[0] - XP[i][0], x[1] - XP[i][1], x[2] - XP[i][2]};
+    if (e[1] > 0.5 * W) e[1] -= W;
+    else if (e[1] < -0.5 * W) e[1] += W;
+    double e2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+    if (e2 > mq) mq = e2;
+  }
+  *m = md;
+  *mp = mq;
+}
+
 gp_rc gp_sim_step(gp_sim *s, int64_t nsteps, gp_error *err) {
   if (nsteps <= 0) return GP_OK;
   if (!s->nl.valid) gp_nlist_rebuild(s);
   gp_sim_prepare_threads(s);
-  const double dt = s->dt, hdt = 0.5 * dt, W = s->box[1];
   const double lim = 0.25 * s->p.skin * s->p.skin; /* (skin / 2)^2 */
   const double plim = gp_nlist_prune_lim(s);
   const size_t n = s->n;
@@ -207,30 +245,7 @@ gp_rc gp_sim_step(gp_sim *s, int64_t nsteps, gp_error *err) {
       const int both = !s->nl.xp_safe;
       size_t lo, hi;
       gp_share(n, tid, nth, &lo, &hi);
-      for (size_t i = lo; i < hi; i++) {
-        double *x = s->x[i], *v = s->v[i], *w = s->w[i];
-        const double im = s->inv_m[i], iI = s->inv_I[i];
-        for (int a = 0; a < 3; a++) {
-          v[a] += hdt * s->f[i][a] * im;
-          w[a] += hdt * s->tq[i][a] * iI;
-          x[a] += dt * v[a];
-        }
-        if (x[1] < 0) x[1] += W;
-        else if (x[1] >= W) x[1] -= W;
-        if (both) { /* the same test as gp_nlist_max_displacement2 */
-          double d[3] = {x[0] - s->nl.xref[i][0], x[1] - s->nl.xref[i][1],
-                         x[2] - s->nl.xref[i][2]};
-          if (d[1] > 0.5 * W) d[1] -= W;
-          else if (d[1] < -0.5 * W) d[1] += W;
-          double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-          if (d2 > m) m = d2;
-        }
-        double e[3] = {x[0] - s->nl.xp[i][0], x[1] - s->nl.xp[i][1], x[2] - s->nl.xp[i][2]};
-        if (e[1] > 0.5 * W) e[1] -= W;
-        else if (e[1] < -0.5 * W) e[1] += W;
-        double e2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
-        if (e2 > mp) mp = e2;
-      }
+      drift(s, lo, hi, both, &m, &mp);
       tmax[tid][0] = m;
       tmax[tid][1] = mp;
 #pragma omp barrier
