@@ -198,7 +198,8 @@ __attribute__((target("avx512f,avx512vl,avx512dq"))) static size_t pair_test8(
     const __mmask8 touch = _mm512_cmp_pd_mask(r2, _mm512_mul_pd(rs, rs), _CMP_LT_OQ);
     unsigned old = 0;
     for (int l = 0; l < 8; l++) old |= (unsigned)touching[act[m + (size_t)l]] << l;
-    for (unsigned ch = old ^ (unsigned)touch; ch; ch &= ch - 1) { /* rare: a contact opened or closed */
+    /* the lanes whose contact opened or closed (rare) */
+    for (unsigned ch = old ^ (unsigned)touch; ch; ch &= ch - 1) {
       const size_t k = act[m + (size_t)__builtin_ctz(ch)];
       if (touching[k]) pair_opened(&s->nl.hist[k], s->nl.ef, s->nl.epos[k]);
       touching[k] ^= 1;
@@ -276,25 +277,25 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
        * With pair_test8, only the last pairs (fewer than 8) of the share. */
       if (!test8 || m + 8 > hi)
         for (; m < hi && nb < GP_BLOCK; m++) {
-        const uint32_t k = act[m], i = ai[m], j = aj[m];
-        double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
-        d[1] = d[1] > halfW ? d[1] - W : (d[1] < -halfW ? d[1] + W : d[1]);
-        const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        const double ri = r[i] < rcap ? r[i] : rcap, rj = r[j] < rcap ? r[j] : rcap;
-        const double rs = ri + rj;
-        const int touch = r2 < rs * rs;
-        if (touching[k] && !touch) pair_opened(&hist[k], ef, epos[k]);
-        touching[k] = (unsigned char)touch;
-        B.dx[nb] = d[0];
-        B.dy[nb] = d[1];
-        B.dz[nb] = d[2];
-        B.ri[nb] = ri;
-        B.rj[nb] = rj;
-        bk[nb] = k;
-        bi[nb] = i;
-        bj[nb] = j;
-        nb += touch;
-      }
+          const uint32_t k = act[m], i = ai[m], j = aj[m];
+          double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
+          d[1] = d[1] > halfW ? d[1] - W : (d[1] < -halfW ? d[1] + W : d[1]);
+          const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+          const double ri = r[i] < rcap ? r[i] : rcap, rj = r[j] < rcap ? r[j] : rcap;
+          const double rs = ri + rj;
+          const int touch = r2 < rs * rs;
+          if (touching[k] && !touch) pair_opened(&hist[k], ef, epos[k]);
+          touching[k] = (unsigned char)touch;
+          B.dx[nb] = d[0];
+          B.dy[nb] = d[1];
+          B.dz[nb] = d[2];
+          B.ri[nb] = ri;
+          B.rj[nb] = rj;
+          bk[nb] = k;
+          bi[nb] = i;
+          bj[nb] = j;
+          nb += touch;
+        }
       if (nb == 0) continue;
       /* the touching pairs' velocities, spins and springs (only theirs are read) */
       for (int e = 0; e < nb; e++) {

@@ -212,9 +212,9 @@ double gp_nlist_prune_range(gp_sim *s, int r);
 void gp_nlist_prune_end(gp_sim *s, double dref2);
 void gp_nlist_prune(gp_sim *s, int nr);
 /* 1 when the pruned list is of the current list and no grain has moved
- * GP_PRUNE_SKIN / 2 from xp. */
+ * further from xp than gp_nlist_prune_lim allows. */
 int gp_nlist_pruned(const gp_sim *s);
-/* (GP_PRUNE_SKIN / 2)^2, with a margin for rounding: the step loop prunes
+/* (prune skin / 2)^2, less a margin for rounding: the step loop prunes
  * again once a grain's squared displacement from xp exceeds it. */
 static inline double gp_nlist_prune_lim(const gp_sim *s) {
   const double h = 0.5 * 0.99 * gp_nlist_prune_skin(s);
