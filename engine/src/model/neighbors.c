@@ -207,17 +207,14 @@ void gp_nlist_prune_begin(gp_sim *s, int nr) {
 double gp_nlist_prune_range(gp_sim *s, int r) {
   gp_nlist *nl = &s->nl;
   const size_t n = s->n, np = nl->npairs, nr = (size_t)nl->act_nr;
-  const double W = s->box[1], halfW = 0.5 * W, ps = gp_nlist_prune_skin(s);
+  const double W = s->box[1], ps = gp_nlist_prune_skin(s);
   const size_t k0 = np * (size_t)r / nr, k1 = np * (size_t)(r + 1) / nr;
   size_t na = k0;
   for (size_t k = k0; k < k1; k++) {
     const uint32_t i = nl->pair[k][0], j = nl->pair[k][1];
-    double d[3] = {s->x[i][0] - s->x[j][0], s->x[i][1] - s->x[j][1], s->x[i][2] - s->x[j][2]};
-    if (d[1] > halfW) d[1] -= W;
-    else if (d[1] < -halfW) d[1] += W;
     /* the full radii: the growth phase's capped ones are smaller */
     const double cut = s->r[i] + s->r[j] + ps;
-    if (nl->prune_all || nl->touching[k] || d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < cut * cut) {
+    if (nl->prune_all || nl->touching[k] || gp_min_image_d2(s->x[i], s->x[j], W) < cut * cut) {
       nl->act[na] = (uint32_t)k;
       nl->ai[na] = i;
       nl->aj[na] = j;
@@ -230,14 +227,8 @@ double gp_nlist_prune_range(gp_sim *s, int r) {
   gp_share(n, r, (int)nr, &g0, &g1);
   double m = 0;
   for (size_t i = g0; i < g1; i++) {
-    double d[3];
-    for (int a = 0; a < 3; a++) {
-      nl->xp[i][a] = s->x[i][a];
-      d[a] = s->x[i][a] - nl->xref[i][a];
-    }
-    if (d[1] > 0.5 * W) d[1] -= W;
-    else if (d[1] < -0.5 * W) d[1] += W;
-    const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    memcpy(nl->xp[i], s->x[i], sizeof nl->xp[i]);
+    const double d2 = gp_min_image_d2(s->x[i], nl->xref[i], W);
     if (d2 > m) m = d2;
   }
   return m;
@@ -266,13 +257,8 @@ int gp_nlist_pruned(const gp_sim *s) {
   const gp_nlist *nl = &s->nl;
   if (!nl->valid || !nl->act || nl->act_version != nl->version) return 0;
   const double W = s->box[1], lim = gp_nlist_prune_lim(s);
-  for (size_t i = 0; i < s->n; i++) {
-    double d[3];
-    for (int k = 0; k < 3; k++) d[k] = s->x[i][k] - nl->xp[i][k];
-    if (d[1] > 0.5 * W) d[1] -= W;
-    else if (d[1] < -0.5 * W) d[1] += W;
-    if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > lim) return 0;
-  }
+  for (size_t i = 0; i < s->n; i++)
+    if (gp_min_image_d2(s->x[i], nl->xp[i], W) > lim) return 0;
   return 1;
 }
 
@@ -429,11 +415,7 @@ double gp_nlist_max_displacement2(const gp_sim *s) {
   const double W = s->box[1];
   double m = 0;
   for (size_t i = 0; i < s->n; i++) {
-    double d[3];
-    for (int k = 0; k < 3; k++) d[k] = s->x[i][k] - nl->xref[i][k];
-    if (d[1] > 0.5 * W) d[1] -= W;
-    else if (d[1] < -0.5 * W) d[1] += W;
-    double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    const double d2 = gp_min_image_d2(s->x[i], nl->xref[i], W);
     if (d2 > m) m = d2;
   }
   return m;

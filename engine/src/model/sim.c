@@ -202,17 +202,11 @@ static void drift(gp_sim *s, size_t lo, size_t hi, int both, double *m, double *
     }
     if (x[1] < 0) x[1] += W;
     else if (x[1] >= W) x[1] -= W;
-    if (both) { /* the same test as gp_nlist_max_displacement2 */
-      double d[3] = {x[0] - XR[i][0], x[1] - XR[i][1], x[2] - XR[i][2]};
-      if (d[1] > 0.5 * W) d[1] -= W;
-      else if (d[1] < -0.5 * W) d[1] += W;
-      double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    if (both) { /* the test of gp_nlist_max_displacement2 */
+      const double d2 = gp_min_image_d2(x, XR[i], W);
       if (d2 > md) md = d2;
     }
-    double e[3] = {x[0] - XP[i][0], x[1] - XP[i][1], x[2] - XP[i][2]};
-    if (e[1] > 0.5 * W) e[1] -= W;
-    else if (e[1] < -0.5 * W) e[1] += W;
-    double e2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+    const double e2 = gp_min_image_d2(x, XP[i], W);
     if (e2 > mq) mq = e2;
   }
   *m = md;

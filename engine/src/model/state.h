@@ -266,6 +266,16 @@ gp_rc gp_sim_create_empty(const gp_params *p, gp_sim **out, gp_error *err);
 /* Fill the cell (fill.c). */
 gp_rc gp_fill(gp_sim *s, gp_error *err);
 
+/* |a - b|^2 with the minimum image in y (period W): the one expression of
+ * every displacement test, so that the step loop, the prune and
+ * gp_nlist_max_displacement2 decide alike. */
+static inline double gp_min_image_d2(const double a[3], const double b[3], double W) {
+  double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+  if (d[1] > 0.5 * W) d[1] -= W;
+  else if (d[1] < -0.5 * W) d[1] += W;
+  return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+}
+
 /* Thread tid's contiguous share lo..hi-1 of n grains out of nth threads:
  * the drift (sim.c) and the per-grain pass of the forces (forces.c) use
  * the same, so a thread drifts the grains whose forces it finished. */
