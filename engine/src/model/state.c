@@ -45,6 +45,16 @@ void gp_sim_alloc_grains(gp_sim *s, size_t n) {
 
 double gp_sim_piston_x(const gp_sim *s) { return gp_sim_piston_at(s, s->step); }
 
+/* The threads' lists and the array of their buffers. */
+static void free_tbufs(gp_sim *s) {
+  for (int t = 0; t < s->ntb; t++) {
+    gp_free(s->tb[t].pist);
+    gp_free(s->tb[t].rec);
+    gp_free(s->tb[t].dp);
+  }
+  gp_free(s->tb);
+}
+
 void gp_sim_prepare_threads(gp_sim *s) {
   gp_pair_test8_init();
   if (s->implicit) gp_implicit_prepare(s);
@@ -60,12 +70,7 @@ void gp_sim_prepare_threads(gp_sim *s) {
   if (s->nl.valid && (!gp_nlist_pruned(s) || s->nl.act_nr != s->threads))
     gp_nlist_prune(s, s->threads);
   if (s->ntb == s->threads && s->tb) return;
-  for (int t = 0; t < s->ntb; t++) {
-    gp_free(s->tb[t].pist);
-    gp_free(s->tb[t].rec);
-    gp_free(s->tb[t].dp);
-  }
-  gp_free(s->tb);
+  free_tbufs(s);
   s->ntb = s->threads;
   s->tb = gp_calloc_lines((size_t)s->ntb, sizeof *s->tb, "thread buffers");
 }
@@ -107,12 +112,7 @@ void gp_sim_free_arrays(gp_sim *s) {
   gp_free(s->wall);
   gp_free(s->wall_touch);
   gp_nlist_free(&s->nl);
-  for (int t = 0; t < s->ntb; t++) {
-    gp_free(s->tb[t].pist);
-    gp_free(s->tb[t].rec);
-    gp_free(s->tb[t].dp);
-  }
-  gp_free(s->tb);
+  free_tbufs(s);
   gp_free(s->sf);
   gp_free(s->stq);
   gp_free(s->rec);
