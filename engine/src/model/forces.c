@@ -238,13 +238,14 @@ static size_t pair_test8(const gp_sim *s, double rcap, size_t m, size_t hi, gp_p
 #endif
 
 /* Step 2: active pairs lo..hi-1 (gp_nlist.act: a range of the thread's)
- * into the grains' sums or the pairs' slots.
+ * into the grains' sums or the pairs' slots, the largest overlap and the
+ * contact count added to *o (the thread's ranges in list order).
  * A law the block kernel takes (gp_law_blockable) gathers the touching
  * pairs into a block, runs the law on the block and scatters in pair
  * order; any other law goes pair by pair through gp_contact_law. */
 GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t lo,
                                size_t hi, gp_tbuf *tb, pair_result *o) {
-  const double W = s->box[1], halfW = 0.5 * W, dt = s->dt, mu_r = s->p.mu_r;
+  const double W = s->box[1], dt = s->dt, mu_r = s->p.mu_r;
   double (*restrict ef)[6] = s->nl.ef;
   const uint32_t (*restrict epos)[2] = (const uint32_t (*)[2])s->nl.epos;
   /* off the seams: straight into the grains' sums, in the same order */
@@ -258,10 +259,11 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
   gp_hist *restrict hist = s->nl.hist;
   const double (*restrict v)[3] = (const double (*)[3])s->v;
   const double (*restrict w)[3] = (const double (*)[3])s->w;
-  /* the thread's running results in locals: the force stores below may alias *tb */
-  double max_ov = 0;
-  uint32_t ov_i = 0, ov_j = 0;
-  size_t ncontacts = 0;
+  /* the thread's running results (carried over its earlier ranges) in
+   * locals: the force stores below may alias *tb */
+  double max_ov = o->max_ov;
+  uint32_t ov_i = o->ov_i, ov_j = o->ov_j;
+  size_t ncontacts = o->ncontacts;
   if (gp_law_blockable(law)) {
     /* gather touching pairs into a block, run the law on the block, scatter in pair order */
     gp_pair_block B;
@@ -278,9 +280,8 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
       if (!test8 || m + 8 > hi)
         for (; m < hi && nb < GP_BLOCK; m++) {
           const uint32_t k = act[m], i = ai[m], j = aj[m];
-          double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
-          d[1] = d[1] > halfW ? d[1] - W : (d[1] < -halfW ? d[1] + W : d[1]);
-          const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+          double d[3];
+          const double r2 = gp_min_image(x[i], x[j], W, d);
           const double ri = r[i] < rcap ? r[i] : rcap, rj = r[j] < rcap ? r[j] : rcap;
           const double rs = ri + rj;
           const int touch = r2 < rs * rs;
@@ -381,10 +382,8 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
   } else {
     for (size_t m = lo; m < hi; m++) {
       const uint32_t k = act[m], i = ai[m], j = aj[m];
-      double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
-      if (d[1] > halfW) d[1] -= W;
-      else if (d[1] < -halfW) d[1] += W;
-      const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      double d[3];
+      const double r2 = gp_min_image(x[i], x[j], W, d);
       /* min(r, rcap) as a compare, not a libm fmin call: radii are never NaN */
       const double ri = r[i] < rcap ? r[i] : rcap, rj = r[j] < rcap ? r[j] : rcap, rs = ri + rj;
       if (r2 >= rs * rs) {
@@ -707,14 +706,7 @@ GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
   pair_result pr = {0, 0, 0, 0};
   for (size_t q = nr * (size_t)tid / (size_t)nth; q < nr * (size_t)(tid + 1) / (size_t)nth; q++) {
     const size_t lo = np * q / nr;
-    pair_result pq;
-    pair_forces(s, &law, rcap, lo, lo + s->nl.act_n[q], tb, &pq);
-    if (pq.max_ov > pr.max_ov) { /* the first largest, as one pass would keep */
-      pr.max_ov = pq.max_ov;
-      pr.ov_i = pq.ov_i;
-      pr.ov_j = pq.ov_j;
-    }
-    pr.ncontacts += pq.ncontacts;
+    pair_forces(s, &law, rcap, lo, lo + s->nl.act_n[q], tb, &pr);
   }
   if (pr.max_ov > 0) {
     tb->max_overlap = pr.max_ov;

@@ -266,9 +266,20 @@ gp_rc gp_sim_create_empty(const gp_params *p, gp_sim **out, gp_error *err);
 /* Fill the cell (fill.c). */
 gp_rc gp_fill(gp_sim *s, gp_error *err);
 
-/* |a - b|^2 with the minimum image in y (period W): the one expression of
- * every displacement test, so that the step loop, the prune and
- * gp_nlist_max_displacement2 decide alike. */
+/* d = a - b with the minimum image in y (period W), and |d|^2: the force
+ * loop's pair test, branch-free since its pairs touch about half the time. */
+static inline double gp_min_image(const double a[3], const double b[3], double W, double d[3]) {
+  const double dy = a[1] - b[1];
+  d[0] = a[0] - b[0];
+  d[1] = dy > 0.5 * W ? dy - W : (dy < -0.5 * W ? dy + W : dy);
+  d[2] = a[2] - b[2];
+  return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+}
+
+/* The same |a - b|^2 as gp_min_image, for the displacement tests (the
+ * step loop, the prune and gp_nlist_max_displacement2, which must decide
+ * alike) and the prune's pair test: with branches, which are nearly never
+ * taken here; the select form made the drift 3% slower. */
 static inline double gp_min_image_d2(const double a[3], const double b[3], double W) {
   double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
   if (d[1] > 0.5 * W) d[1] -= W;
