@@ -440,10 +440,6 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
 }
 
 
-/* Grains the per-grain pass takes at a time: their forces stay in L1 while
- * their wall contacts go through the block kernel. */
-#define GP_GRAIN_CHUNK 64
-
 /* The wall contacts of the chunk's grains, through gp_wall_block_law in
  * blocks: added to f, t (chunk-local) in grain order, each grain's in the
  * order bottom, top, piston, far (wall_contact's order, so the same sums). */
@@ -610,30 +606,40 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_
       }
     }
     if (nwe) wall_blocks(s, law, we, nwe, c0, vp, f, t, tb);
+    const size_t ng = c1 - c0;
     for (size_t i = c0; i < c1; i++) {
-      double *fi = f[i - c0], *ti = t[i - c0];
-      fi[2] -= s->m[i] * g;
+      f[i - c0][2] -= s->m[i] * g;
       if (s->implicit) /* the solve's initial guess: the last step's velocity change */
         for (int a = 0; a < 3; a++)
           s->dm.x0[(size_t)a * s->dm.ld + i] = s->dt * s->f[i][a] * s->inv_m[i];
-      memcpy(s->f[i], fi, sizeof s->f[i]);
-      memcpy(s->tq[i], ti, sizeof s->tq[i]);
-      /* the closing half kick of velocity Verlet (sim.c), here to save a pass
-       * (implicit_damping kicks after its solve, gp_forces_in_region) */
-      if (step_end && !s->implicit) {
-        const double hdt = 0.5 * s->dt, im = s->inv_m[i], iI = s->inv_I[i];
-        for (int a = 0; a < 3; a++) {
-          s->v[i][a] += hdt * fi[a] * im;
-          s->w[i][a] += hdt * ti[a] * iI;
+    }
+    memcpy(s->f[c0], f, ng * sizeof f[0]);
+    memcpy(s->tq[c0], t, ng * sizeof t[0]);
+    /* the closing half kick of velocity Verlet (sim.c), here to save a pass
+     * (implicit_damping kicks after its solve, gp_forces_in_region) */
+    if (step_end && !s->implicit)
+      gp_kick_chunk(s->v[c0], s->w[c0], f[0], t[0], s->inv_m + c0, s->inv_I + c0, ng,
+                    0.5 * s->dt);
+    /* The health test, the chunk's at once: isfinite(a) as |a| <= DBL_MAX
+     * (false for NaN), & for &&, over the flat positions and forces, then
+     * the walls; the grain only when one fails. */
+    const double *restrict xq = x[c0], *restrict fq = f[0];
+    int ok = 1;
+    for (size_t q = 0; q < 3 * ng; q++) ok &= (fabs(xq[q]) <= DBL_MAX) & (fabs(fq[q]) <= DBL_MAX);
+    for (size_t i = c0; i < c1; i++)
+      ok &= (x[i][2] > 0) & (x[i][2] < D) & (x[i][0] > xp) & (x[i][0] < X);
+    if (!ok && tb->bad < 0)
+      for (size_t i = c0; i < c1; i++) {
+        const double *fi = f[i - c0];
+        const int oki = (fabs(x[i][0]) <= DBL_MAX) & (fabs(x[i][1]) <= DBL_MAX) &
+                        (fabs(x[i][2]) <= DBL_MAX) & (fabs(fi[0]) <= DBL_MAX) &
+                        (fabs(fi[1]) <= DBL_MAX) & (fabs(fi[2]) <= DBL_MAX) & (x[i][2] > 0) &
+                        (x[i][2] < D) & (x[i][0] > xp) & (x[i][0] < X);
+        if (!oki) {
+          tb->bad = (long)i;
+          break;
         }
       }
-      /* isfinite(a) as |a| <= DBL_MAX (false for NaN), and & for &&: no branches */
-      const int ok = (fabs(x[i][0]) <= DBL_MAX) & (fabs(x[i][1]) <= DBL_MAX) &
-                     (fabs(x[i][2]) <= DBL_MAX) & (fabs(fi[0]) <= DBL_MAX) &
-                     (fabs(fi[1]) <= DBL_MAX) & (fabs(fi[2]) <= DBL_MAX) & (x[i][2] > 0) &
-                     (x[i][2] < D) & (x[i][0] > xp) & (x[i][0] < X);
-      if (!ok && tb->bad < 0) tb->bad = (long)i;
-    }
   }
 #pragma omp barrier
 }

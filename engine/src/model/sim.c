@@ -182,8 +182,11 @@ static gp_rc health(const gp_sim *s, gp_error *err) {
 
 /* The first half kick and the drift of grains lo..hi-1 of one step, and
  * their largest squared displacements from the list's xref (when both) and
- * from the prune's xp, into *m and *mp. */
-static void drift(gp_sim *s, size_t lo, size_t hi, int both, double *m, double *mp) {
+ * from the prune's xp, into *m and *mp.  In chunks: the kick and the drift
+ * as flat loops (gp_kick_chunk), then each grain's wrap and tests.
+ * Compiled for the baseline, AVX2 and AVX-512, like the force loop. */
+GP_CLONES static void drift(gp_sim *s, size_t lo, size_t hi, int both, double *m,
+                            double *mp) {
   const double dt = s->dt, hdt = 0.5 * dt, W = s->box[1];
   double (*restrict X)[3] = s->x, (*restrict V)[3] = s->v, (*restrict Wv)[3] = s->w;
   const double (*restrict F)[3] = (const double (*)[3])s->f;
@@ -192,22 +195,23 @@ static void drift(gp_sim *s, size_t lo, size_t hi, int both, double *m, double *
   const double (*restrict XR)[3] = (const double (*)[3])s->nl.xref;
   const double (*restrict XP)[3] = (const double (*)[3])s->nl.xp;
   double md = 0, mq = 0;
-  for (size_t i = lo; i < hi; i++) {
-    double *x = X[i], *v = V[i], *w = Wv[i];
-    const double im = IM[i], iI = II[i];
-    for (int a = 0; a < 3; a++) {
-      v[a] += hdt * F[i][a] * im;
-      w[a] += hdt * TQ[i][a] * iI;
-      x[a] += dt * v[a];
+  for (size_t c0 = lo; c0 < hi; c0 += GP_GRAIN_CHUNK) {
+    const size_t c1 = hi - c0 < GP_GRAIN_CHUNK ? hi : c0 + GP_GRAIN_CHUNK, ng = c1 - c0;
+    gp_kick_chunk(V[c0], Wv[c0], F[c0], TQ[c0], IM + c0, II + c0, ng, hdt);
+    double *restrict xq = X[c0];
+    const double *restrict vq = V[c0];
+    for (size_t q = 0; q < 3 * ng; q++) xq[q] += dt * vq[q];
+    for (size_t i = c0; i < c1; i++) {
+      double *x = X[i];
+      if (x[1] < 0) x[1] += W;
+      else if (x[1] >= W) x[1] -= W;
+      if (both) { /* the test of gp_nlist_max_displacement2 */
+        const double d2 = gp_min_image_d2(x, XR[i], W);
+        if (d2 > md) md = d2;
+      }
+      const double e2 = gp_min_image_d2(x, XP[i], W);
+      if (e2 > mq) mq = e2;
     }
-    if (x[1] < 0) x[1] += W;
-    else if (x[1] >= W) x[1] -= W;
-    if (both) { /* the test of gp_nlist_max_displacement2 */
-      const double d2 = gp_min_image_d2(x, XR[i], W);
-      if (d2 > md) md = d2;
-    }
-    const double e2 = gp_min_image_d2(x, XP[i], W);
-    if (e2 > mq) mq = e2;
   }
   *m = md;
   *mp = mq;

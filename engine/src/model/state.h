@@ -287,6 +287,31 @@ static inline double gp_min_image_d2(const double a[3], const double b[3], doubl
   return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
 }
 
+/* Grains the per-grain passes take at a time (the drift, sim.c; the
+ * forces' per-grain pass, forces.c): their data stays in L1, and their
+ * kicks run as flat loops over 3 GP_GRAIN_CHUNK doubles, vectorised. */
+#define GP_GRAIN_CHUNK 64
+
+/* A half kick of ng <= GP_GRAIN_CHUNK consecutive grains: v += hdt f im and
+ * w += hdt t iI, component by component, each the same IEEE operations as
+ * one grain at a time (so the same bits); v, w, f, t point at the first
+ * grain's 3 components, im and iI at its inverse mass and inertia. */
+GP_HOT_INLINE void gp_kick_chunk(double *restrict v, double *restrict w,
+                                 const double *restrict f, const double *restrict t,
+                                 const double *restrict im, const double *restrict iI,
+                                 size_t ng, double hdt) {
+  double im3[3 * GP_GRAIN_CHUNK], iI3[3 * GP_GRAIN_CHUNK];
+  for (size_t l = 0; l < ng; l++)
+    for (int a = 0; a < 3; a++) {
+      im3[3 * l + (size_t)a] = im[l];
+      iI3[3 * l + (size_t)a] = iI[l];
+    }
+  for (size_t q = 0; q < 3 * ng; q++) {
+    v[q] += hdt * f[q] * im3[q];
+    w[q] += hdt * t[q] * iI3[q];
+  }
+}
+
 /* Thread tid's contiguous share lo..hi-1 of n grains out of nth threads:
  * the drift (sim.c) and the per-grain pass of the forces (forces.c) use
  * the same, so a thread drifts the grains whose forces it finished. */
