@@ -218,6 +218,45 @@ __attribute__((target("avx512f,avx512vl,avx512dq"))) static size_t pair_test8(
   return m;
 }
 
+/* The block's velocities, spins and springs of its touching pairs 0..nb-1,
+ * 8 at a time with gathers (64-bit indices, so any list size): the scalar
+ * loop in pair_forces loads the same numbers and does the same
+ * subtraction.  Returns how many it did (a multiple of 8). */
+__attribute__((target("avx512f,avx512vl,avx512dq"))) static int pair_gather8(
+    const gp_sim *s, int nb, const uint32_t *bk, const uint32_t *bi, const uint32_t *bj,
+    gp_pair_block *B) {
+  const double *vb = &s->v[0][0], *wb = &s->w[0][0], *hb = &s->nl.hist[0].t[0];
+  _Static_assert(sizeof(gp_hist) == 6 * sizeof(double), "a spring pair is 6 doubles");
+  int e = 0;
+  for (; e + 8 <= nb; e += 8) {
+    const __m512i i1 = _mm512_cvtepu32_epi64(_mm256_loadu_si256((const __m256i *)(bi + e)));
+    const __m512i j1 = _mm512_cvtepu32_epi64(_mm256_loadu_si256((const __m256i *)(bj + e)));
+    const __m512i k1 = _mm512_cvtepu32_epi64(_mm256_loadu_si256((const __m256i *)(bk + e)));
+    const __m512i i3 = _mm512_add_epi64(_mm512_slli_epi64(i1, 1), i1);
+    const __m512i j3 = _mm512_add_epi64(_mm512_slli_epi64(j1, 1), j1);
+    const __m512i k6 = _mm512_slli_epi64(_mm512_add_epi64(_mm512_slli_epi64(k1, 1), k1), 1);
+    _mm512_storeu_pd(B->dvx + e, _mm512_sub_pd(_mm512_i64gather_pd(i3, vb, 8),
+                                               _mm512_i64gather_pd(j3, vb, 8)));
+    _mm512_storeu_pd(B->dvy + e, _mm512_sub_pd(_mm512_i64gather_pd(i3, vb + 1, 8),
+                                               _mm512_i64gather_pd(j3, vb + 1, 8)));
+    _mm512_storeu_pd(B->dvz + e, _mm512_sub_pd(_mm512_i64gather_pd(i3, vb + 2, 8),
+                                               _mm512_i64gather_pd(j3, vb + 2, 8)));
+    _mm512_storeu_pd(B->wPx + e, _mm512_i64gather_pd(i3, wb, 8));
+    _mm512_storeu_pd(B->wPy + e, _mm512_i64gather_pd(i3, wb + 1, 8));
+    _mm512_storeu_pd(B->wPz + e, _mm512_i64gather_pd(i3, wb + 2, 8));
+    _mm512_storeu_pd(B->wIx + e, _mm512_i64gather_pd(j3, wb, 8));
+    _mm512_storeu_pd(B->wIy + e, _mm512_i64gather_pd(j3, wb + 1, 8));
+    _mm512_storeu_pd(B->wIz + e, _mm512_i64gather_pd(j3, wb + 2, 8));
+    _mm512_storeu_pd(B->htx + e, _mm512_i64gather_pd(k6, hb, 8));
+    _mm512_storeu_pd(B->hty + e, _mm512_i64gather_pd(k6, hb + 1, 8));
+    _mm512_storeu_pd(B->htz + e, _mm512_i64gather_pd(k6, hb + 2, 8));
+    _mm512_storeu_pd(B->hrx + e, _mm512_i64gather_pd(k6, hb + 3, 8));
+    _mm512_storeu_pd(B->hry + e, _mm512_i64gather_pd(k6, hb + 4, 8));
+    _mm512_storeu_pd(B->hrz + e, _mm512_i64gather_pd(k6, hb + 5, 8));
+  }
+  return e;
+}
+
 int gp_pair_test8 = -1;
 
 void gp_pair_test8_init(void) {
@@ -234,6 +273,11 @@ static size_t pair_test8(const gp_sim *s, double rcap, size_t m, size_t hi, gp_p
                          uint32_t *bk, uint32_t *bi, uint32_t *bj, int *nbp) {
   (void)s, (void)rcap, (void)hi, (void)B, (void)bk, (void)bi, (void)bj, (void)nbp;
   return m; /* never called: gp_pair_test8 is 0 */
+}
+static int pair_gather8(const gp_sim *s, int nb, const uint32_t *bk, const uint32_t *bi,
+                        const uint32_t *bj, gp_pair_block *B) {
+  (void)s, (void)nb, (void)bk, (void)bi, (void)bj, (void)B;
+  return 0; /* never called: gp_pair_test8 is 0 */
 }
 #endif
 
@@ -298,8 +342,10 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
           nb += touch;
         }
       if (nb == 0) continue;
-      /* the touching pairs' velocities, spins and springs (only theirs are read) */
-      for (int e = 0; e < nb; e++) {
+      /* the touching pairs' velocities, spins and springs (only theirs are
+       * read): with gathers where pair_test8 runs, the last (fewer than 8)
+       * below */
+      for (int e = test8 ? pair_gather8(s, nb, bk, bi, bj, &B) : 0; e < nb; e++) {
         const uint32_t i = bi[e], j = bj[e];
         B.dvx[e] = v[i][0] - v[j][0];
         B.dvy[e] = v[i][1] - v[j][1];
