@@ -294,7 +294,7 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
   const uint32_t (*restrict epos)[2] = (const uint32_t (*)[2])s->nl.epos;
   /* off the seams: straight into the grains' sums, in the same order */
   const unsigned char *restrict seam = seams(s);
-  double (*restrict tf)[3] = s->sf, (*restrict tt)[3] = s->stq;
+  double (*restrict tf)[3] = gp_sums_f(s), (*restrict tt)[3] = gp_sums_tq(s);
   const double (*restrict x)[3] = (const double (*)[3])s->x;
   const double *restrict r = s->r;
   const int record = s->record, implicit = s->implicit;
@@ -583,7 +583,10 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_
   const double (*restrict ef)[6] = (const double (*)[6])s->nl.ef;
   const uint32_t *restrict gstart = s->nl.gstart;
   const unsigned char *restrict seam = seams(s);
-  double (*restrict sf)[3] = s->sf, (*restrict stq)[3] = s->stq;
+  /* off the seams the pairs' sums are made: in f itself (explicit), or
+   * in sf, zeroed here for the next time (implicit_damping) */
+  const int direct = !s->implicit;
+  double (*sf)[3] = gp_sums_f(s), (*stq)[3] = gp_sums_tq(s); /* f itself: not restrict */
   const double g = gp_sim_gravity_at(s, step);
   const double xp = gp_sim_piston_at(s, step);
   const double vp = gp_sim_piston_speed_at(s, step);
@@ -597,19 +600,23 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_
   wall_entry we[GP_NWALLS * GP_GRAIN_CHUNK];
   for (size_t c0 = lo; c0 < hi; c0 += GP_GRAIN_CHUNK) {
     const size_t c1 = hi - c0 < GP_GRAIN_CHUNK ? hi : c0 + GP_GRAIN_CHUNK;
+    /* the chunk's forces: s->f itself, or a copy in L1 */
+    double (*fc)[3] = direct ? s->f + c0 : f, (*tc)[3] = direct ? s->tq + c0 : t;
     int nwe = 0;
     for (size_t i = c0; i < c1; i++) {
-      double *fi = f[i - c0], *ti = t[i - c0];
+      double *fi = fc[i - c0], *ti = tc[i - c0];
       double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0;
-      if (seam && !seam[i]) { /* off the seams: the sum is made (zeroed for the next time) */
+      if (seam && !seam[i]) { /* off the seams: the sum is made */
         f0 = sf[i][0];
         f1 = sf[i][1];
         f2 = sf[i][2];
         t0 = stq[i][0];
         t1 = stq[i][1];
         t2 = stq[i][2];
-        memset(sf[i], 0, sizeof sf[i]);
-        memset(stq[i], 0, sizeof stq[i]);
+        if (!direct) {
+          memset(sf[i], 0, sizeof sf[i]);
+          memset(stq[i], 0, sizeof stq[i]);
+        }
       } else {
         /* every end, the open pairs' zero (x + 0 is x: the sums start at +0) */
         for (uint32_t e = gstart[i]; e < gstart[i + 1]; e++) {
@@ -651,32 +658,34 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_
         }
       }
     }
-    if (nwe) wall_blocks(s, law, we, nwe, c0, vp, f, t, tb);
+    if (nwe) wall_blocks(s, law, we, nwe, c0, vp, fc, tc, tb);
     const size_t ng = c1 - c0;
     for (size_t i = c0; i < c1; i++) {
-      f[i - c0][2] -= s->m[i] * g;
+      fc[i - c0][2] -= s->m[i] * g;
       if (s->implicit) /* the solve's initial guess: the last step's velocity change */
         for (int a = 0; a < 3; a++)
           s->dm.x0[(size_t)a * s->dm.ld + i] = s->dt * s->f[i][a] * s->inv_m[i];
     }
-    memcpy(s->f[c0], f, ng * sizeof f[0]);
-    memcpy(s->tq[c0], t, ng * sizeof t[0]);
+    if (!direct) {
+      memcpy(s->f[c0], f, ng * sizeof f[0]);
+      memcpy(s->tq[c0], t, ng * sizeof t[0]);
+    }
     /* the closing half kick of velocity Verlet (sim.c), here to save a pass
      * (implicit_damping kicks after its solve, gp_forces_in_region) */
     if (step_end && !s->implicit)
-      gp_kick_chunk(s->v[c0], s->w[c0], f[0], t[0], s->inv_m + c0, s->inv_I + c0, ng,
+      gp_kick_chunk(s->v[c0], s->w[c0], fc[0], tc[0], s->inv_m + c0, s->inv_I + c0, ng,
                     0.5 * s->dt);
     /* The health test, the chunk's at once: isfinite(a) as |a| <= DBL_MAX
      * (false for NaN), & for &&, over the flat positions and forces, then
      * the walls; the grain only when one fails. */
-    const double *restrict xq = x[c0], *restrict fq = f[0];
+    const double *restrict xq = x[c0], *restrict fq = fc[0];
     int ok = 1;
     for (size_t q = 0; q < 3 * ng; q++) ok &= (fabs(xq[q]) <= DBL_MAX) & (fabs(fq[q]) <= DBL_MAX);
     for (size_t i = c0; i < c1; i++)
       ok &= (x[i][2] > 0) & (x[i][2] < D) & (x[i][0] > xp) & (x[i][0] < X);
     if (!ok && tb->bad < 0)
       for (size_t i = c0; i < c1; i++) {
-        const double *fi = f[i - c0];
+        const double *fi = fc[i - c0];
         const int oki = (fabs(x[i][0]) <= DBL_MAX) & (fabs(x[i][1]) <= DBL_MAX) &
                         (fabs(x[i][2]) <= DBL_MAX) & (fabs(fi[0]) <= DBL_MAX) &
                         (fabs(fi[1]) <= DBL_MAX) & (fabs(fi[2]) <= DBL_MAX) & (x[i][2] > 0) &
@@ -792,6 +801,7 @@ GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
 
 void gp_forces_compute(gp_sim *s) {
   gp_sim_prepare_threads(s);
+  gp_sums_zero(s); /* as the step loop's drift leaves them */
 #pragma omp parallel num_threads(s->threads)
   gp_forces_in_region(s, s->step, 0);
 }

@@ -189,15 +189,19 @@ GP_CLONES static void drift(gp_sim *s, size_t lo, size_t hi, int both, double *m
                             double *mp) {
   const double dt = s->dt, hdt = 0.5 * dt, W = s->box[1];
   double (*restrict X)[3] = s->x, (*restrict V)[3] = s->v, (*restrict Wv)[3] = s->w;
-  const double (*restrict F)[3] = (const double (*)[3])s->f;
-  const double (*restrict TQ)[3] = (const double (*)[3])s->tq;
+  double (*restrict F)[3] = s->f, (*restrict TQ)[3] = s->tq;
   const double *restrict IM = s->inv_m, *restrict II = s->inv_I;
+  const int zero = !s->implicit; /* gp_sums_f: the pairs' sums start here */
   const double (*restrict XR)[3] = (const double (*)[3])s->nl.xref;
   const double (*restrict XP)[3] = (const double (*)[3])s->nl.xp;
   double md = 0, mq = 0;
   for (size_t c0 = lo; c0 < hi; c0 += GP_GRAIN_CHUNK) {
     const size_t c1 = hi - c0 < GP_GRAIN_CHUNK ? hi : c0 + GP_GRAIN_CHUNK, ng = c1 - c0;
     gp_kick_chunk(V[c0], Wv[c0], F[c0], TQ[c0], IM + c0, II + c0, ng, hdt);
+    if (zero) {
+      memset(F[c0], 0, ng * sizeof F[0]);
+      memset(TQ[c0], 0, ng * sizeof TQ[0]);
+    }
     double *restrict xq = X[c0];
     const double *restrict vq = V[c0];
     for (size_t q = 0; q < 3 * ng; q++) xq[q] += dt * vq[q];

@@ -15,6 +15,7 @@
 
 #include <math.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "grainpress/alloc.h"
 #include "grainpress/sim.h"
@@ -162,7 +163,8 @@ struct gp_sim {
    * may give its region fewer threads than asked) */
   gp_tbuf *tb;
   int ntb;
-  /* The sums of the grains off the seams (gp_nlist.seam): their pairs add
+  /* implicit_damping's sums of the grains off the seams (gp_nlist.seam;
+   * an explicit step makes them in f and tq, gp_sums_f): their pairs add
    * straight into these, in list order, like the ends are summed, so the
    * bits are the same (n entries, zero between evaluations: the per-grain
    * pass zeroes what it reads). */
@@ -310,6 +312,19 @@ GP_HOT_INLINE void gp_kick_chunk(double *restrict v, double *restrict w,
     v[q] += hdt * f[q] * im3[q];
     w[q] += hdt * t[q] * iI3[q];
   }
+}
+
+/* Where the pairs' force and torque sums of the grains off the seams are
+ * made: in s->f and s->tq themselves for an explicit step (the drift
+ * zeroes them once it has kicked with them; gp_sums_zero outside the step
+ * loop), in s->sf and s->stq for implicit_damping, whose solve needs the
+ * last step's forces (the per-grain pass zeroes those as it reads them). */
+static inline double (*gp_sums_f(const gp_sim *s))[3] { return s->implicit ? s->sf : s->f; }
+static inline double (*gp_sums_tq(const gp_sim *s))[3] { return s->implicit ? s->stq : s->tq; }
+static inline void gp_sums_zero(gp_sim *s) {
+  if (s->implicit) return;
+  memset(s->f, 0, s->n * sizeof s->f[0]);
+  memset(s->tq, 0, s->n * sizeof s->tq[0]);
 }
 
 /* Thread tid's contiguous share lo..hi-1 of n grains out of nth threads:
