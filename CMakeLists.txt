@@ -66,3 +66,8 @@ if(GP_FUZZ)
   enable_testing() # also with BUILD_TESTING off (the fuzz preset builds only these)
   add_subdirectory(tests/fuzz ${CMAKE_BINARY_DIR}/fuzz)
 endif()
+
+# bench/scaling_ceiling: the thread speed-up a perfectly split step loop
+# gets on this machine, beside `grainpress bench` (docs/performance.md)
+add_executable(scaling_ceiling bench/scaling_ceiling.c)
+target_link_libraries(scaling_ceiling PRIVATE OpenMP::OpenMP_C)
