@@ -1,7 +1,7 @@
 /* model/forces.c: the fast force loop.  Pairs from the Verlet list are split in
  * contiguous chunks, one per thread.  A grain whose pairs all fall in one
- * thread's chunk gets them added straight into its sum (gp_sim.sf), in
- * list order; a grain on a seam between chunks gets them written to the
+ * thread's chunk gets them added straight into its sum (gp_sums_f: its
+ * force itself, or gp_sim.sf for implicit_damping), in list order; a grain on a seam between chunks gets them written to the
  * slots of its pair ends (gp_nlist.ef), which the per-grain pass sums in
  * list order too.  It then adds the plate, piston and far-wall
  * contacts and gravity.  No sum depends on how the work is split, so a run
@@ -487,7 +487,8 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
 
 
 /* The wall contacts of the chunk's grains, through gp_wall_block_law in
- * blocks: added to f, t (chunk-local) in grain order, each grain's in the
+ * blocks: added to f, t (the chunk's forces and torques: s->f itself or a
+ * chunk-local copy, grains_pass) in grain order, each grain's in the
  * order bottom, top, piston, far (wall_contact's order, so the same sums). */
 typedef struct wall_entry {
   uint32_t i;    /* grain */
