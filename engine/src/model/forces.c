@@ -1,9 +1,9 @@
 /* model/forces.c: the fast force loop.  Pairs from the Verlet list are split in
  * contiguous chunks, one per thread.  A grain whose pairs all fall in one
  * thread's chunk gets them added straight into its sum (gp_sums_f: its
- * force itself, or gp_sim.sf for implicit_damping), in list order; a grain on a seam between chunks gets them written to the
- * slots of its pair ends (gp_nlist.ef), which the per-grain pass sums in
- * list order too.  It then adds the plate, piston and far-wall
+ * force itself, or gp_sim.sf for implicit_damping), in list order; a grain
+ * on a seam between chunks gets them written to the slots of its pair ends
+ * (gp_nlist.ef), which the per-grain pass sums in list order too.  It then adds the plate, piston and far-wall
  * contacts and gravity.  No sum depends on how the work is split, so a run
  * is bitwise the same on any number of threads. */
 #include <float.h>
@@ -606,20 +606,16 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_
     int nwe = 0;
     for (size_t i = c0; i < c1; i++) {
       double *fi = fc[i - c0], *ti = tc[i - c0];
-      double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0;
-      if (seam && !seam[i]) { /* off the seams: the sum is made */
-        f0 = sf[i][0];
-        f1 = sf[i][1];
-        f2 = sf[i][2];
-        t0 = stq[i][0];
-        t1 = stq[i][1];
-        t2 = stq[i][2];
+      if (seam && !seam[i]) { /* off the seams: the sum is made, in fi itself when direct */
         if (!direct) {
+          memcpy(fi, sf[i], sizeof sf[i]);
+          memcpy(ti, stq[i], sizeof stq[i]);
           memset(sf[i], 0, sizeof sf[i]);
           memset(stq[i], 0, sizeof stq[i]);
         }
       } else {
         /* every end, the open pairs' zero (x + 0 is x: the sums start at +0) */
+        double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0;
         for (uint32_t e = gstart[i]; e < gstart[i + 1]; e++) {
           const double *c = ef[e];
           f0 += c[0];
@@ -629,13 +625,13 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_
           t1 += c[4];
           t2 += c[5];
         }
+        fi[0] = f0;
+        fi[1] = f1;
+        fi[2] = f2;
+        ti[0] = t0;
+        ti[1] = t1;
+        ti[2] = t2;
       }
-      fi[0] = f0;
-      fi[1] = f1;
-      fi[2] = f2;
-      ti[0] = t0;
-      ti[1] = t1;
-      ti[2] = t2;
       /* the radius min(r, rcap) of the growth phase (r itself once it is over) */
       const double ri = r[i] < rcap ? r[i] : rcap;
       unsigned char *wt = s->wall_touch[i];

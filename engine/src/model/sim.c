@@ -232,9 +232,9 @@ gp_rc gp_sim_step(gp_sim *s, int64_t nsteps, gp_error *err) {
   /* each thread's largest squared displacements of the step from xref and
    * from the prune's xp, read by all */
   double (*tmax)[2] = gp_calloc((size_t)s->threads, sizeof *tmax, "step displacements");
-  /* Three barriers a step (four when the list is rebuilt): after the drift,
-   * after the pair forces, after the per-grain pass (inside the force
-   * evaluation, which also does the closing half kick).  The drift of the
+  /* Three barriers a step (three more when the list is rebuilt or pruned):
+   * after the drift, after the pair forces, after the per-grain pass
+   * (inside the force evaluation, which also does the closing half kick).  The drift of the
    * next step needs only the grains' own forces, computed by the same thread
    * (the same share, gp_share), so it follows without a barrier; the rebuild
    * decision and the health verdict are computed alike by every thread. */

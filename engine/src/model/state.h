@@ -49,7 +49,7 @@ typedef struct gp_nlist {
   /* seam[i]: grain i has pairs in more than one thread's range of the
    * list for seam_nth threads (gp_nlist_prune_range), so its pairs go to
    * their ends; every other grain's pairs come from one thread, which adds
-   * them straight into the grain's sum (gp_sim.sf) in list order.  Valid
+   * them straight into the grain's sum (gp_sums_f) in list order.  Valid
    * while seam_version is version (counted by each build). */
   unsigned char *seam;
   int seam_nth;
