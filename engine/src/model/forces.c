@@ -141,7 +141,7 @@ static inline const unsigned char *seams(const gp_sim *s) {
   const gp_nlist *nl = &s->nl;
   const int nth = omp_get_num_threads();
   return nl->seam_version == nl->version && nl->seam_nth == nth && nl->act_nr == nth &&
-                 s->sf_n == s->n
+                 nl->seam_gen == nl->act_gen && s->sf_n == s->n
              ? nl->seam
              : NULL;
 }
@@ -760,10 +760,10 @@ GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
   const double rcap = gp_sim_radius_cap_at(s, step); /* growth phase of the fill */
   /* the list's ranges pruned at these positions (gp_sim_prepare_threads, the
    * step loop), one a thread, or consecutive ones when OpenMP gave fewer */
-  const size_t np = s->nl.npairs, nr = (size_t)s->nl.act_nr;
+  const size_t nr = (size_t)s->nl.act_nr;
   pair_result pr = {0, 0, 0, 0};
   for (size_t q = nr * (size_t)tid / (size_t)nth; q < nr * (size_t)(tid + 1) / (size_t)nth; q++) {
-    const size_t lo = np * q / nr;
+    const size_t lo = s->nl.act_lo[q];
     pair_forces(s, &law, rcap, lo, lo + s->nl.act_n[q], tb, &pr);
   }
   if (pr.max_ov > 0) {

@@ -170,15 +170,44 @@ static void build_grain_ends(gp_nlist *nl, size_t n) {
   gp_free(fill);
 }
 
+/* Pair k's weight in the split of the list (gp_nlist.cut). */
+static inline uint64_t cut_weight(const gp_nlist *nl, size_t k) {
+  return nl->touching[k] ? GP_CUT_TOUCH_WEIGHT : 1;
+}
+
+void gp_nlist_cuts(gp_sim *s, int nr) {
+  gp_nlist *nl = &s->nl;
+  if (nl->cut && nl->cut_version == nl->version && nl->cut_nr == nr) return;
+  const size_t np = nl->npairs;
+  nl->cut = gp_realloc(nl->cut, ((size_t)nr + 1) * sizeof *nl->cut, "list cuts");
+  uint64_t total = 0;
+  for (size_t k = 0; k < np; k++) total += cut_weight(nl, k);
+  /* range r starts at the first pair whose preceding weight reaches r/nr of
+   * the total; integer arithmetic, so the cuts are the same everywhere */
+  uint64_t w = 0;
+  size_t k = 0;
+  nl->cut[0] = 0;
+  for (int r = 1; r < nr; r++) {
+    const uint64_t goal = total * (uint64_t)r / (uint64_t)nr;
+    while (k < np && w < goal) w += cut_weight(nl, k++);
+    nl->cut[r] = k;
+  }
+  nl->cut[nr] = np;
+  nl->cut_nr = nr;
+  nl->cut_version = nl->version;
+  nl->cut_gen++;
+}
+
 void gp_nlist_seams(gp_sim *s, int nth) {
   gp_nlist *nl = &s->nl;
-  const size_t n = s->n, np = nl->npairs;
+  const size_t n = s->n;
+  gp_nlist_cuts(s, nth);
   nl->seam = gp_realloc(nl->seam, n ? n : 1, "seam grains");
   memset(nl->seam, 0, n);
   int *own = gp_malloc((n ? n : 1) * sizeof *own, "seam owners");
   for (size_t i = 0; i < n; i++) own[i] = -1;
   for (int t = 0; t < nth; t++) /* the ranges of the prune, gp_nlist_prune_range */
-    for (size_t k = np * (size_t)t / (size_t)nth; k < np * (size_t)(t + 1) / (size_t)nth; k++)
+    for (size_t k = nl->cut[t]; k < nl->cut[t + 1]; k++)
       for (int side = 0; side < 2; side++) {
         const uint32_t g = nl->pair[k][side];
         if (own[g] < 0) own[g] = t;
@@ -187,6 +216,7 @@ void gp_nlist_seams(gp_sim *s, int nth) {
   gp_free(own);
   nl->seam_nth = nth;
   nl->seam_version = nl->version;
+  nl->seam_gen = nl->cut_gen;
 }
 
 void gp_nlist_prune_begin(gp_sim *s, int nr) {
@@ -199,16 +229,20 @@ void gp_nlist_prune_begin(gp_sim *s, int nr) {
   nl->act = gp_realloc(nl->act, (np ? np : 1) * sizeof *nl->act, "active pairs");
   nl->ai = gp_realloc(nl->ai, (np ? np : 1) * sizeof *nl->ai, "active pairs' grains");
   nl->aj = gp_realloc(nl->aj, (np ? np : 1) * sizeof *nl->aj, "active pairs' grains");
+  nl->act_lo = gp_realloc(nl->act_lo, (size_t)nr * sizeof *nl->act_lo, "active pair starts");
   nl->act_n = gp_realloc(nl->act_n, (size_t)nr * sizeof *nl->act_n, "active pair counts");
   nl->xp = gp_realloc(nl->xp, (n ? n : 1) * sizeof *nl->xp, "prune positions");
   nl->act_nr = nr;
+  gp_nlist_cuts(s, nr);
+  memcpy(nl->act_lo, nl->cut, (size_t)nr * sizeof *nl->act_lo);
+  nl->act_gen = nl->cut_gen;
 }
 
 double gp_nlist_prune_range(gp_sim *s, int r) {
   gp_nlist *nl = &s->nl;
-  const size_t n = s->n, np = nl->npairs, nr = (size_t)nl->act_nr;
+  const size_t n = s->n, nr = (size_t)nl->act_nr;
   const double W = s->box[1], ps = gp_nlist_prune_skin(s);
-  const size_t k0 = np * (size_t)r / nr, k1 = np * (size_t)(r + 1) / nr;
+  const size_t k0 = nl->cut[r], k1 = nl->cut[r + 1];
   size_t na = k0;
   for (size_t k = k0; k < k1; k++) {
     const uint32_t i = nl->pair[k][0], j = nl->pair[k][1];

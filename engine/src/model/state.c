@@ -65,9 +65,12 @@ void gp_sim_prepare_threads(gp_sim *s) {
     s->stq = gp_calloc(s->n ? s->n : 1, sizeof *s->stq, "grain torque sums");
     s->sf_n = s->n;
   }
-  if (s->nl.valid && (s->nl.seam_version != s->nl.version || s->nl.seam_nth != s->threads))
+  /* the seams and the pruned ranges of one split of the list (cut_gen) */
+  const gp_nlist *nl = &s->nl;
+  if (nl->valid && (nl->seam_version != nl->version || nl->seam_nth != s->threads ||
+                    nl->seam_gen != nl->cut_gen))
     gp_nlist_seams(s, s->threads);
-  if (s->nl.valid && (!gp_nlist_pruned(s) || s->nl.act_nr != s->threads))
+  if (nl->valid && (!gp_nlist_pruned(s) || nl->act_nr != s->threads || nl->act_gen != nl->cut_gen))
     gp_nlist_prune(s, s->threads);
   if (s->ntb == s->threads && s->tb) return;
   free_tbufs(s);
@@ -93,7 +96,9 @@ void gp_nlist_free(gp_nlist *nl) {
   gp_free(nl->act);
   gp_free(nl->ai);
   gp_free(nl->aj);
+  gp_free(nl->act_lo);
   gp_free(nl->act_n);
+  gp_free(nl->cut);
   gp_free(nl->xp);
   memset(nl, 0, sizeof *nl);
 }

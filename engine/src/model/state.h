@@ -54,18 +54,28 @@ typedef struct gp_nlist {
   unsigned char *seam;
   int seam_nth;
   uint64_t version, seam_version;
+  /* The list's split into cut_nr ranges for the threads: range r is pairs
+   * cut[r] .. cut[r+1]-1, cut so that each range holds about as much work
+   * (gp_nlist_cuts: a touching pair weighs GP_CUT_TOUCH_WEIGHT, any other
+   * listed pair 1).  Made once for each list version and cut_nr, from the
+   * touching flags of that moment, and numbered by cut_gen: the seams and
+   * the pruned ranges record the cut_gen they were made for, and the seams
+   * are used only while both agree (forces.c).  No split changes a bit. */
+  size_t *cut;
+  int cut_nr;
+  uint64_t cut_version, cut_gen, seam_gen, act_gen;
   /* The active pairs (a pruned list inside the Verlet list): of the list's
-   * act_nr ranges (range r: pairs np r / act_nr .. np (r + 1) / act_nr - 1,
+   * act_nr ranges (range r: pairs cut[r] .. cut[r+1]-1 of cut_gen act_gen,
    * pruned by thread r), range r's pairs within r_i + r_j + the prune skin
-   * of each other at xp, or touching, are act[np r / act_nr ..] (act_n[r]
-   * of them, ascending), their grains ai, aj.  A pair left out cannot
+   * of each other at xp, or touching, are act[act_lo[r] ..] (act_n[r] of
+   * them, ascending; act_lo[r] is cut[r]), their grains ai, aj.  A pair left out cannot
    * touch before some grain moves half the prune skin from xp, when the
    * list is pruned again, so leaving it out changes no force and no bit;
    * the force loop tests only these.  Derived: valid while act_version is
    * version. */
   uint32_t *act;
   uint32_t *ai, *aj;
-  size_t *act_n;
+  size_t *act_lo, *act_n;
   int act_nr;
   double (*xp)[3];
   uint64_t act_version;
@@ -202,6 +212,13 @@ void gp_nlist_build(gp_sim *s);
 static inline double gp_nlist_prune_skin(const gp_sim *s) {
   return s->p.skin < GP_PRUNE_SKIN ? s->p.skin : GP_PRUNE_SKIN;
 }
+/* A touching pair's weight in the split of the list (gp_nlist.cut): the
+ * force loop spends about this many times as long on it as on a listed
+ * pair that is open (most of those are pruned out, the rest cost a test). */
+#define GP_CUT_TOUCH_WEIGHT 8
+/* Split the list into nr ranges of about equal weight (gp_nlist.cut),
+ * unless it is split so for this list version already. */
+void gp_nlist_cuts(gp_sim *s, int nr);
 /* Mark the seam grains of the list's ranges for nth threads (gp_nlist.seam). */
 void gp_nlist_seams(gp_sim *s, int nth);
 /* Prune the list at the current positions into nr ranges (gp_nlist.act,
