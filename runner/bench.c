@@ -63,6 +63,7 @@ typedef struct bench_opts {
   uint64_t seed;
   int64_t samples;     /* sampled steps timed after the plain ones (0: none) */
   const char *integrator; /* NULL: the engine's default (explicit) */
+  int64_t block;          /* time the steps in blocks of this many (0: in one) */
 } bench_opts;
 
 static const char BENCH_HELP[] =
@@ -70,6 +71,7 @@ static const char BENCH_HELP[] =
     "                        [--settle-time T] [--cache DIR | --no-cache]\n"
     "                        [--seed S] [--write-lammps FILE]\n"
     "                        [--integrator explicit|implicit_damping]\n"
+    "                        [--samples K] [--blocks B]\n"
     "\n"
     "Times N steps (default 2000) of the standard problem: D = 5, W = 10,\n"
     "cell length 60, the densest hexagonal fill (about 3,550 grains),\n"
@@ -93,6 +95,11 @@ static const char BENCH_HELP[] =
     "  --samples K        after the timed steps, time K sampled steps (contacts\n"
     "                     recorded, coarse graining, front, observer) and report\n"
     "                     sampling's share of a run that samples every sample_ds\n"
+    "  --blocks B         take the N steps in blocks of B (B divides N, B >= 100)\n"
+    "                     and report the blocks' rates too: quartiles and the\n"
+    "                     fastest, as block_rate_p25 .. block_rate_max (a\n"
+    "                     machine whose speed wanders shows it there; the\n"
+    "                     trajectory is the same bits)\n"
     "\n"
     "Output: one 'key: value' line each; the last is particle_steps_per_s.\n"
     "Exit status: 0 done, 1 the simulation or a file failed, 2 bad usage.\n";
@@ -104,7 +111,7 @@ static int bench_parse(int argc, char **argv, bench_opts *o, int *code) {
   memset(o, 0, sizeof *o);
   o->use_cache = 1;
   const char *cache = NULL;
-  long long threads = 1, steps = BENCH_STEPS, seed = 1, samples = 0;
+  long long threads = 1, steps = BENCH_STEPS, seed = 1, samples = 0, block = 0;
   double settle = -1.0;
   const gp_opt opts[] = {
       {.name = "--threads", .kind = GP_OPT_INT, .out = &threads,
@@ -127,6 +134,9 @@ static int bench_parse(int argc, char **argv, bench_opts *o, int *code) {
        .rule = "must be an integer in 1..1000", .ilo = 1, .ihi = 1000},
       {.name = "--integrator", .kind = GP_OPT_TEXT, .out = &o->integrator,
        .rule = "must be explicit or implicit_damping", .max_len = GP_INTEGRATOR_MAX - 1},
+      {.name = "--blocks", .kind = GP_OPT_INT, .out = &block,
+       .rule = "must be an integer >= 100 that divides --steps", .ilo = 100,
+       .ihi = INT64_MAX / 2},
   };
   gp_cmdline cl = {.cmd = "bench", .help = BENCH_HELP, .opts = opts,
                    .nopts = sizeof opts / sizeof opts[0]};
@@ -135,7 +145,13 @@ static int bench_parse(int argc, char **argv, bench_opts *o, int *code) {
   o->steps = steps;
   o->seed = (uint64_t)seed;
   o->samples = samples;
+  o->block = block;
   o->settle_time = settle;
+  if (block > 0 && steps % block != 0) {
+    fprintf(stderr, "grainpress bench: --blocks %lld must divide --steps %lld\n", block, steps);
+    *code = 2;
+    return 1;
+  }
   if (cache) snprintf(o->cache_dir, sizeof o->cache_dir, "%s", cache);
   return 0;
 }
@@ -185,6 +201,23 @@ static void bench_default_cache(char *dir, size_t n) {
     snprintf(dir, n, "%s/.cache/grainpress", home);
   else
     dir[0] = '\0';
+}
+
+static int cmp_double(const void *a, const void *b) {
+  const double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* The rates of n timed blocks of `work` particle-steps each: quartiles
+ * and the fastest (the nearest-rank quantiles of the sorted rates). */
+static void bench_print_blocks(double *secs, int64_t n, double work) {
+  for (int64_t b = 0; b < n; b++) secs[b] = secs[b] > 0 ? work / secs[b] : 0.0;
+  qsort(secs, (size_t)n, sizeof *secs, cmp_double);
+  printf("blocks: %" PRId64 "\n", n);
+  printf("block_rate_p25: %.6g\n", secs[(n - 1) / 4]);
+  printf("block_rate_median: %.6g\n", secs[(n - 1) / 2]);
+  printf("block_rate_p75: %.6g\n", secs[(3 * (n - 1)) / 4]);
+  printf("block_rate_max: %.6g\n", secs[n - 1]);
 }
 
 static double bench_now(void) {
@@ -336,6 +369,7 @@ int gp_cmd_bench(int argc, char **argv) {
   gp_error err = {0};
   gp_params p;
   char how[2 * BENCH_PATH_MAX];
+  double *bsecs = NULL; /* each block's seconds, then its rate */
 
   int code;
   if (bench_parse(argc, argv, &o, &code)) return code;
@@ -370,9 +404,17 @@ int gp_cmd_bench(int argc, char **argv) {
   int64_t rebuilds0 = gp_sim_rebuilds(s);
   int64_t prunes0 = gp_sim_prunes(s);
   gp_sim_solver_stats_reset(s);
-  double t0 = bench_now();
-  gp_rc rc = gp_sim_step(s, o.steps, &err);
-  double secs = bench_now() - t0;
+  const int64_t nblocks = o.block > 0 ? o.steps / o.block : 1;
+  bsecs = gp_malloc((size_t)nblocks * sizeof *bsecs, "block times");
+  double t0 = bench_now(), tb = t0;
+  gp_rc rc = GP_OK;
+  for (int64_t b = 0; b < nblocks && rc == GP_OK; b++) {
+    rc = gp_sim_step(s, o.steps / nblocks, &err);
+    const double t = bench_now();
+    bsecs[b] = t - tb;
+    tb = t;
+  }
+  double secs = tb - t0;
   int64_t solves, iters, unconverged;
   gp_sim_solver_stats(s, &solves, &iters, &unconverged);
   if (rc != GP_OK) {
@@ -428,6 +470,7 @@ int gp_cmd_bench(int argc, char **argv) {
     printf("cg_unconverged_steps: %" PRId64 "\n", unconverged);
   }
   printf("seconds: %.6f\n", secs);
+  if (o.block > 0) bench_print_blocks(bsecs, nblocks, (double)P.n * (double)o.block);
   if (o.samples > 0) {
     printf("samples: %" PRId64 "\n", o.samples);
     printf("sample_seconds: %.6g\n", sample_extra);
@@ -440,6 +483,7 @@ int gp_cmd_bench(int argc, char **argv) {
   fflush(stdout);
   status = 0;
 end:
+  gp_free(bsecs);
   gp_run_destroy(run);
   return status;
 }

@@ -122,8 +122,12 @@ static void test_usage(void) {
   CHECK(bench("--steps", "1000000000", "--no-cache", NULL) == 2);
   /* a dt far above the dashpot bound is refused by the engine's resolve */
   CHECK(bench("--dt", "0.01", "--no-cache", NULL) == 2);
+  /* blocks of fewer than 100 steps, or that do not divide --steps */
+  CHECK(bench("--blocks", "50", "--steps", "100", NULL) == 2);
+  CHECK(bench("--blocks", "300", "--steps", "1000", "--no-cache", NULL) == 2);
   CHECK(bench("--help", NULL) == 0);
   CHECK(strstr(g_out, "usage: grainpress bench") != NULL);
+  CHECK(strstr(g_out, "--blocks B") != NULL);
 }
 
 static void check_report(int steps, int threads) {
@@ -191,7 +195,27 @@ static void test_runs(void) {
   check_report(10, 2);
   CHECK(strncmp(value_of("settle") ? value_of("settle") : "", "loaded ", 7) == 0);
 
-  /* 5: the LIGGGHTS data file of the state at t = 0 */
+  /* 5: the same steps in blocks: the same bits, and the blocks' rates in
+   * order around the whole run's */
+  char hash_one[64] = "";
+  CHECK(bench("--settle-time", "0.1", "--steps", "400", "--cache", dir, NULL) == 0);
+  if (value_of("state_hash")) snprintf(hash_one, sizeof hash_one, "%s", value_of("state_hash"));
+  CHECK(bench("--settle-time", "0.1", "--steps", "400", "--blocks", "100", "--cache", dir,
+              NULL) == 0);
+  check_report(400, 1);
+  CHECK(hash_one[0] && value_of("state_hash") && strcmp(hash_one, value_of("state_hash")) == 0);
+  CHECK_NEAR(num_of("blocks"), 4, 0);
+  const double p25 = num_of("block_rate_p25"), med = num_of("block_rate_median"),
+               p75 = num_of("block_rate_p75"), top = num_of("block_rate_max"),
+               rate = num_of("particle_steps_per_s");
+  CHECK(p25 > 0 && p25 <= med && med <= p75 && p75 <= top);
+  /* the run's rate, the blocks' harmonic mean, lies between the slowest (p25 of
+   * four) and the fastest */
+  CHECK(p25 <= rate * (1 + 1e-6) && rate <= top * (1 + 1e-6));
+  CHECK(bench("--settle-time", "0.1", "--steps", "20", "--cache", dir, NULL) == 0);
+  CHECK(value_of("blocks") == NULL); /* only when asked */
+
+  /* 6: the LIGGGHTS data file of the state at t = 0 */
   char data[128];
   snprintf(data, sizeof data, "%s/bench.data", dir);
   CHECK(bench("--settle-time", "0.1", "--steps", "1", "--cache", dir, "--write-lammps", data,
