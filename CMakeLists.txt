@@ -46,14 +46,19 @@ find_package(SQLite3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 
-# Provenance: the git revision goes into every checkpoint and job row.
-execute_process(COMMAND git describe --always --dirty
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE GP_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT GP_GIT_REVISION)
-  set(GP_GIT_REVISION "unknown")
-endif()
+# Provenance: the git revision goes into every checkpoint and job row.  It
+# is read at every build (cmake/git_revision.cmake), not at configure time,
+# so that a rebuild after a commit does not stamp the older revision; the
+# header changes, and so the files that include it recompile, only when the
+# revision does.
+set(GP_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+set(GP_REVISION_HEADER ${GP_GENERATED_DIR}/gp_revision.h)
+add_custom_target(gp_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${GP_REVISION_HEADER}
+          -P ${CMAKE_SOURCE_DIR}/cmake/git_revision.cmake
+  BYPRODUCTS ${GP_REVISION_HEADER}
+  COMMENT "Reading the git revision"
+  VERBATIM)
 
 add_subdirectory(engine)
 add_subdirectory(runner)

@@ -29,10 +29,11 @@ list(FILTER GP_RUNNER_SOURCES EXCLUDE REGEX ".*/(main|worker)\\.c$")
 add_library(grainpress_runner_objects OBJECT ${GP_RUNNER_SOURCES}
             ${CMAKE_CURRENT_BINARY_DIR}/schema_sql.c)
 function(gp_runner_settings target engine)
-  target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                             PRIVATE ${GP_GENERATED_DIR})
   target_compile_definitions(${target} PRIVATE
-    GP_VERSION="${PROJECT_VERSION}" GP_GIT_REVISION="${GP_GIT_REVISION}"
-    GP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    GP_VERSION="${PROJECT_VERSION}" GP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(${target} gp_revision)
   target_link_libraries(${target} PUBLIC ${engine} SQLite::SQLite3 PkgConfig::INIH)
 endfunction()
 gp_runner_settings(grainpress_runner_objects grainpress_engine)
@@ -49,8 +50,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.c)
   add_executable(grainpress-fault EXCLUDE_FROM_ALL main.c)
   target_link_libraries(grainpress-fault PRIVATE grainpress_runner_fault)
   foreach(t grainpress grainpress-fault)
-    target_compile_definitions(${t} PRIVATE GP_VERSION="${PROJECT_VERSION}"
-      GP_GIT_REVISION="${GP_GIT_REVISION}")
+    target_compile_definitions(${t} PRIVATE GP_VERSION="${PROJECT_VERSION}")
+    target_include_directories(${t} PRIVATE ${GP_GENERATED_DIR})
+    add_dependencies(${t} gp_revision)
     set_target_properties(${t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   endforeach()
 endif()

@@ -6,6 +6,7 @@
 #include "bench.h"
 #include "cluster.h"
 #include "commands.h"
+#include "gp_revision.h" /* GP_GIT_REVISION, written at build time */
 #include "grainpress/error.h"
 #include "report.h"
 

@@ -14,6 +14,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "gp_revision.h" /* GP_GIT_REVISION, written at build time */
 #include "grainpress/alloc.h"
 
 long gp_slurm_parse_time(const char *s) {

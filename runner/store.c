@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "gp_revision.h" /* GP_GIT_REVISION, written at build time */
 #include "grainpress/alloc.h"
 
 static void bind_d(sqlite3_stmt *st, int k, double v) {

@@ -33,6 +33,13 @@ if(GP_BASH AND GP_SQLITE3)
     set_tests_properties(runner_${name} PROPERTIES LABELS runner TIMEOUT 600
                          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   endforeach()
+  # The build-time revision stamp (cmake/git_revision.cmake) and the binary's use of it.
+  add_test(NAME runner_git_revision
+           COMMAND ${GP_BASH} ${CMAKE_CURRENT_LIST_DIR}/git_revision.sh
+                   ${CMAKE_SOURCE_DIR}/cmake/git_revision.cmake $<TARGET_FILE:grainpress>
+                   ${GP_REVISION_HEADER} ${CMAKE_COMMAND})
+  set_tests_properties(runner_git_revision PROPERTIES LABELS runner TIMEOUT 60
+                       SKIP_RETURN_CODE 77 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   # Random kills across a sweep (stress_kills.sh KILLS): 10 kills in CI, the
   # 100-kill run labelled stress (ctest -L stress; left out of the presets).
   if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/stress_kills.sh)

@@ -18,12 +18,10 @@
 #include "grainpress/alloc.h"
 #include "grainpress/checkpoint.h"
 #include "grainpress/hash.h"
+#include "gp_revision.h" /* GP_GIT_REVISION, written at build time */
 
 #ifndef GP_VERSION
 #define GP_VERSION "unknown"
-#endif
-#ifndef GP_GIT_REVISION
-#define GP_GIT_REVISION "unknown"
 #endif
 #ifndef GP_BUILD_TYPE
 #define GP_BUILD_TYPE "unknown"
