@@ -68,11 +68,11 @@ typedef struct gp_nlist {
    * act_nr ranges (range r: pairs cut[r] .. cut[r+1]-1 of cut_gen act_gen,
    * pruned by thread r), range r's pairs within r_i + r_j + the prune skin
    * of each other at xp, or touching, are act[act_lo[r] ..] (act_n[r] of
-   * them, ascending; act_lo[r] is cut[r]), their grains ai, aj.  A pair left out cannot
-   * touch before some grain moves half the prune skin from xp, when the
-   * list is pruned again, so leaving it out changes no force and no bit;
-   * the force loop tests only these.  Derived: valid while act_version is
-   * version. */
+   * them, ascending; act_lo[r] is cut[r]), their grains ai, aj.  A pair
+   * left out cannot touch before some grain moves half the prune skin from
+   * xp, when the list is pruned again, so leaving it out changes no force
+   * and no bit; the force loop tests only these.  Derived: valid while
+   * act_version is version. */
   uint32_t *act;
   uint32_t *ai, *aj;
   size_t *act_lo, *act_n;
