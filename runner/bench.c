@@ -148,7 +148,10 @@ static int bench_parse(int argc, char **argv, bench_opts *o, int *code) {
   o->block = block;
   o->settle_time = settle;
   if (block > 0 && steps % block != 0) {
-    fprintf(stderr, "grainpress bench: --blocks %lld must divide --steps %lld\n", block, steps);
+    fprintf(stderr,
+            "grainpress bench: --blocks %lld: must divide --steps (%lld)\n"
+            "(see grainpress bench --help)\n",
+            block, steps);
     *code = 2;
     return 1;
   }
