@@ -15,12 +15,11 @@ list(REMOVE_ITEM GP_ENGINE_SOURCES ${GP_ENGINE_FAULT_SOURCES})
 
 function(gp_engine_settings target scope)
   target_include_directories(${target} ${scope} ${CMAKE_CURRENT_SOURCE_DIR}/include
-                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${HDF5_INCLUDE_DIRS}
-                             ${GP_GENERATED_DIR})
+                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${HDF5_INCLUDE_DIRS})
   target_compile_definitions(${target} PRIVATE
     GP_VERSION="${PROJECT_VERSION}" GP_BUILD_TYPE="${CMAKE_BUILD_TYPE}" ${HDF5_DEFINITIONS})
-  add_dependencies(${target} gp_revision)
   target_link_libraries(${target} ${scope} GSL::gsl OpenMP::OpenMP_C ${HDF5_C_LIBRARIES} m)
+  target_link_libraries(${target} PRIVATE gp_revision_h)
 endfunction()
 
 add_library(grainpress_engine_objects OBJECT ${GP_ENGINE_SOURCES})

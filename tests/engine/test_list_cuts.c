@@ -4,11 +4,12 @@
  *   any other 1, to within one pair's weight;
  * - a list whose first half touches is cut before its middle;
  * - the cuts are made once for a list version and a thread count;
- * - the seam grains are those with pairs in two ranges of those cuts;
+ * - the seam grains, marked with each cut, are those with pairs in two
+ *   of its ranges, and one range has none;
  * - a run whose list is pruned for another thread count between its
  *   calls, so that its cuts are made again from other touching flags,
- *   keeps the one-thread trajectory bit for bit (a seam left from the old
- *   cuts would let two threads add into one grain's sum). */
+ *   keeps the one-thread trajectory bit for bit (a seam missing from the
+ *   new cut would let two threads add into one grain's sum). */
 #include <stdint.h>
 #include <string.h>
 
@@ -39,7 +40,7 @@ static void check_seams(const gp_sim *s) {
   int *own = malloc(s->n * sizeof *own);
   unsigned char *two = calloc(s->n, 1);
   for (size_t i = 0; i < s->n; i++) own[i] = -1;
-  for (int t = 0; t < nl->seam_nth; t++)
+  for (int t = 0; t < nl->cut_nr; t++)
     for (size_t k = nl->cut[t]; k < nl->cut[t + 1]; k++)
       for (int side = 0; side < 2; side++) {
         const uint32_t g = nl->pair[k][side];
@@ -65,7 +66,7 @@ int main(void) {
   size_t touching = 0;
   for (size_t k = 0; k < nl->npairs; k++) touching += nl->touching[k];
   CHECK(touching > 100 && touching < nl->npairs); /* the bed is in contact */
-  CHECK(nl->seam_gen == nl->cut_gen && nl->act_gen == nl->cut_gen);
+  CHECK(nl->cut_nr == 2 && nl->act_gen == nl->cut_gen);
   check_seams(two);
 
   /* made once for a version and a thread count */
@@ -81,16 +82,22 @@ int main(void) {
   for (int nr = 3; nr <= 5; nr++) {
     gp_nlist_cuts(two, nr);
     check_cuts(nl, nr);
+    check_seams(two);
   }
 
   /* between the calls, the list pruned for one thread: the next call cuts
    * it for two again, marks the seams again, and keeps the bits */
   for (int round = 0; round < 5; round++) {
+    const uint64_t g0 = nl->cut_gen;
     gp_nlist_prune(two, 1);
-    CHECK(nl->cut_nr == 1 && nl->cut_gen != nl->seam_gen);
+    const uint64_t g1 = nl->cut_gen;
+    CHECK(nl->cut_nr == 1 && g1 != g0 && nl->act_gen == g1);
+    size_t nseam = 0; /* one range: no seams */
+    for (size_t i = 0; i < two->n; i++) nseam += nl->seam[i];
+    CHECK(nseam == 0);
     CHECK_OK(gp_sim_step(two, 200, &e), &e);
     CHECK_OK(gp_sim_step(one, 200, &e), &e);
-    CHECK(nl->cut_nr == 2 && nl->seam_gen == nl->cut_gen && nl->act_gen == nl->cut_gen);
+    CHECK(nl->cut_nr == 2 && nl->cut_gen != g1 && nl->act_gen == nl->cut_gen);
     check_seams(two);
     CHECK(ts_same_state(one, two));
   }

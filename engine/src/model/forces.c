@@ -3,8 +3,8 @@
  * thread's chunk gets them added straight into its sum (gp_sums_f: its
  * force itself, or gp_sim.sf for implicit_damping), in list order; a grain
  * on a seam between chunks gets them written to the slots of its pair ends
- * (gp_nlist.ef), which the per-grain pass sums in list order too.  It then adds the plate, piston and far-wall
- * contacts and gravity.  No sum depends on how the work is split, so a run
+ * (gp_nlist.ef), which the per-grain pass sums in list order too.  It then
+ * adds the plate, piston and far-wall contacts and gravity.  No sum depends on how the work is split, so a run
  * is bitwise the same on any number of threads. */
 #include <float.h>
 #include <math.h>
@@ -135,13 +135,13 @@ static void push_dpair(gp_tbuf *tb, uint32_t i, uint32_t j, double nx, double ny
 }
 
 /* The seam grains for this evaluation's split (gp_nlist.seam), or NULL
- * when they were marked for another (or the list was pruned for another):
- * then every pair goes to its ends, slower and the same bits. */
+ * when the list is cut for another, or pruned for another cut: then every
+ * pair goes to its ends, slower and the same bits. */
 static inline const unsigned char *seams(const gp_sim *s) {
   const gp_nlist *nl = &s->nl;
   const int nth = omp_get_num_threads();
-  return nl->seam_version == nl->version && nl->seam_nth == nth && nl->act_nr == nth &&
-                 nl->seam_gen == nl->act_gen && s->sf_n == s->n
+  return nl->cut_version == nl->version && nl->cut_nr == nth && nl->act_gen == nl->cut_gen &&
+                 s->sf_n == s->n
              ? nl->seam
              : NULL;
 }

@@ -193,30 +193,23 @@ void gp_nlist_cuts(gp_sim *s, int nr) {
     nl->cut[r] = k;
   }
   nl->cut[nr] = np;
-  nl->cut_nr = nr;
-  nl->cut_version = nl->version;
-  nl->cut_gen++;
-}
-
-void gp_nlist_seams(gp_sim *s, int nth) {
-  gp_nlist *nl = &s->nl;
+  /* the seams: the grains with pairs in two ranges */
   const size_t n = s->n;
-  gp_nlist_cuts(s, nth);
   nl->seam = gp_realloc(nl->seam, n ? n : 1, "seam grains");
   memset(nl->seam, 0, n);
   int *own = gp_malloc((n ? n : 1) * sizeof *own, "seam owners");
   for (size_t i = 0; i < n; i++) own[i] = -1;
-  for (int t = 0; t < nth; t++) /* the ranges of the prune, gp_nlist_prune_range */
-    for (size_t k = nl->cut[t]; k < nl->cut[t + 1]; k++)
+  for (int t = 0; t < nr; t++)
+    for (size_t q = nl->cut[t]; q < nl->cut[t + 1]; q++)
       for (int side = 0; side < 2; side++) {
-        const uint32_t g = nl->pair[k][side];
+        const uint32_t g = nl->pair[q][side];
         if (own[g] < 0) own[g] = t;
         else if (own[g] != t) nl->seam[g] = 1;
       }
   gp_free(own);
-  nl->seam_nth = nth;
-  nl->seam_version = nl->version;
-  nl->seam_gen = nl->cut_gen;
+  nl->cut_nr = nr;
+  nl->cut_version = nl->version;
+  nl->cut_gen++;
 }
 
 void gp_nlist_prune_begin(gp_sim *s, int nr) {

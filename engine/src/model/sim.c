@@ -233,11 +233,12 @@ gp_rc gp_sim_step(gp_sim *s, int64_t nsteps, gp_error *err) {
    * from the prune's xp, read by all */
   double (*tmax)[2] = gp_calloc((size_t)s->threads, sizeof *tmax, "step displacements");
   /* Three barriers a step (three more when the list is rebuilt or pruned):
-   * after the drift, after the pair forces, after the per-grain pass
-   * (inside the force evaluation, which also does the closing half kick).  The drift of the
-   * next step needs only the grains' own forces, computed by the same thread
-   * (the same share, gp_share), so it follows without a barrier; the rebuild
-   * decision and the health verdict are computed alike by every thread. */
+   * after the drift, after the pair forces, after the per-grain pass (inside
+   * the force evaluation, which also does the closing half kick).  The drift
+   * of the next step needs only the grains' own forces, computed by the same
+   * thread (the same share, gp_share), so it follows without a barrier; the
+   * rebuild decision and the health verdict are computed alike by every
+   * thread. */
 #pragma omp parallel num_threads(s->threads)
   {
     const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
@@ -266,9 +267,8 @@ gp_rc gp_sim_step(gp_sim *s, int64_t nsteps, gp_error *err) {
           if (both ? maxd2 > lim : gp_nlist_max_displacement2(s) > lim) {
             s->step = step; /* the rebuild records its step and piston position */
             gp_nlist_rebuild(s);
-            gp_nlist_seams(s, nth);
           }
-          gp_nlist_prune_begin(s, nth);
+          gp_nlist_prune_begin(s, nth); /* a new list is cut first (gp_nlist_cuts) */
         }
         tmax[tid][0] = gp_nlist_prune_range(s, tid); /* each thread its range */
 #pragma omp barrier

@@ -65,12 +65,10 @@ void gp_sim_prepare_threads(gp_sim *s) {
     s->stq = gp_calloc(s->n ? s->n : 1, sizeof *s->stq, "grain torque sums");
     s->sf_n = s->n;
   }
-  /* the seams and the pruned ranges of one split of the list (cut_gen) */
+  /* pruned for this thread count's cut (the prune cuts the list first) */
   const gp_nlist *nl = &s->nl;
-  if (nl->valid && (nl->seam_version != nl->version || nl->seam_nth != s->threads ||
-                    nl->seam_gen != nl->cut_gen))
-    gp_nlist_seams(s, s->threads);
-  if (nl->valid && (!gp_nlist_pruned(s) || nl->act_nr != s->threads || nl->act_gen != nl->cut_gen))
+  if (nl->valid && (!gp_nlist_pruned(s) || nl->cut_version != nl->version ||
+                    nl->cut_nr != s->threads || nl->act_gen != nl->cut_gen))
     gp_nlist_prune(s, s->threads);
   if (s->ntb == s->threads && s->tb) return;
   free_tbufs(s);

@@ -46,27 +46,23 @@ typedef struct gp_nlist {
    * are epos[k][0] (its first grain's) and epos[k][1]. */
   double (*ef)[6];
   uint32_t *gstart, (*epos)[2];
-  /* seam[i]: grain i has pairs in more than one thread's range of the
-   * list for seam_nth threads (gp_nlist_prune_range), so its pairs go to
-   * their ends; every other grain's pairs come from one thread, which adds
-   * them straight into the grain's sum (gp_sums_f) in list order.  Valid
-   * while seam_version is version (counted by each build). */
-  unsigned char *seam;
-  int seam_nth;
-  uint64_t version, seam_version;
+  uint64_t version; /* counted by each build */
   /* The list's split into cut_nr ranges for the threads: range r is pairs
    * cut[r] .. cut[r+1]-1, cut so that each range holds about as much work
    * (gp_nlist_cuts: a touching pair weighs GP_CUT_TOUCH_WEIGHT, any other
-   * listed pair 1).  Made once for each list version and cut_nr, from the
-   * touching flags of that moment, and numbered by cut_gen: the seams and
-   * the pruned ranges record the cut_gen they were made for, and the seams
-   * are used only while both agree (forces.c).  No split changes a bit. */
+   * listed pair 1).  Made once for each list version (cut_version) and
+   * cut_nr, from the touching flags of that moment, and numbered by
+   * cut_gen.  No split changes a bit.  With it, seam[i]: grain i has pairs
+   * in more than one range, so its pairs go to their ends; every other
+   * grain's pairs come from one thread, which adds them straight into the
+   * grain's sum (gp_sums_f) in list order. */
   size_t *cut;
+  unsigned char *seam;
   int cut_nr;
-  uint64_t cut_version, cut_gen, seam_gen, act_gen;
+  uint64_t cut_version, cut_gen;
   /* The active pairs (a pruned list inside the Verlet list): of the list's
-   * act_nr ranges (range r: pairs cut[r] .. cut[r+1]-1 of cut_gen act_gen,
-   * pruned by thread r), range r's pairs within r_i + r_j + the prune skin
+   * act_nr ranges (range r: pairs cut[r] .. cut[r+1]-1 of the cut numbered
+   * act_gen, pruned by thread r), range r's pairs within r_i + r_j + the prune skin
    * of each other at xp, or touching, are act[act_lo[r] ..] (act_n[r] of
    * them, ascending; act_lo[r] is cut[r]), their grains ai, aj.  A pair
    * left out cannot touch before some grain moves half the prune skin from
@@ -77,6 +73,7 @@ typedef struct gp_nlist {
   uint32_t *ai, *aj;
   size_t *act_lo, *act_n;
   int act_nr;
+  uint64_t act_gen;
   double (*xp)[3];
   uint64_t act_version;
   int64_t nprunes;
@@ -216,11 +213,10 @@ static inline double gp_nlist_prune_skin(const gp_sim *s) {
  * force loop spends about this many times as long on it as on a listed
  * pair that is open (most of those are pruned out, the rest cost a test). */
 #define GP_CUT_TOUCH_WEIGHT 8
-/* Split the list into nr ranges of about equal weight (gp_nlist.cut),
- * unless it is split so for this list version already. */
+/* Split the list into nr ranges of about equal weight and mark their seam
+ * grains (gp_nlist.cut, seam), unless it is split so for this list version
+ * already. */
 void gp_nlist_cuts(gp_sim *s, int nr);
-/* Mark the seam grains of the list's ranges for nth threads (gp_nlist.seam). */
-void gp_nlist_seams(gp_sim *s, int nth);
 /* Prune the list at the current positions into nr ranges (gp_nlist.act,
  * xp): begin (one thread), then range r = 0..nr-1 (any thread each; returns
  * the largest squared displacement from xref of its share of the grains),
