@@ -59,6 +59,11 @@ add_custom_target(gp_revision
   BYPRODUCTS ${GP_REVISION_HEADER}
   COMMENT "Reading the git revision"
   VERBATIM)
+# what a target that includes gp_revision.h links: the header's folder and
+# its generation before the target compiles
+add_library(gp_revision_h INTERFACE)
+target_include_directories(gp_revision_h INTERFACE ${GP_GENERATED_DIR})
+add_dependencies(gp_revision_h gp_revision)
 
 add_subdirectory(engine)
 add_subdirectory(runner)
