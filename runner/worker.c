@@ -536,6 +536,20 @@ static void job_progress_line(job_ctx *c, double t1) {
   c->t_line = t1;
 }
 
+/* health = warn: an event (and a log line) when the run went past a limit
+ * that abort would have failed it on, with the largest overlap and the most
+ * grains outside the cell (docs/physics.md "Health checks"). */
+static gp_rc health_warned(job_ctx *c, const gp_summary *sum, gp_error *err) {
+  const gp_params *p = gp_sim_params(gp_run_sim(c->run));
+  if (!gp_params_health_warn(p)) return GP_OK;
+  if (sum->overlap_peak <= p->overlap_max && sum->n_outside_max <= 0) return GP_OK;
+  char d[200];
+  snprintf(d, sizeof d, "largest overlap %.4g (overlap_max %g), at most %.0f grain(s) outside "
+           "the cell at one step", sum->overlap_peak, p->overlap_max, sum->n_outside_max);
+  log_line(c->o, c->worker, "job %lld: health warned: %s", (long long)c->job->id, d);
+  return gp_queue_event(c->q, c->job->id, c->worker, "health_warned", d, err);
+}
+
 /* The run is done: note the snapshots it stopped before, analyse, and
  * write the results with running -> done in one transaction.  *out
  * JOB_DONE, or JOB_LOST when the job is no longer this worker's. */
@@ -570,6 +584,7 @@ static gp_rc job_finish(job_ctx *c, job_outcome *out, gp_error *err) {
     log_line(c->o, w, "job %lld: note: %s", id, sum.note);
     if ((rc = gp_queue_event(c->q, c->job->id, w, "note", sum.note, err)) != GP_OK) return rc;
   }
+  if ((rc = health_warned(c, &sum, err)) != GP_OK) return rc;
   *out = JOB_DONE;
   return GP_OK;
 }

@@ -102,6 +102,10 @@ typedef struct gp_sample {
   double ekin;
   double n_contacts;
   double top_contact_x;/* farthest grain touching the top plate, piston frame (NaN if none) */
+  /* health = warn: since the previous sample, the largest overlap of any step
+   * and the most grains outside the cell at one step (0 under abort) */
+  double overlap_peak;
+  double n_outside;
   gp_front front;      /* from gp_observer_analyse / gp_observer_provisional */
 } gp_sample;
 
@@ -133,6 +137,9 @@ typedef struct gp_summary {
   double Kz_fit_Lfit, Kz_fit_Lfit_err;
   double alpha, Z; int n_plug;
   double max_overlap;
+  /* health = warn: the largest overlap_peak and n_outside of the samples
+   * (0 under abort; a run with either above its limit is flagged) */
+  double overlap_peak, n_outside_max;
   double L_direct_max; /* the longest direct plug length of the run */
   int n_samples;
   char note[512];    /* why each value that is NaN is NaN ("" when none): the

@@ -15,6 +15,8 @@
 #define GP_SWEEP_MAX 64
 /* integrator: its text with the NUL ("explicit", "implicit_damping") */
 #define GP_INTEGRATOR_MAX 24
+/* health, wall_spin: their texts with the NUL ("abort", "warn"; "free", "locked") */
+#define GP_CHOICE_MAX 16
 /* snapshot_s: its text (with the NUL) and the number of displacements it may list */
 #define GP_SNAPSHOT_TEXT_MAX 512
 #define GP_SNAPSHOT_MAX 100
@@ -56,6 +58,21 @@ typedef struct gp_params {
    * hash only when it is not explicit, so the hashes of explicit jobs are
    * those of the parameter table without it. */
   char integrator[GP_INTEGRATOR_MAX];
+  /* "abort" (the default; "" reads as it): a grain outside the cell (behind
+   * the piston, past a plate or the far wall) or an overlap above
+   * overlap_max fails the run.  "warn": the run goes on (the walls are
+   * half-spaces that push back however deep a grain goes); every sample
+   * records the largest overlap and the most grains outside since the one
+   * before (docs/physics.md "Health").  A non-finite grain fails either way.
+   * In the job hash only when not abort. */
+  char health[GP_CHOICE_MAX];
+  /* "free" (the default; "" reads as it): a grain touching a wall spins,
+   * resisted by the rolling friction mu_r_wall.  "locked": every spin
+   * component of a grain touching a plate, the piston or the far wall is
+   * held at zero (its torque dropped), the literal reading of "prohibited
+   * from rotating" (docs/physics.md "Walls").  In the job hash only when not
+   * free. */
+  char wall_spin[GP_CHOICE_MAX];
   /* derived, not in the table: snapshot_s parsed by gp_params_resolve
    * (n_snapshot displacements, increasing, each in (0, s_max]); 0 entries
    * until the params are resolved */
@@ -124,6 +141,14 @@ double gp_params_piston_speed(const gp_params *p); /* u = I D^1.5 */
 double gp_params_dt_bound(const gp_params *p);
 /* 1 when p->integrator is implicit_damping (after gp_params_resolve). */
 int gp_params_implicit(const gp_params *p);
+/* 1 when p->health is warn / p->wall_spin is locked (after gp_params_resolve). */
+int gp_params_health_warn(const gp_params *p);
+int gp_params_wall_spin_locked(const gp_params *p);
+/* The default text of a choice parameter (integrator, health, wall_spin),
+ * or NULL when name is not one: a choice parameter at its default is left
+ * out of the canonical form, so that jobs keep the hashes they had before
+ * it existed. */
+const char *gp_params_choice_default(const char *name);
 /* Densest phi0 the fill reaches for this D, W, d_min and nu_ref: the lattice
  * of the smallest spacing, or a settled cross-section solid fraction of 0.55,
  * whichever is less. */

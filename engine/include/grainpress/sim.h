@@ -89,6 +89,13 @@ double gp_sim_piston_force(const gp_sim *s);
  * reset with gp_sim_piston_force_reset (the sample interval's running sum). */
 void gp_sim_piston_force_sum(const gp_sim *s, double *sum, int64_t *count);
 void gp_sim_piston_force_reset(gp_sim *s);
+/* Since the last gp_sim_health_peaks_reset: the largest overlap (as a
+ * fraction of the smaller diameter) of any step, and the most grains outside
+ * the cell (behind the piston, past a plate or the far wall) at one step.
+ * Kept under health = warn only (both 0 under abort, where either fails the
+ * run); the observer reads and resets them at every sample. */
+void gp_sim_health_peaks(const gp_sim *s, double *overlap, int64_t *outside);
+void gp_sim_health_peaks_reset(gp_sim *s);
 /* Largest overlap / smaller diameter over all contacts, last force evaluation. */
 double gp_sim_max_overlap(const gp_sim *s);
 /* Number of active contacts (pairs + walls), last force evaluation. */

@@ -33,26 +33,31 @@
 
 _Static_assert(sizeof(gp_hist) == 6 * sizeof(double), "gp_hist must be 6 packed doubles");
 
-/* Scalars of gp_sim that are primary state (besides params and arrays). */
+/* Scalars of gp_sim that are primary state (besides params and arrays).
+ * A scalar added after the format's first version is optional: a
+ * checkpoint without it loads it as 0, its value before it existed. */
 typedef enum { S_F64, S_I64, S_SIZE, S_INT } scalar_type;
 typedef struct sim_scalar {
   const char *name;
   scalar_type type;
   size_t off;
+  int optional;
 } sim_scalar;
 
 static const sim_scalar SIM_SCALARS[] = {
-    {"step", S_I64, offsetof(struct gp_sim, step)},
-    {"dt", S_F64, offsetof(struct gp_sim, dt)},
-    {"piston_force", S_F64, offsetof(struct gp_sim, piston_fx)},
-    {"max_overlap", S_F64, offsetof(struct gp_sim, max_overlap)},
-    {"n_contacts", S_SIZE, offsetof(struct gp_sim, ncontacts)},
-    {"piston_force_sum", S_F64, offsetof(struct gp_sim, pf_sum)},
-    {"piston_force_count", S_I64, offsetof(struct gp_sim, pf_count)},
-    {"record_contacts", S_INT, offsetof(struct gp_sim, record)},
-    {"nlist_piston_ref", S_F64, offsetof(struct gp_sim, nl.piston_ref)},
-    {"nlist_build_step", S_I64, offsetof(struct gp_sim, nl.build_step)},
-    {"nlist_builds", S_I64, offsetof(struct gp_sim, nl.nbuilds)},
+    {"step", S_I64, offsetof(struct gp_sim, step), 0},
+    {"dt", S_F64, offsetof(struct gp_sim, dt), 0},
+    {"piston_force", S_F64, offsetof(struct gp_sim, piston_fx), 0},
+    {"max_overlap", S_F64, offsetof(struct gp_sim, max_overlap), 0},
+    {"n_contacts", S_SIZE, offsetof(struct gp_sim, ncontacts), 0},
+    {"piston_force_sum", S_F64, offsetof(struct gp_sim, pf_sum), 0},
+    {"piston_force_count", S_I64, offsetof(struct gp_sim, pf_count), 0},
+    {"record_contacts", S_INT, offsetof(struct gp_sim, record), 0},
+    {"nlist_piston_ref", S_F64, offsetof(struct gp_sim, nl.piston_ref), 0},
+    {"nlist_build_step", S_I64, offsetof(struct gp_sim, nl.build_step), 0},
+    {"nlist_builds", S_I64, offsetof(struct gp_sim, nl.nbuilds), 0},
+    {"overlap_peak", S_F64, offsetof(struct gp_sim, ov_peak), 1},
+    {"outside_peak", S_I64, offsetof(struct gp_sim, out_peak), 1},
 };
 #define N_SIM_SCALARS (sizeof SIM_SCALARS / sizeof SIM_SCALARS[0])
 
@@ -90,6 +95,8 @@ static hid_t sample_type(void) {
   GP_DBL(ekin);
   GP_DBL(n_contacts);
   GP_DBL(top_contact_x);
+  GP_DBL(overlap_peak);
+  GP_DBL(n_outside);
   H5Tinsert(t, "front_ok", offsetof(gp_sample, front.ok), H5T_NATIVE_INT);
   H5Tinsert(t, "front_npoints", offsetof(gp_sample, front.npoints), H5T_NATIVE_INT);
   GP_FDBL(b);
@@ -417,8 +424,9 @@ static gp_rc get_params(gp_h5 *h, hid_t loc, gp_params *p) {
     case GP_PT_DOUBLE: rc = gp_h5_attr_get_f64(h, loc, tab[k].name, (double *)base, 1); break;
     case GP_PT_U64: rc = gp_h5_attr_get_u64(h, loc, tab[k].name, (uint64_t *)base, 1); break;
     case GP_PT_STRING:
-      /* a checkpoint written before the integrator existed is explicit */
-      if (!strcmp(tab[k].name, "integrator") && !gp_h5_attr_exists(loc, tab[k].name)) break;
+      /* a checkpoint written before a choice parameter existed has its
+       * default ("" reads as it) */
+      if (gp_params_choice_default(tab[k].name) && !gp_h5_attr_exists(loc, tab[k].name)) break;
       rc = gp_h5_attr_get_str(h, loc, tab[k].name, base, tab[k].size, 1);
       break;
     }
@@ -442,6 +450,11 @@ static gp_rc get_state_attrs(gp_h5 *h, hid_t st, state_attrs *a) {
   if ((rc = gp_h5_attr_get_u64(h, st, "nlist_pairs", &a->npairs, 1))) return rc;
   if ((rc = gp_h5_attr_get_i64(h, st, "done", &a->done, 1))) return rc;
   for (size_t k = 0; k < N_SIM_SCALARS; k++) {
+    if (SIM_SCALARS[k].optional && !gp_h5_attr_exists(st, SIM_SCALARS[k].name)) {
+      if (SIM_SCALARS[k].type == S_F64) a->v[k].f = 0;
+      else a->v[k].i = 0;
+      continue;
+    }
     if (SIM_SCALARS[k].type == S_F64) rc = gp_h5_attr_get_f64(h, st, SIM_SCALARS[k].name, &a->v[k].f, 1);
     else rc = gp_h5_attr_get_i64(h, st, SIM_SCALARS[k].name, &a->v[k].i, 1);
     if (rc) return rc;

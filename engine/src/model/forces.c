@@ -109,6 +109,19 @@ typedef struct pair_result {
   size_t ncontacts;
 } pair_result;
 
+/* wall_spin = locked: a grain touching a plate, the piston or the far wall
+ * is prohibited from rotating (docs/physics.md "Walls"): its spin and the
+ * torque on it are set to zero, so that neither half kick spins it.  The
+ * wall contacts of this evaluation have already seen its spin. */
+static void lock_wall_spins(gp_sim *s, size_t c0, size_t c1, double (*tc)[3]) {
+  for (size_t i = c0; i < c1; i++) {
+    const unsigned char *wt = s->wall_touch[i];
+    if (!(wt[0] | wt[1] | wt[2] | wt[3])) continue;
+    memset(s->w[i], 0, sizeof s->w[i]);
+    memset(tc[i - c0], 0, sizeof tc[i - c0]);
+  }
+}
+
 /* Step 1: zero the thread's scalars and lists. */
 GP_HOT_INLINE void tbuf_reset(gp_tbuf *tb) {
   tb->nrec = 0;
@@ -117,6 +130,7 @@ GP_HOT_INLINE void tbuf_reset(gp_tbuf *tb) {
   tb->max_overlap = 0;
   tb->ncontacts = 0;
   tb->bad = -1;
+  tb->nout = 0;
 }
 
 /* The touching pair (i, j) with unit normal n into the thread's damping
@@ -594,7 +608,7 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_
   const double vpist[3] = {vp, 0, 0};
   static const double still[3] = {0, 0, 0};
   const double X = s->box[0], D = s->box[2];
-  const int blocked = gp_law_blockable(law);
+  const int blocked = gp_law_blockable(law), warn = s->health_warn;
   size_t lo, hi;
   gp_share(s->n, tid, nth, &lo, &hi);
   double f[GP_GRAIN_CHUNK][3], t[GP_GRAIN_CHUNK][3];
@@ -656,6 +670,7 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_
       }
     }
     if (nwe) wall_blocks(s, law, we, nwe, c0, vp, fc, tc, tb);
+    if (s->spin_lock) lock_wall_spins(s, c0, c1, tc);
     const size_t ng = c1 - c0;
     for (size_t i = c0; i < c1; i++) {
       fc[i - c0][2] -= s->m[i] * g;
@@ -676,18 +691,21 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_
      * (false for NaN), & for &&, over the flat positions and forces, then
      * the walls; the grain only when one fails. */
     const double *restrict xq = x[c0], *restrict fq = fc[0];
-    int ok = 1;
+    int ok = 1, in = 1;
     for (size_t q = 0; q < 3 * ng; q++) ok &= (fabs(xq[q]) <= DBL_MAX) & (fabs(fq[q]) <= DBL_MAX);
     for (size_t i = c0; i < c1; i++)
-      ok &= (x[i][2] > 0) & (x[i][2] < D) & (x[i][0] > xp) & (x[i][0] < X);
-    if (!ok && tb->bad < 0)
+      in &= (x[i][2] > 0) & (x[i][2] < D) & (x[i][0] > xp) & (x[i][0] < X);
+    if (!in && warn) /* health = warn: an escaped grain is counted, not failed */
+      for (size_t i = c0; i < c1; i++)
+        tb->nout += !((x[i][2] > 0) & (x[i][2] < D) & (x[i][0] > xp) & (x[i][0] < X));
+    if (!(ok & (in | warn)) && tb->bad < 0)
       for (size_t i = c0; i < c1; i++) {
         const double *fi = fc[i - c0];
-        const int oki = (fabs(x[i][0]) <= DBL_MAX) & (fabs(x[i][1]) <= DBL_MAX) &
+        const int fin = (fabs(x[i][0]) <= DBL_MAX) & (fabs(x[i][1]) <= DBL_MAX) &
                         (fabs(x[i][2]) <= DBL_MAX) & (fabs(fi[0]) <= DBL_MAX) &
-                        (fabs(fi[1]) <= DBL_MAX) & (fabs(fi[2]) <= DBL_MAX) & (x[i][2] > 0) &
-                        (x[i][2] < D) & (x[i][0] > xp) & (x[i][0] < X);
-        if (!oki) {
+                        (fabs(fi[1]) <= DBL_MAX) & (fabs(fi[2]) <= DBL_MAX);
+        const int ini = (x[i][2] > 0) & (x[i][2] < D) & (x[i][0] > xp) & (x[i][0] < X);
+        if (!(fin & (ini | warn))) {
           tb->bad = (long)i;
           break;
         }
@@ -704,6 +722,7 @@ GP_HOT_INLINE int combine(gp_sim *s, int tid, int step_end) {
   const int nth = omp_get_num_threads(); /* this evaluation's lists: tb[0..nth-1] */
   double piston_fx = 0, max_overlap = 0;
   long bad = -1;
+  int64_t nout = 0;
   for (int b = 0; b < nth; b++) /* in grain order: the same sum on any split */
     for (size_t k = 0; k < s->tb[b].npist; k++) piston_fx += s->tb[b].pist[k];
   if (s->implicit) piston_fx = s->dm.piston_corr + piston_fx; /* the solve's part of the push */
@@ -711,6 +730,7 @@ GP_HOT_INLINE int combine(gp_sim *s, int tid, int step_end) {
     const gp_tbuf *q = &s->tb[b];
     if (q->max_overlap > max_overlap) max_overlap = q->max_overlap;
     if (bad < 0 && q->bad >= 0) bad = q->bad;
+    nout += (int64_t)q->nout;
   }
   if (tid == 0) {
     s->piston_fx = piston_fx;
@@ -747,8 +767,12 @@ GP_HOT_INLINE int combine(gp_sim *s, int tid, int step_end) {
       s->pf_sum += s->piston_fx;
       s->pf_count++;
     }
+    if (s->health_warn) { /* the peaks since the last sample */
+      if (s->max_overlap > s->ov_peak) s->ov_peak = s->max_overlap;
+      if (nout > s->out_peak) s->out_peak = nout;
+    }
   }
-  return bad >= 0 || max_overlap > s->p.overlap_max;
+  return bad >= 0 || (!s->health_warn && max_overlap > s->p.overlap_max);
 }
 
 GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {

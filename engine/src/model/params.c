@@ -52,6 +52,10 @@ static const gp_param_info table[] = {
      "piston displacements of particle snapshots, e.g. \"5, 10\" (not hashed)"},
     {"integrator", GP_PT_STRING, OFF(integrator), 0, 0, 0, 0, 1,
      "explicit (default) or implicit_damping (normal dashpots solved implicitly)"},
+    {"health", GP_PT_STRING, OFF(health), 0, 0, 0, 0, 1,
+     "abort (default) or warn: a grain outside the cell or an overlap above overlap_max"},
+    {"wall_spin", GP_PT_STRING, OFF(wall_spin), 0, 0, 0, 0, 1,
+     "free (default) or locked: the spin of a grain touching a wall held at zero"},
 };
 
 /* The most steps a run may take: int64 with room, and about 30 years of
@@ -60,6 +64,51 @@ static const gp_param_info table[] = {
 
 #define GP_INTEGRATOR_EXPLICIT "explicit"
 #define GP_INTEGRATOR_IMPLICIT "implicit_damping"
+
+/* The string parameters with a fixed set of values: the first is the
+ * default, which "" reads as and the canonical form leaves out. */
+typedef struct choice_param {
+  const char *name;
+  const char *values[3]; /* NULL-terminated */
+} choice_param;
+static const choice_param CHOICES[] = {
+    {"integrator", {GP_INTEGRATOR_EXPLICIT, GP_INTEGRATOR_IMPLICIT, NULL}},
+    {"health", {"abort", "warn", NULL}},
+    {"wall_spin", {"free", "locked", NULL}},
+};
+#define N_CHOICES (sizeof CHOICES / sizeof CHOICES[0])
+
+static const choice_param *choice_of(const char *name) {
+  for (size_t k = 0; k < N_CHOICES; k++)
+    if (strcmp(CHOICES[k].name, name) == 0) return &CHOICES[k];
+  return NULL;
+}
+
+const char *gp_params_choice_default(const char *name) {
+  const choice_param *c = choice_of(name);
+  return c ? c->values[0] : NULL;
+}
+
+/* Fill "" with the default and check the value of every choice parameter
+ * of q; the error names the parameter, the value and the allowed values. */
+static gp_rc resolve_choices(gp_params *q, gp_error *err) {
+  for (size_t k = 0; k < N_CHOICES; k++) {
+    const gp_param_info *info = gp_params_find(CHOICES[k].name);
+    char *v = (char *)q + info->offset;
+    if (!v[0]) snprintf(v, info->size, "%s", CHOICES[k].values[0]);
+    int ok = 0;
+    for (const char *const *c = CHOICES[k].values; *c; c++) ok |= strcmp(v, *c) == 0;
+    if (!ok) {
+      char allowed[64] = "";
+      for (const char *const *c = CHOICES[k].values; *c; c++)
+        snprintf(allowed + strlen(allowed), sizeof allowed - strlen(allowed), "%s%s",
+                 c == CHOICES[k].values ? "" : (c[1] ? ", " : " or "), *c);
+      return gp_error_set(err, GP_ERR_INVALID, "%s = '%s': must be %s", CHOICES[k].name, v,
+                          allowed);
+    }
+  }
+  return GP_OK;
+}
 /* The default dt of implicit_damping as a share of its (springs only)
  * bound, 3.97e-4 for the defaults: the base case matched the explicit run
  * at dt = 4e-4 and read the piston stress 12% low at 8e-4
@@ -198,6 +247,9 @@ int gp_params_implicit(const gp_params *p) {
   return strcmp(p->integrator, GP_INTEGRATOR_IMPLICIT) == 0;
 }
 
+int gp_params_health_warn(const gp_params *p) { return strcmp(p->health, "warn") == 0; }
+int gp_params_wall_spin_locked(const gp_params *p) { return strcmp(p->wall_spin, "locked") == 0; }
+
 double gp_params_dt_bound(const gp_params *p) {
   double m_min = p->d_min * p->d_min * p->d_min;
   double m_pair = 0.5 * m_min; /* two of the lightest grains */
@@ -290,10 +342,8 @@ gp_rc gp_params_resolve(gp_params *p, gp_error *err) {
       return gp_error_set(err, GP_ERR_INVALID, "%s = %.17g: must be %s", t[i].name, v, range);
     }
   }
-  if (!q.integrator[0]) snprintf(q.integrator, sizeof q.integrator, GP_INTEGRATOR_EXPLICIT);
-  if (strcmp(q.integrator, GP_INTEGRATOR_EXPLICIT) && strcmp(q.integrator, GP_INTEGRATOR_IMPLICIT))
-    return gp_error_set(err, GP_ERR_INVALID, "integrator = '%s': must be %s or %s",
-                        q.integrator, GP_INTEGRATOR_EXPLICIT, GP_INTEGRATOR_IMPLICIT);
+  gp_rc crc = resolve_choices(&q, err);
+  if (crc) return crc;
   if (q.W == 0) q.W = 100.0 / q.D;
   if (q.W < 3)
     return gp_error_set(err, GP_ERR_INVALID,
@@ -410,10 +460,10 @@ size_t gp_params_canonical(const gp_params *p, char *buf, size_t n) {
     if (!t[i].in_hash) continue;
     char item[96];
     if (t[i].type == GP_PT_STRING) {
-      /* the integrator: only when it is not the default, so that explicit
-       * jobs keep the hashes they had before the parameter existed */
-      const char *v = (const char *)p + t[i].offset;
-      if (!v[0] || strcmp(v, GP_INTEGRATOR_EXPLICIT) == 0) continue;
+      /* a choice only when it is not the default, so that jobs keep the
+       * hashes they had before the parameter existed */
+      const char *v = (const char *)p + t[i].offset, *dflt = gp_params_choice_default(t[i].name);
+      if (!v[0] || (dflt && strcmp(v, dflt) == 0)) continue;
       snprintf(item, sizeof item, "%s%s=%s", len ? ";" : "", t[i].name, v);
     } else if (t[i].type == GP_PT_U64)
       snprintf(item, sizeof item, "%s%s=%" PRIu64, len ? ";" : "", t[i].name,

@@ -34,6 +34,8 @@ gp_rc gp_sim_create_empty(const gp_params *p, gp_sim **out, gp_error *err) {
   s->box[2] = q.D;
   s->threads = 1;
   s->implicit = gp_params_implicit(&q);
+  s->health_warn = gp_params_health_warn(&q);
+  s->spin_lock = gp_params_wall_spin_locked(&q);
   s->bad = -1;
   gp_nlist_init(&s->nl);
   *out = s;
@@ -95,6 +97,16 @@ void gp_sim_piston_force_sum(const gp_sim *s, double *sum, int64_t *count) {
   *count = s->pf_count;
 }
 
+void gp_sim_health_peaks(const gp_sim *s, double *overlap, int64_t *outside) {
+  *overlap = s->ov_peak;
+  *outside = s->out_peak;
+}
+
+void gp_sim_health_peaks_reset(gp_sim *s) {
+  s->ov_peak = 0;
+  s->out_peak = 0;
+}
+
 void gp_sim_piston_force_reset(gp_sim *s) {
   s->pf_sum = 0;
   s->pf_count = 0;
@@ -144,8 +156,9 @@ static const char *wall_name(int kind) {
   return "?";
 }
 
-/* The health checks after a force evaluation (issue 2): a non-finite or
- * escaped grain, or an overlap above overlap_max. */
+/* The health checks after a force evaluation: a non-finite grain, and
+ * under health = abort an escaped grain or an overlap above overlap_max
+ * (docs/physics.md "Health"). */
 static gp_rc health(const gp_sim *s, gp_error *err) {
   double t = gp_sim_time(s);
   if (s->bad >= 0) {
@@ -162,7 +175,7 @@ static gp_rc health(const gp_sim *s, gp_error *err) {
                         "grain %u at (%.6g, %.6g, %.6g) %s at t = %.6g (step %lld, dt = %g)",
                         s->id[i], x[0], x[1], x[2], what, t, (long long)s->step, s->dt);
   }
-  if (s->max_overlap > s->p.overlap_max) {
+  if (!s->health_warn && s->max_overlap > s->p.overlap_max) {
     if (s->ov_kind == GP_CONTACT_PAIR)
       return gp_error_set(err, GP_ERR_UNSTABLE,
                           "grains %u and %u at (%.6g, %.6g, %.6g) overlap by %.4g of the "
@@ -286,6 +299,7 @@ gp_rc gp_sim_step(gp_sim *s, int64_t nsteps, gp_error *err) {
     }
   }
   gp_free(tmax);
-  if (s->bad >= 0 || s->max_overlap > s->p.overlap_max) return health(s, err);
+  if (s->bad >= 0 || (!s->health_warn && s->max_overlap > s->p.overlap_max))
+    return health(s, err);
   return GP_OK;
 }

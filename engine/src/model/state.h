@@ -126,6 +126,7 @@ typedef struct gp_tbuf {
   uint32_t ov_i, ov_j;
   int ov_kind;
   long bad; /* index of the first unhealthy grain in this thread's range, or -1 */
+  size_t nout; /* health = warn: grains of this thread's range outside the cell */
 } gp_tbuf;
 
 struct gp_sim {
@@ -161,6 +162,13 @@ struct gp_sim {
   long bad;            /* first unhealthy grain of the last evaluation, or -1 */
   double pf_sum;       /* running sum of piston_fx since reset */
   int64_t pf_count;
+  /* since gp_sim_health_peaks_reset: the largest max_overlap of a step and
+   * the most grains outside the cell at one step (health = warn only; 0
+   * under abort, where either fails the run) */
+  double ov_peak;
+  int64_t out_peak;
+  int health_warn;     /* p.health is warn */
+  int spin_lock;       /* p.wall_spin is locked */
 
   int implicit;        /* p.integrator is implicit_damping */
   gp_damp dm;

@@ -136,6 +136,9 @@ gp_rc gp_observer_sample(gp_observer *o, gp_sim *s, gp_error *err) {
    * contact forces), so one noisy step does not stand for the interval. */
   smp.sigma_p = count > 0 ? sum / (double)count / area : smp.sigma_p_now;
   smp.max_overlap = gp_sim_max_overlap(s);
+  int64_t nout = 0;
+  gp_sim_health_peaks(s, &smp.overlap_peak, &nout);
+  smp.n_outside = (double)nout;
   smp.ekin = gp_sim_kinetic_energy(s);
   smp.n_contacts = (double)gp_sim_n_contacts(s);
 
@@ -157,6 +160,7 @@ gp_rc gp_observer_sample(gp_observer *o, gp_sim *s, gp_error *err) {
     return rc;
   }
   gp_sim_piston_force_reset(s);
+  gp_sim_health_peaks_reset(s);
   gp_observer_grow(o);
   o->smp[o->n] = smp;
   o->pr[o->n] = pr;

@@ -298,11 +298,13 @@ void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
   double *fl = gp_malloc(cap * sizeof(double), "summary fit L");
   double *fs = gp_malloc(cap * sizeof(double), "summary fit sigma");
   size_t nls = 0, nlf = 0;
-  double max_ov = NAN, L_max = NAN;
+  double max_ov = NAN, L_max = NAN, ov_peak = 0, out_max = 0;
   int nplug = 0, nk = 0;
   for (size_t i = 0; i < n; i++) {
     const gp_sample *s = &smp[i];
     if (isfinite(s->max_overlap) && !(s->max_overlap <= max_ov)) max_ov = s->max_overlap;
+    if (s->overlap_peak > ov_peak) ov_peak = s->overlap_peak;
+    if (s->n_outside > out_max) out_max = s->n_outside;
     double L = gp_plug_length(s);
     if (isfinite(L) && !(L <= L_max)) L_max = L;
     if (!gp_in_window(s, D)) continue;
@@ -334,6 +336,8 @@ void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
     }
   }
   out->max_overlap = max_ov;
+  out->overlap_peak = ov_peak;
+  out->n_outside_max = out_max;
   out->L_direct_max = L_max;
   if (nls == 0) {
     char why[160];

@@ -1,0 +1,14 @@
+/* paper.h: the paper's table from a results database (`grainpress report
+ * --paper`, docs/cli.md "report"; the rows and their rules:
+ * docs/validation.md "The table"). */
+#ifndef GP_RUNNER_PAPER_H
+#define GP_RUNNER_PAPER_H
+
+/* Print the table (markdown) of database db to stdout and, when out is not
+ * NULL, write out/paper.md and out/paper.html (each replaced atomically).
+ * Jobs whose plug never reached min_plug D are left out.  The database is
+ * opened read-only.  Returns the exit status: 0, 3 database error, 4 the
+ * folder cannot be written. */
+int gp_report_paper(const char *db, const char *out, double min_plug);
+
+#endif

@@ -1,0 +1,8 @@
+# The paper's table (grainpress report --paper) on synthetic summary rows.
+if(GP_BASH AND GP_SQLITE3)
+  add_test(NAME runner_paper
+           COMMAND ${GP_BASH} ${CMAKE_CURRENT_LIST_DIR}/paper.sh $<TARGET_FILE:grainpress>
+                   ${CMAKE_SOURCE_DIR})
+  set_tests_properties(runner_paper PROPERTIES LABELS runner TIMEOUT 120
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()
