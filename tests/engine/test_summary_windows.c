@@ -113,6 +113,24 @@ int main(void) {
   CHECK_NEAR(sm.Kz_fit_abs, kz_true, 1e-6);
   CHECK(sm.note[0] == '\0' || strstr(sm.note, "K_z fit:") == NULL);
 
+  /* a short plug whose lines meet phi = 1 behind the piston (no fitted L,
+   * front.ok 0) but have a slope: theta and the K_z fit on L_direct come
+   * out; the recipe on the fitted L has nothing to stand on */
+  for (int i = 0; i < N; i++) {
+    smp[i].front.ok = 0;
+    smp[i].front.L = NAN;
+    smp[i].front.npoints = 5;
+    smp[i].front.theta_deg = 3.0;
+    smp[i].front.tan_theta = tan(3.0 * M_PI / 180.0);
+  }
+  smp[3].front.npoints = 2; /* too few points for a line: not counted */
+  gp_summary_compute(smp, pr, N, &p, nu_m, 1, 1, phi0, 1, &sm);
+  CHECK(sm.n_theta == nw - 1);
+  CHECK_NEAR(sm.theta_deg, 3.0, 1e-12);
+  CHECK(sm.n_sigmaT_Lfit == 0 && isnan(sm.sigmaT_Lfit) && isnan(sm.Kz_fit_Lfit));
+  CHECK(isfinite(sm.Kz_fit) && sm.n_fit == 9);
+  CHECK(strstr(sm.note, "no sample in the window has a fitted front") == NULL);
+
   /* no plug in any sample: NaN with zero counts, never an invented value,
    * and the note says why */
   for (int i = 0; i < N; i++) smp[i].front.ok = 0, smp[i].front.L_direct = 0.0;

@@ -224,6 +224,16 @@ static int gp_in_window(const gp_sample *s, double D) {
   return L >= 2.0 * D && L <= 10.0 * D;
 }
 
+/* A front whose straight line has a slope (three points or more, falling)
+ * in a sample with a plug, whether or not the line meets phi = 1 in front of
+ * the piston.  In a short plug the grains have not reached nu_m yet
+ * (phi < 1 all along, the fallback nu_m being the last sample's), so the
+ * line's L lies behind the piston and the front has no fitted L; its angle
+ * is the front's all the same (docs/physics.md "Front"). */
+static int gp_front_has_angle(const gp_front *f) {
+  return f->npoints >= 3 && f->tan_theta > 0.0 && isfinite(f->theta_deg) && f->L_direct > 0.0;
+}
+
 /* The straight-line front's L (NaN without a fitted front). */
 static double gp_fitted_length(const gp_sample *s) { return s->front.ok ? s->front.L : NAN; }
 
@@ -308,8 +318,8 @@ void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
     double L = gp_plug_length(s);
     if (isfinite(L) && !(L <= L_max)) L_max = L;
     if (!gp_in_window(s, D)) continue;
+    if (s->front.ok || gp_front_has_angle(&s->front)) gp_acc_add(&th, s->front.theta_deg);
     if (s->front.ok) {
-      gp_acc_add(&th, s->front.theta_deg);
       gp_acc_add(&stf, gp_profile_interp(&pr[i], GP_F_SXX, s->front.L));
       xf[nlf] = s->s;
       yf[nlf] = s->front.L;
