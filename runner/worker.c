@@ -394,6 +394,10 @@ static gp_rc job_resume(job_ctx *c) {
     gp_error_prefix(&e, "checkpoint.h5 refused, resumed from .prev: ");
     gp_queue_event(c->q, c->job->id, c->worker, "resumed_prev", e.msg, NULL);
   }
+  /* the step it goes on from, queryable beside the claims (docs/cli.md "work") */
+  char d[64];
+  snprintf(d, sizeof d, "step %lld", (long long)gp_sim_step_count(gp_run_sim(c->run)));
+  gp_queue_event(c->q, c->job->id, c->worker, "resumed", d, NULL);
   return GP_OK;
 }
 
