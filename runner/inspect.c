@@ -311,6 +311,9 @@ int gp_show_job(const char *db, int64_t id, int with_events) {
   for (size_t i = 0; i < np; i++) {
     if (t[i].type == GP_PT_STRING)
       printf("  %-16s %s\n", t[i].name, (const char *)&job.p + t[i].offset);
+    else if (gp_params_unset(&job.p, &t[i])) /* a number not set: its source's value */
+      printf("  %-16s %.17g (not set: %s)\n", t[i].name, gp_params_value(&job.p, &t[i]),
+             t[i].unset_is);
     else
       printf("  %-16s %.17g\n", t[i].name, gp_params_get(&job.p, &t[i]));
   }

@@ -400,17 +400,14 @@ gp_rc gp_queue_open(const char *path, int readonly, gp_queue **out, gp_error *er
       if (rc == GP_OK) rc = gp_db_error(q->db, err, "synchronous");
       goto end;
     }
-    rc = gp_queue_migrate(q->db, path, err);
-    if (rc != GP_OK) goto end;
   } else {
     if ((rc = journal_mode(q->db, path, "wal", err)) != GP_OK ||
         sqlite3_exec(q->db, "PRAGMA synchronous = NORMAL", NULL, NULL, NULL) != SQLITE_OK) {
       if (rc == GP_OK) rc = gp_db_error(q->db, err, "synchronous");
       goto end;
     }
-    rc = gp_queue_migrate(q->db, path, err);
-    if (rc != GP_OK) goto end;
   }
+  if ((rc = gp_queue_migrate(q->db, path, err)) != GP_OK) goto end;
   sqlite3_exec(q->db, "PRAGMA foreign_keys = ON", NULL, NULL, NULL);
   *out = q;
   q = NULL;
@@ -457,7 +454,7 @@ static void bind_params(sqlite3_stmt *st, int first, const gp_params *p) {
     if (t[i].type == GP_PT_DOUBLE) {
       double v;
       memcpy(&v, field, sizeof v);
-      sqlite3_bind_double(st, k, v);
+      sqlite3_bind_double(st, k, v); /* GP_PARAM_UNSET, NaN, binds NULL (SQLite's rule) */
     } else if (t[i].type == GP_PT_U64) {
       uint64_t v;
       memcpy(&v, field, sizeof v);
@@ -477,7 +474,8 @@ static void read_params(sqlite3_stmt *st, int first, gp_params *p) {
     char *field = (char *)p + t[i].offset;
     int k = first + (int)i;
     if (t[i].type == GP_PT_DOUBLE) {
-      double v = sqlite3_column_double(st, k);
+      double v = sqlite3_column_type(st, k) == SQLITE_NULL ? GP_PARAM_UNSET
+                                                           : sqlite3_column_double(st, k);
       memcpy(field, &v, sizeof v);
     } else if (t[i].type == GP_PT_U64) {
       uint64_t v = (uint64_t)sqlite3_column_int64(st, k);

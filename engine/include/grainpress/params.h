@@ -7,6 +7,7 @@
 #ifndef GRAINPRESS_PARAMS_H
 #define GRAINPRESS_PARAMS_H
 
+#include <math.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -42,6 +43,11 @@ typedef struct gp_params {
   double k_n, gamma_n;
   double k_t, gamma_t, mu_t;
   double k_r, gamma_r, mu_r, mu_r_wall;
+  /* sliding friction of a grain on the plates (z = 0, z = D) and on the
+   * piston and far wall: GP_PARAM_UNSET (the default) means mu_t, any value
+   * in [0, 10] that one, 0 frictionless.  Read them through
+   * gp_params_mu_t_wall and gp_params_mu_t_piston. */
+  double mu_t_wall, mu_t_piston;
   /* numerics and health */
   double skin;        /* Verlet skin */
   double overlap_max; /* largest allowed overlap, as a fraction of the smaller diameter */
@@ -65,6 +71,22 @@ typedef struct gp_params {
 
 typedef enum gp_param_type { GP_PT_DOUBLE, GP_PT_U64, GP_PT_STRING } gp_param_type;
 
+/* A number parameter not set: its row's unset_is parameter gives its value.
+ * NaN, so that no value a job could set means it (NULL in the jobs table). */
+#define GP_PARAM_UNSET NAN
+
+/* How a parameter enters the canonical form, i.e. the job's identity. */
+typedef enum gp_param_hash {
+  GP_HASH_NO = 0,  /* never: labels and outputs that change no result */
+  GP_HASH_YES = 1, /* always, with its resolved value */
+  /* Only when set, so that adding such a parameter keeps the hashes of every
+   * existing job: a text other than "" and the row's default text unset_is;
+   * a number other than GP_PARAM_UNSET.  gp_params_resolve turns "" into the
+   * default text, and a number equal to the value it would take unset into
+   * GP_PARAM_UNSET, so that a default written out hashes as one left out. */
+  GP_HASH_IF_SET = 2
+} gp_param_hash;
+
 /* One row of the parameter table. */
 typedef struct gp_param_info {
   const char *name;   /* as in job files, --set and the jobs table */
@@ -74,7 +96,11 @@ typedef struct gp_param_info {
   double min, max;    /* allowed closed range, after "zero means derived" */
   int zero_is_auto;   /* 0 means "derive it" (W, X, dt, L_stop, s_max) */
   int min_exclusive;  /* the range is (min, max] instead of [min, max] */
-  int in_hash;        /* part of the canonical form and the job hash */
+  gp_param_hash in_hash; /* whether (and when) in the canonical form and the job hash */
+  /* GP_HASH_IF_SET rows, what the parameter is when not set: for a text,
+   * its default text ("explicit"); for a number, the name of the parameter
+   * whose value it takes ("mu_t").  NULL for the other rows. */
+  const char *unset_is;
   const char *help;
 } gp_param_info;
 
@@ -111,8 +137,20 @@ void gp_params_hash(const gp_params *p, char hex[17]);
 gp_rc gp_snapshot_list_parse(const char *text, double s_max, double *s, size_t max,
                              size_t *n, gp_error *err);
 
-/* Value of a parameter as a double (U64 converted), for tables and attributes. */
+/* Value of a parameter as a double (U64 converted), for tables and attributes:
+ * the stored one, GP_PARAM_UNSET for a number not set. */
 double gp_params_get(const gp_params *p, const gp_param_info *info);
+/* 1 when the row is GP_HASH_IF_SET and p does not set it: a number at
+ * GP_PARAM_UNSET, a text "" or its default text. */
+int gp_params_unset(const gp_params *p, const gp_param_info *info);
+/* The value the model uses: gp_params_get, or for a number not set the
+ * value of its unset_is parameter. */
+double gp_params_value(const gp_params *p, const gp_param_info *info);
+/* The sliding friction of grain-plate contacts (z = 0 and z = D) and of
+ * grain-piston and grain-far-wall contacts: the parameter when set, else
+ * mu_t.  Grain pairs always use mu_t. */
+double gp_params_mu_t_wall(const gp_params *p);
+double gp_params_mu_t_piston(const gp_params *p);
 
 /* Derived quantities. */
 double gp_params_piston_speed(const gp_params *p); /* u = I D^1.5 */

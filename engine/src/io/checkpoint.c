@@ -413,14 +413,13 @@ static gp_rc get_params(gp_h5 *h, hid_t loc, gp_params *p) {
   gp_params_defaults(p);
   for (size_t k = 0; k < np && rc == GP_OK; k++) {
     char *base = (char *)p + tab[k].offset;
+    /* a checkpoint written before a parameter that is part of the job only
+     * when set (integrator, mu_t_wall, ...) existed ran it unset */
+    if (tab[k].in_hash == GP_HASH_IF_SET && !gp_h5_attr_exists(loc, tab[k].name)) continue;
     switch (tab[k].type) {
     case GP_PT_DOUBLE: rc = gp_h5_attr_get_f64(h, loc, tab[k].name, (double *)base, 1); break;
     case GP_PT_U64: rc = gp_h5_attr_get_u64(h, loc, tab[k].name, (uint64_t *)base, 1); break;
-    case GP_PT_STRING:
-      /* a checkpoint written before the integrator existed is explicit */
-      if (!strcmp(tab[k].name, "integrator") && !gp_h5_attr_exists(loc, tab[k].name)) break;
-      rc = gp_h5_attr_get_str(h, loc, tab[k].name, base, tab[k].size, 1);
-      break;
+    case GP_PT_STRING: rc = gp_h5_attr_get_str(h, loc, tab[k].name, base, tab[k].size, 1); break;
     }
   }
   return rc;
@@ -603,7 +602,7 @@ static gp_rc load_one(const char *path, int threads, gp_run **out, gp_error *err
     for (size_t k = 0; k < np; k++) {
       if (tab[k].type == GP_PT_STRING) continue;
       double x = gp_params_get(&s->p, &tab[k]), y = gp_params_get(&p, &tab[k]);
-      if (!(x == y)) {
+      if (!(x == y) && !(isnan(x) && isnan(y))) { /* NaN: a number not set */
         rc = gp_error_set(err, GP_ERR_CORRUPT, "%s: parameter %s = %.17g became %.17g when resolved",
                           label, tab[k].name, y, x);
         goto end;

@@ -17,49 +17,72 @@
 #define OFF(f) offsetof(gp_params, f), sizeof(((gp_params *)0)->f)
 #define INF HUGE_VAL
 
-/* name, type, offset and size, min, max, zero_is_auto, min_exclusive, in_hash, help */
+#define GP_INTEGRATOR_EXPLICIT "explicit"
+#define GP_INTEGRATOR_IMPLICIT "implicit_damping"
+
+/* in_hash of the rows below */
+#define HASH GP_HASH_YES
+#define NOHASH GP_HASH_NO
+#define IFSET GP_HASH_IF_SET
+
+/* name, type, offset and size, min, max, zero_is_auto, min_exclusive,
+ * in_hash, unset_is, help */
 static const gp_param_info table[] = {
-    {"D", GP_PT_DOUBLE, OFF(D), 1, 100, 0, 0, 1, "plate gap (largest diameter = 1)"},
-    {"W", GP_PT_DOUBLE, OFF(W), 3, 1e4, 1, 0, 1, "periodic width; 0 = 100/D"},
-    {"X", GP_PT_DOUBLE, OFF(X), 4, 1e5, 1, 0, 1, "cell length in x; 0 = derived from the stop"},
-    {"phi0", GP_PT_DOUBLE, OFF(phi0), 0, 0.7, 0, 1, 1, "initial packing fraction nu0/nu_ref"},
-    {"I", GP_PT_DOUBLE, OFF(I), 0, 100, 0, 1, 1, "inertial number, u = I D^1.5"},
-    {"d_min", GP_PT_DOUBLE, OFF(d_min), 0.1, 1, 0, 0, 1, "smallest diameter"},
-    {"nu_ref", GP_PT_DOUBLE, OFF(nu_ref), 0.1, 0.74, 0, 0, 1,
+    {"D", GP_PT_DOUBLE, OFF(D), 1, 100, 0, 0, HASH, NULL, "plate gap (largest diameter = 1)"},
+    {"W", GP_PT_DOUBLE, OFF(W), 3, 1e4, 1, 0, HASH, NULL, "periodic width; 0 = 100/D"},
+    {"X", GP_PT_DOUBLE, OFF(X), 4, 1e5, 1, 0, HASH, NULL,
+     "cell length in x; 0 = derived from the stop"},
+    {"phi0", GP_PT_DOUBLE, OFF(phi0), 0, 0.7, 0, 1, HASH, NULL,
+     "initial packing fraction nu0/nu_ref"},
+    {"I", GP_PT_DOUBLE, OFF(I), 0, 100, 0, 1, HASH, NULL, "inertial number, u = I D^1.5"},
+    {"d_min", GP_PT_DOUBLE, OFF(d_min), 0.1, 1, 0, 0, HASH, NULL, "smallest diameter"},
+    {"nu_ref", GP_PT_DOUBLE, OFF(nu_ref), 0.1, 0.74, 0, 0, HASH, NULL,
      "plug solid fraction the fill assumes to reach phi0"},
-    {"seed", GP_PT_U64, OFF(seed), 0, 1.8446744073709552e19, 0, 0, 1, "fill RNG seed"},
-    {"dt", GP_PT_DOUBLE, OFF(dt), 0, 1, 1, 1, 1, "time step; 0 = 0.8 of the stability bound"},
-    {"t_settle", GP_PT_DOUBLE, OFF(t_settle), 0, 1e3, 0, 1, 1, "gravity ramp duration"},
-    {"L_stop", GP_PT_DOUBLE, OFF(L_stop), 0, 1e5, 1, 1, 1, "stop at this plug length; 0 = 11 D"},
-    {"s_max", GP_PT_DOUBLE, OFF(s_max), 0, 1e5, 1, 1, 1, "stop at this piston travel"},
-    {"sample_ds", GP_PT_DOUBLE, OFF(sample_ds), 0, 1e3, 0, 1, 1, "piston travel between samples"},
-    {"cg_width", GP_PT_DOUBLE, OFF(cg_width), 0.05, 100, 0, 0, 1, "coarse-graining width"},
-    {"cg_dx", GP_PT_DOUBLE, OFF(cg_dx), 0.01, 100, 0, 0, 1, "coarse-graining bin spacing"},
-    {"k_n", GP_PT_DOUBLE, OFF(k_n), 0, 1e9, 0, 1, 1, "normal stiffness"},
-    {"gamma_n", GP_PT_DOUBLE, OFF(gamma_n), 0, 1e9, 0, 0, 1, "normal dissipation"},
-    {"k_t", GP_PT_DOUBLE, OFF(k_t), 0, 1e9, 0, 0, 1, "sliding stiffness"},
-    {"gamma_t", GP_PT_DOUBLE, OFF(gamma_t), 0, 1e9, 0, 0, 1, "sliding dissipation"},
-    {"mu_t", GP_PT_DOUBLE, OFF(mu_t), 0, 10, 0, 0, 1, "sliding friction"},
-    {"k_r", GP_PT_DOUBLE, OFF(k_r), 0, 1e9, 0, 0, 1, "rolling stiffness"},
-    {"gamma_r", GP_PT_DOUBLE, OFF(gamma_r), 0, 1e9, 0, 0, 1, "rolling dissipation"},
-    {"mu_r", GP_PT_DOUBLE, OFF(mu_r), 0, 10, 0, 0, 1, "rolling friction between grains"},
-    {"mu_r_wall", GP_PT_DOUBLE, OFF(mu_r_wall), 0, 10, 0, 0, 1, "rolling friction at walls"},
-    {"skin", GP_PT_DOUBLE, OFF(skin), 0.01, 1, 0, 0, 1, "Verlet skin"},
-    {"overlap_max", GP_PT_DOUBLE, OFF(overlap_max), 0.001, 0.5, 0, 0, 1,
+    {"seed", GP_PT_U64, OFF(seed), 0, 1.8446744073709552e19, 0, 0, HASH, NULL, "fill RNG seed"},
+    {"dt", GP_PT_DOUBLE, OFF(dt), 0, 1, 1, 1, HASH, NULL,
+     "time step; 0 = 0.8 of the stability bound"},
+    {"t_settle", GP_PT_DOUBLE, OFF(t_settle), 0, 1e3, 0, 1, HASH, NULL, "gravity ramp duration"},
+    {"L_stop", GP_PT_DOUBLE, OFF(L_stop), 0, 1e5, 1, 1, HASH, NULL,
+     "stop at this plug length; 0 = 11 D"},
+    {"s_max", GP_PT_DOUBLE, OFF(s_max), 0, 1e5, 1, 1, HASH, NULL, "stop at this piston travel"},
+    {"sample_ds", GP_PT_DOUBLE, OFF(sample_ds), 0, 1e3, 0, 1, HASH, NULL,
+     "piston travel between samples"},
+    {"cg_width", GP_PT_DOUBLE, OFF(cg_width), 0.05, 100, 0, 0, HASH, NULL,
+     "coarse-graining width"},
+    {"cg_dx", GP_PT_DOUBLE, OFF(cg_dx), 0.01, 100, 0, 0, HASH, NULL,
+     "coarse-graining bin spacing"},
+    {"k_n", GP_PT_DOUBLE, OFF(k_n), 0, 1e9, 0, 1, HASH, NULL, "normal stiffness"},
+    {"gamma_n", GP_PT_DOUBLE, OFF(gamma_n), 0, 1e9, 0, 0, HASH, NULL, "normal dissipation"},
+    {"k_t", GP_PT_DOUBLE, OFF(k_t), 0, 1e9, 0, 0, HASH, NULL, "sliding stiffness"},
+    {"gamma_t", GP_PT_DOUBLE, OFF(gamma_t), 0, 1e9, 0, 0, HASH, NULL, "sliding dissipation"},
+    {"mu_t", GP_PT_DOUBLE, OFF(mu_t), 0, 10, 0, 0, HASH, NULL, "sliding friction"},
+    {"k_r", GP_PT_DOUBLE, OFF(k_r), 0, 1e9, 0, 0, HASH, NULL, "rolling stiffness"},
+    {"gamma_r", GP_PT_DOUBLE, OFF(gamma_r), 0, 1e9, 0, 0, HASH, NULL, "rolling dissipation"},
+    {"mu_r", GP_PT_DOUBLE, OFF(mu_r), 0, 10, 0, 0, HASH, NULL, "rolling friction between grains"},
+    {"mu_r_wall", GP_PT_DOUBLE, OFF(mu_r_wall), 0, 10, 0, 0, HASH, NULL,
+     "rolling friction at walls"},
+    {"mu_t_wall", GP_PT_DOUBLE, OFF(mu_t_wall), 0, 10, 0, 0, IFSET, "mu_t",
+     "sliding friction grain-plate; unset = mu_t"},
+    {"mu_t_piston", GP_PT_DOUBLE, OFF(mu_t_piston), 0, 10, 0, 0, IFSET, "mu_t",
+     "sliding friction grain-piston and grain-far wall; unset = mu_t"},
+    {"skin", GP_PT_DOUBLE, OFF(skin), 0.01, 1, 0, 0, HASH, NULL, "Verlet skin"},
+    {"overlap_max", GP_PT_DOUBLE, OFF(overlap_max), 0.001, 0.5, 0, 0, HASH, NULL,
      "health limit: overlap / smaller diameter"},
-    {"sweep", GP_PT_STRING, OFF(sweep), 0, 0, 0, 0, 0, "label grouping jobs (not hashed)"},
-    {"snapshot_s", GP_PT_STRING, OFF(snapshot_s), 0, 0, 0, 0, 0,
+    {"sweep", GP_PT_STRING, OFF(sweep), 0, 0, 0, 0, NOHASH, NULL,
+     "label grouping jobs (not hashed)"},
+    {"snapshot_s", GP_PT_STRING, OFF(snapshot_s), 0, 0, 0, 0, NOHASH, NULL,
      "piston displacements of particle snapshots, e.g. \"5, 10\" (not hashed)"},
-    {"integrator", GP_PT_STRING, OFF(integrator), 0, 0, 0, 0, 1,
+    {"integrator", GP_PT_STRING, OFF(integrator), 0, 0, 0, 0, IFSET, GP_INTEGRATOR_EXPLICIT,
      "explicit (default) or implicit_damping (normal dashpots solved implicitly)"},
 };
+#undef HASH
+#undef NOHASH
+#undef IFSET
 
 /* The most steps a run may take: int64 with room, and about 30 years of
  * a core at 1e6 particle-steps/s for a single grain. */
 #define GP_STEPS_MAX 1e15
 
-#define GP_INTEGRATOR_EXPLICIT "explicit"
-#define GP_INTEGRATOR_IMPLICIT "implicit_damping"
 /* The default dt of implicit_damping as a share of its (springs only)
  * bound, 3.97e-4 for the defaults: the base case matched the explicit run
  * at dt = 4e-4 and read the piston stress 12% low at 8e-4
@@ -100,6 +123,9 @@ void gp_params_defaults(gp_params *p) {
   p->mu_r_wall = 1;
   p->skin = 0.1;
   p->overlap_max = 0.05;
+  for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
+    if (table[i].in_hash == GP_HASH_IF_SET && table[i].type == GP_PT_DOUBLE)
+      *(double *)((char *)p + table[i].offset) = GP_PARAM_UNSET;
 }
 
 double gp_params_get(const gp_params *p, const gp_param_info *info) {
@@ -110,6 +136,29 @@ double gp_params_get(const gp_params *p, const gp_param_info *info) {
   case GP_PT_STRING: return NAN;
   }
   return NAN;
+}
+
+int gp_params_unset(const gp_params *p, const gp_param_info *info) {
+  if (info->in_hash != GP_HASH_IF_SET) return 0;
+  const char *base = (const char *)p + info->offset;
+  if (info->type == GP_PT_STRING) return !base[0] || strcmp(base, info->unset_is) == 0;
+  return info->type == GP_PT_DOUBLE && isnan(*(const double *)base);
+}
+
+double gp_params_value(const gp_params *p, const gp_param_info *info) {
+  if (info->type == GP_PT_DOUBLE && gp_params_unset(p, info)) {
+    const gp_param_info *from = gp_params_find(info->unset_is);
+    return from ? gp_params_get(p, from) : NAN;
+  }
+  return gp_params_get(p, info);
+}
+
+double gp_params_mu_t_wall(const gp_params *p) {
+  return isnan(p->mu_t_wall) ? p->mu_t : p->mu_t_wall;
+}
+
+double gp_params_mu_t_piston(const gp_params *p) {
+  return isnan(p->mu_t_piston) ? p->mu_t : p->mu_t_piston;
 }
 
 static void range_text(const gp_param_info *in, char *buf, size_t n) {
@@ -124,6 +173,7 @@ static void range_text(const gp_param_info *in, char *buf, size_t n) {
 
 static int in_range(const gp_param_info *in, double v) {
   if (in->zero_is_auto && v == 0) return 1;
+  if (in->in_hash == GP_HASH_IF_SET && isnan(v)) return 1; /* not set */
   if (!(v <= in->max)) return 0;
   return in->min_exclusive ? v > in->min : v >= in->min;
 }
@@ -277,6 +327,23 @@ gp_rc gp_snapshot_list_parse(const char *text, double s_max, double *s, size_t m
   return GP_OK;
 }
 
+/* The GP_HASH_IF_SET rows in their unset form where they say what unset
+ * says: "" becomes the default text, a number equal to the value it takes
+ * unset becomes GP_PARAM_UNSET (so mu_t_wall = mu_t hashes as no
+ * mu_t_wall). */
+static void resolve_unset(gp_params *q) {
+  for (size_t i = 0; i < sizeof table / sizeof table[0]; i++) {
+    const gp_param_info *in = &table[i];
+    char *base = (char *)q + in->offset;
+    if (in->in_hash != GP_HASH_IF_SET) continue;
+    if (in->type == GP_PT_STRING && !base[0]) snprintf(base, in->size, "%s", in->unset_is);
+    if (in->type == GP_PT_DOUBLE) {
+      const gp_param_info *from = gp_params_find(in->unset_is);
+      if (from && *(double *)base == gp_params_get(q, from)) *(double *)base = GP_PARAM_UNSET;
+    }
+  }
+}
+
 gp_rc gp_params_resolve(gp_params *p, gp_error *err) {
   gp_params q = *p;
   size_t n;
@@ -290,7 +357,7 @@ gp_rc gp_params_resolve(gp_params *p, gp_error *err) {
       return gp_error_set(err, GP_ERR_INVALID, "%s = %.17g: must be %s", t[i].name, v, range);
     }
   }
-  if (!q.integrator[0]) snprintf(q.integrator, sizeof q.integrator, GP_INTEGRATOR_EXPLICIT);
+  resolve_unset(&q);
   if (strcmp(q.integrator, GP_INTEGRATOR_EXPLICIT) && strcmp(q.integrator, GP_INTEGRATOR_IMPLICIT))
     return gp_error_set(err, GP_ERR_INVALID, "integrator = '%s': must be %s or %s",
                         q.integrator, GP_INTEGRATOR_EXPLICIT, GP_INTEGRATOR_IMPLICIT);
@@ -407,15 +474,14 @@ size_t gp_params_canonical(const gp_params *p, char *buf, size_t n) {
   const gp_param_info *t = gp_params_table(&nt);
   if (n) buf[0] = 0;
   for (size_t i = 0; i < nt; i++) {
-    if (!t[i].in_hash) continue;
+    /* a GP_HASH_IF_SET row only when set, so that the jobs from before
+     * it existed keep their hashes */
+    if (t[i].in_hash == GP_HASH_NO || gp_params_unset(p, &t[i])) continue;
     char item[96];
-    if (t[i].type == GP_PT_STRING) {
-      /* the integrator: only when it is not the default, so that explicit
-       * jobs keep the hashes they had before the parameter existed */
-      const char *v = (const char *)p + t[i].offset;
-      if (!v[0] || strcmp(v, GP_INTEGRATOR_EXPLICIT) == 0) continue;
-      snprintf(item, sizeof item, "%s%s=%s", len ? ";" : "", t[i].name, v);
-    } else if (t[i].type == GP_PT_U64)
+    if (t[i].type == GP_PT_STRING)
+      snprintf(item, sizeof item, "%s%s=%s", len ? ";" : "", t[i].name,
+               (const char *)p + t[i].offset);
+    else if (t[i].type == GP_PT_U64)
       snprintf(item, sizeof item, "%s%s=%" PRIu64, len ? ";" : "", t[i].name,
                *(const uint64_t *)((const char *)p + t[i].offset));
     else
