@@ -219,7 +219,8 @@ static inline int gp_law_blockable(const gp_law *law) {
 
 /* The law for one contact of a block kernel, lane by lane: gp_contact_law
  * operation for operation, with the caps' branches replaced by a scale of
- * 1 (x * 1.0 == x), so it gives the same bits.  n the unit normal, delta
+ * 1 (x * 1.0 == x), so it gives the same bits.  mu_t the sliding cap
+ * (law->mu_t for a pair, the wall's own for a wall), n the unit normal, delta
  * the overlap, aP, aI the lever arms, d = 2 R_eff the rolling lever, inv =
  * 1/dist (0 for a wall: no spring rotation), dv = v_P - v_I, wP, wI the
  * spins; the springs ht, hr are advanced; out: the force F on P, the
@@ -249,12 +250,12 @@ GP_HOT_INLINE void gp_capped_spring(double k, double gamma, double cap, double d
   h[2] = hz * sc;
 }
 
-GP_HOT_INLINE void gp_contact_lane(const gp_law *law, double mu_r, double dt, double nx,
-                                   double ny, double nz, double delta, double aP, double aI,
-                                   double d, double inv, const double dv[3], const double wP[3],
-                                   const double wI[3], double ht[3], double hr[3], double F[3],
-                                   double tP[3], double tI[3]) {
-  const double k_n = law->k_n, gamma_n = law->gamma_n, k_t = law->k_t, mu_t = law->mu_t;
+GP_HOT_INLINE void gp_contact_lane(const gp_law *law, double mu_t, double mu_r, double dt,
+                                   double nx, double ny, double nz, double delta, double aP,
+                                   double aI, double d, double inv, const double dv[3],
+                                   const double wP[3], const double wI[3], double ht[3],
+                                   double hr[3], double F[3], double tP[3], double tI[3]) {
+  const double k_n = law->k_n, gamma_n = law->gamma_n, k_t = law->k_t;
   const double k_r = law->k_r, gamma_t = law->gamma_t, gamma_r = law->gamma_r;
   const double dvx = dv[0], dvy = dv[1], dvz = dv[2];
   const double wPx = wP[0], wPy = wP[1], wPz = wP[2];
@@ -310,8 +311,8 @@ GP_HOT_INLINE void gp_contact_block(const gp_law *law, double mu_r, double dt, i
     double ht[3] = {b->htx[e], b->hty[e], b->htz[e]};
     double hr[3] = {b->hrx[e], b->hry[e], b->hrz[e]};
     double F[3], tP[3], tI[3];
-    gp_contact_lane(law, mu_r, dt, nx, ny, nz, delta, aP, aI, 2.0 * reff, inv, dv, wP, wI, ht,
-                    hr, F, tP, tI);
+    gp_contact_lane(law, law->mu_t, mu_r, dt, nx, ny, nz, delta, aP, aI, 2.0 * reff, inv, dv,
+                    wP, wI, ht, hr, F, tP, tI);
     b->Fx[e] = F[0];
     b->Fy[e] = F[1];
     b->Fz[e] = F[2];
@@ -345,6 +346,9 @@ GP_HOT_INLINE void gp_contact_block(const gp_law *law, double mu_r, double dt, i
 typedef struct gp_wall_block {
   /* in: wall normal (into the cell), overlap, lever arm R - delta/2, R */
   double nx[GP_BLOCK], ny[GP_BLOCK], nz[GP_BLOCK], delta[GP_BLOCK], aP[GP_BLOCK], r[GP_BLOCK];
+  /* in: the sliding friction of the wall (the plates' mu_t_wall, the piston's and far
+   * wall's mu_t_piston) */
+  double mu[GP_BLOCK];
   /* in: the grain's velocity less the wall's, and its spin */
   double dvx[GP_BLOCK], dvy[GP_BLOCK], dvz[GP_BLOCK];
   double wx[GP_BLOCK], wy[GP_BLOCK], wz[GP_BLOCK];
@@ -356,9 +360,10 @@ typedef struct gp_wall_block {
   double tx[GP_BLOCK], ty[GP_BLOCK], tz[GP_BLOCK];
 } gp_wall_block;
 
-/* Contacts 0..nb-1 of b, all touching; mu_r the walls' rolling cap.  The
- * wall's side of gp_contact_law's arguments: lever arm and spin 0, inv_dist
- * 0, r_eff = R (the same constants, so the compiler folds them alike). */
+/* Contacts 0..nb-1 of b, all touching; mu_r the walls' rolling cap, b->mu
+ * each contact's sliding cap (law->mu_t is not read).  The wall's side of
+ * gp_contact_law's arguments: lever arm and spin 0, inv_dist 0, r_eff = R
+ * (the same constants, so the compiler folds them alike). */
 GP_HOT_INLINE void gp_wall_block_law(const gp_law *law, double mu_r, double dt, int nb,
                                      gp_wall_block *restrict b) {
   static const double still[3] = {0, 0, 0};
@@ -368,8 +373,8 @@ GP_HOT_INLINE void gp_wall_block_law(const gp_law *law, double mu_r, double dt, 
     double ht[3] = {b->htx[e], b->hty[e], b->htz[e]};
     double hr[3] = {b->hrx[e], b->hry[e], b->hrz[e]};
     double F[3], tP[3], tI[3];
-    gp_contact_lane(law, mu_r, dt, b->nx[e], b->ny[e], b->nz[e], b->delta[e], b->aP[e], 0.0,
-                    2.0 * b->r[e], 0.0, dv, wP, still, ht, hr, F, tP, tI);
+    gp_contact_lane(law, b->mu[e], mu_r, dt, b->nx[e], b->ny[e], b->nz[e], b->delta[e],
+                    b->aP[e], 0.0, 2.0 * b->r[e], 0.0, dv, wP, still, ht, hr, F, tP, tI);
     b->Fx[e] = F[0];
     b->Fy[e] = F[1];
     b->Fz[e] = F[2];

@@ -4,7 +4,8 @@
  * force itself, or gp_sim.sf for implicit_damping), in list order; a grain
  * on a seam between chunks gets them written to the slots of its pair ends
  * (gp_nlist.ef), which the per-grain pass sums in list order too.  It then
- * adds the plate, piston and far-wall contacts and gravity.  No sum depends on how the work is split, so a run
+ * adds the plate, piston and far-wall contacts (each wall with its own
+ * sliding friction, gp_wall_mu_t) and gravity.  No sum depends on how the work is split, so a run
  * is bitwise the same on any number of threads. */
 #include <float.h>
 #include <math.h>
@@ -56,11 +57,12 @@ static void push_piston(gp_tbuf *tb, double fx) {
 /* One wall contact of grain i, called when the grain reaches the wall
  * (h < r) or was touching it: plane with unit normal nw (into the cell),
  * signed distance h of the centre from the plane, wall velocity vw, r the
- * grain's radius as contacts see it.  Out of line: few grains touch a wall,
+ * grain's radius as contacts see it, mu_t the wall's sliding friction
+ * (pair_law gives the rest of the law).  Out of line: few grains touch a wall,
  * and the per-grain pass stays small (a version per wall with its normal
  * folded in measured no faster). */
-static __attribute__((noinline)) void wall_contact(const gp_sim *s, const gp_law *law,
-                                                  size_t i, double r, int kind,
+static __attribute__((noinline)) void wall_contact(const gp_sim *s, const gp_law *pair_law,
+                                                  double mu_t, size_t i, double r, int kind,
                                                   const double nw[3], double h,
                                                   const double vw[3], double f[3],
                                                   double t[3], gp_tbuf *tb) {
@@ -75,6 +77,8 @@ static __attribute__((noinline)) void wall_contact(const gp_sim *s, const gp_law
   }
   static const double zero[3] = {0, 0, 0};
   double delta = r - h, F[3], tP[3], tI[3];
+  gp_law wlaw = *pair_law, *law = &wlaw;
+  wlaw.mu_t = mu_t; /* the wall's own sliding friction */
   *touch = 1;
   gp_contact_law(law, nw, delta, 0.0, r - 0.5 * delta, 0.0, s->v[i], s->w[i], vw, zero, r,
                  s->p.mu_r_wall, s->dt, hist, F, tP, tI);
@@ -499,9 +503,9 @@ typedef struct wall_entry {
 static const double wall_normal[GP_NWALLS][3] = {
     {0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {-1, 0, 0}}; /* bottom, top, piston, far */
 
-GP_HOT_INLINE void wall_blocks(gp_sim *s, const gp_law *law, const wall_entry *we, int nwe,
-                               size_t c0, double vp, double (*f)[3], double (*t)[3],
-                               gp_tbuf *tb) {
+GP_HOT_INLINE void wall_blocks(gp_sim *s, const gp_law *law, const double wall_mu[GP_NWALLS],
+                               const wall_entry *we, int nwe, size_t c0, double vp,
+                               double (*f)[3], double (*t)[3], gp_tbuf *tb) {
   gp_wall_block B;
   const double (*restrict v)[3] = (const double (*)[3])s->v;
   const double (*restrict w)[3] = (const double (*)[3])s->w;
@@ -512,6 +516,7 @@ GP_HOT_INLINE void wall_blocks(gp_sim *s, const gp_law *law, const wall_entry *w
       const double *nw = wall_normal[q->kind - 1];
       const double delta = q->r - q->h;
       const double vw0 = q->kind == GP_CONTACT_PISTON ? vp : 0.0;
+      B.mu[e] = wall_mu[q->kind - 1];
       B.nx[e] = nw[0];
       B.ny[e] = nw[1];
       B.nz[e] = nw[2];
@@ -577,8 +582,9 @@ GP_HOT_INLINE void wall_blocks(gp_sim *s, const gp_law *law, const wall_entry *w
  * grain's touching pairs summed in list order, the plate, piston and far-wall
  * contacts, gravity, the closing half kick when step_end, and the health
  * check.  Ends with a barrier. */
-GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_t step,
-                               int step_end, gp_tbuf *tb, int tid, int nth) {
+GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, const double wall_mu[GP_NWALLS],
+                               double rcap, int64_t step, int step_end, gp_tbuf *tb, int tid,
+                               int nth) {
   const double (*restrict x)[3] = (const double (*)[3])s->x;
   const double *restrict r = s->r;
   const double (*restrict ef)[6] = (const double (*)[6])s->nl.ef;
@@ -646,7 +652,7 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_
             we[nwe].r = ri;
             nwe++;
           } else {
-            wall_contact(s, law, i, ri, k + 1, wall_normal[k], hw[k],
+            wall_contact(s, law, wall_mu[k], i, ri, k + 1, wall_normal[k], hw[k],
                          k + 1 == GP_CONTACT_PISTON ? vpist : still, fi, ti, tb);
           }
         } else if (wt[k]) { /* the contact opened */
@@ -655,7 +661,7 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, double rcap, int64_
         }
       }
     }
-    if (nwe) wall_blocks(s, law, we, nwe, c0, vp, fc, tc, tb);
+    if (nwe) wall_blocks(s, law, wall_mu, we, nwe, c0, vp, fc, tc, tb);
     const size_t ng = c1 - c0;
     for (size_t i = c0; i < c1; i++) {
       fc[i - c0][2] -= s->m[i] * g;
@@ -755,7 +761,9 @@ GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
   const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
   gp_tbuf *tb = &s->tb[tid];
   gp_law law;
+  double wall_mu[GP_NWALLS];
   law_of(&s->p, &law);
+  gp_wall_mu_t(&s->p, wall_mu);
   tbuf_reset(tb);
   const double rcap = gp_sim_radius_cap_at(s, step); /* growth phase of the fill */
   /* the list's ranges pruned at these positions (gp_sim_prepare_threads, the
@@ -775,7 +783,7 @@ GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
   tb->ncontacts = pr.ncontacts;
   tb->nrec_pairs = tb->nrec;
 #pragma omp barrier
-  grains_pass(s, &law, rcap, step, step_end, tb, tid, nth);
+  grains_pass(s, &law, wall_mu, rcap, step, step_end, tb, tid, nth);
   if (s->implicit) {
     /* the dashpots at the kicked velocity (implicit.c), then the closing half kick */
 #pragma omp single

@@ -8,14 +8,18 @@
 #include "model/contact.h"
 #include "model/state.h"
 
-static void ref_wall(const gp_sim *s, const gp_law *law, size_t i, int kind, const double nw[3],
-                     double h, const double vw[3], double f[3], double t[3]) {
+static void ref_wall(const gp_sim *s, const gp_law *pair_law, size_t i, int kind,
+                     const double nw[3], double h, const double vw[3], double f[3], double t[3]) {
   double r = fmin(s->r[i], gp_sim_radius_cap_at(s, s->step));
   if (h >= r) return;
   static const double zero[3] = {0, 0, 0};
   gp_hist hist = s->wall_touch[i][kind - 1] ? s->wall[i][kind - 1] : (gp_hist){{0}, {0}};
   double delta = r - h, F[3], tP[3], tI[3];
-  gp_contact_force(law, nw, delta, 0.0, r - 0.5 * delta, 0.0, s->v[i], s->w[i], vw, zero, r,
+  double mu[GP_NWALLS];
+  gp_wall_mu_t(&s->p, mu);
+  gp_law law = *pair_law;
+  law.mu_t = mu[kind - 1]; /* the wall's own sliding friction */
+  gp_contact_force(&law, nw, delta, 0.0, r - 0.5 * delta, 0.0, s->v[i], s->w[i], vw, zero, r,
                    s->p.mu_r_wall, s->dt, &hist, F, tP, tI);
   for (int a = 0; a < 3; a++) {
     f[a] += F[a];

@@ -21,6 +21,14 @@
 #include "grainpress/sim.h"
 #include "model/contact.h"
 
+/* The sliding friction of each wall, by kind - 1 (GP_CONTACT_BOTTOM ..
+ * GP_CONTACT_FAR): the plates' gp_params_mu_t_wall, the piston's and the
+ * far wall's gp_params_mu_t_piston (docs/physics.md "Contact laws"). */
+static inline void gp_wall_mu_t(const gp_params *p, double mu[GP_NWALLS]) {
+  mu[GP_CONTACT_BOTTOM - 1] = mu[GP_CONTACT_TOP - 1] = gp_params_mu_t_wall(p);
+  mu[GP_CONTACT_PISTON - 1] = mu[GP_CONTACT_FAR - 1] = gp_params_mu_t_piston(p);
+}
+
 /* Verlet pair list with the pair history in the same order.  Pairs are
  * (i, j) array indices with id[i] < id[j]; built from xref. */
 typedef struct gp_nlist {
