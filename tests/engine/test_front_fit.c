@@ -16,6 +16,7 @@ static gp_params params(double D) {
   p.cg_width = 1.0;
   p.cg_dx = 0.5;
   p.mu_t = 0.4;
+  p.mu_t_wall = p.mu_t_piston = GP_PARAM_UNSET; /* the walls as rough as the grains */
   p.phi0 = 0.5;
   return p;
 }

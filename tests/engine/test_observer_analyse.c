@@ -22,6 +22,7 @@ static gp_params params(void) {
   p.cg_width = 1.0;
   p.cg_dx = 0.5;
   p.mu_t = 0.4;
+  p.mu_t_wall = p.mu_t_piston = GP_PARAM_UNSET; /* the walls as rough as the grains */
   p.phi0 = 0.45; /* requested; the measured one must win */
   return p;
 }

@@ -25,6 +25,7 @@ static gp_params params(double D) {
   p.D = D;
   p.W = 10.0;
   p.mu_t = 0.4;
+  p.mu_t_wall = p.mu_t_piston = GP_PARAM_UNSET; /* the walls as rough as the grains */
   p.cg_width = 1.0;
   p.cg_dx = 0.5;
   return p;

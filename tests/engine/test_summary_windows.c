@@ -22,6 +22,7 @@ int main(void) {
   p.D = 5.0;
   p.W = 20.0;
   p.mu_t = 0.4;
+  p.mu_t_wall = p.mu_t_piston = GP_PARAM_UNSET; /* the walls as rough as the grains */
   p.cg_width = 1.0;
   p.cg_dx = 0.5;
   const double nu_m = 0.6, phi0 = 0.4;

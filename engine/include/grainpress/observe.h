@@ -174,7 +174,8 @@ gp_rc gp_fit_kz(const double *L, const double *sigma, size_t n, const gp_params 
                 gp_error *err);
 /* The general fit: the model with threshold stress sigma_T (predicted or
  * measured) at the front, sigma(L) = sigma_T e^(a L) + (D rho_p nu_m g /
- * (2 K_z)) (e^(a L) - 1), a = 2 mu K_z / D; with the predicted sigma_T it is
+ * (2 K_z)) (e^(a L) - 1), a = 2 mu_w K_z / D (mu_w the plates' friction,
+ * gp_params_mu_t_wall); with the predicted sigma_T it is
  * gp_model_sigma_p.  absolute = 0: residuals relative to each sigma (the
  * paper's semilog view, every sample alike); 1: absolute residuals (the
  * largest stresses dominate).  Pairs with L/D >= 2 and sigma > 0 only. */
@@ -183,9 +184,14 @@ gp_rc gp_fit_kz_general(const double *L, const double *sigma, size_t n, const gp
                         double *kz_err, gp_error *err);
 /* The model with a given threshold stress sigma_T (see gp_fit_kz_general). */
 double gp_model_sigma_p_T(const gp_params *p, double nu_m, double sigma_T, double kz, double L);
-/* sigma_T predicted (SPEC). */
+/* sigma_T predicted by the wedge's limit equilibrium with the plates'
+ * friction mu_w at its base and mu_t on its failure plane:
+ * D rho_p nu_m g (mu_w + mu phi0^2 cos^2 theta) / (2 tan theta)
+ * (docs/physics.md "The model with a wall friction"; the paper's at mu_w = mu). */
 double gp_sigma_t_pred(const gp_params *p, double nu_m, double phi0, double tan_theta);
-/* The model sigma_xx(x = 0) at plug length L (SPEC). */
+/* The model sigma_xx(x = 0) at plug length L with the plates' friction mu_w:
+ * (D rho_p nu_m g / (2 K_z)) ((K_z (mu_w + mu phi0^2 cos^2 theta) / tan theta
+ * + 1) e^(2 mu_w K_z L / D) - 1). */
 double gp_model_sigma_p(const gp_params *p, double nu_m, double phi0, double tan_theta,
                         double kz, double L);
 /* The summary of n samples whose fronts were fitted with nu_m and phi0

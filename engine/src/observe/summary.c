@@ -21,31 +21,51 @@
 #define GP_RHO_P (6.0 / M_PI)
 #define GP_G 1.0
 
+/* The model with a wall friction mu_w = gp_params_mu_t_wall (the plates';
+ * mu_t when not set) and the internal friction mu = mu_t (docs/physics.md
+ * "The model with a wall friction"): the force balance of a slice has the
+ * plates' friction in its two terms, the wedge's base traction T_b is
+ * plate friction and the traction T_i on its failure plane internal.  At
+ * mu_w = mu these are the paper's equations "threshold" and "model".
+ *
+ * The wedge's friction mu_w + mu phi0^2 cos^2 theta as lead * bracket, lead
+ * = mu and bracket = mu_w / mu + phi0^2 cos^2 theta: at mu_w = mu the bracket
+ * is the paper's (1 + phi0^2 cos^2 theta) to the bit, so the rough-wall
+ * jobs' summaries keep their bits.  mu = 0: lead 1, bracket mu_w. */
+static double gp_wedge_bracket(const gp_params *p, double phi0, double cos2, double *lead) {
+  double mu = p->mu_t, mu_w = gp_params_mu_t_wall(p);
+  *lead = mu > 0.0 ? mu : 1.0;
+  return mu > 0.0 ? mu_w / mu + phi0 * phi0 * cos2 : mu_w;
+}
+
 double gp_sigma_t_pred(const gp_params *p, double nu_m, double phi0, double tan_theta) {
-  /* sigma_T = mu D rho_p nu_m g (1 + phi0^2 cos^2 theta) / (2 tan theta) */
+  /* sigma_T = D rho_p nu_m g (mu_w + mu phi0^2 cos^2 theta) / (2 tan theta) */
   if (!(tan_theta > 0.0)) return NAN;
-  double cos2 = 1.0 / (1.0 + tan_theta * tan_theta);
-  return p->mu_t * p->D * GP_RHO_P * nu_m * GP_G * (1.0 + phi0 * phi0 * cos2) / (2.0 * tan_theta);
+  double cos2 = 1.0 / (1.0 + tan_theta * tan_theta), lead;
+  double br = gp_wedge_bracket(p, phi0, cos2, &lead);
+  return lead * p->D * GP_RHO_P * nu_m * GP_G * br / (2.0 * tan_theta);
 }
 
 double gp_model_sigma_p(const gp_params *p, double nu_m, double phi0, double tan_theta,
                         double kz, double L) {
   /* sigma_xx(0) = (D rho_p nu_m g / (2 K_z))
-   *   ((mu K_z (1 + phi0^2 cos^2 theta) / tan theta + 1) exp(2 mu K_z L / D) - 1) */
+   *   ((K_z (mu_w + mu phi0^2 cos^2 theta) / tan theta + 1) exp(2 mu_w K_z L / D) - 1) */
   if (!(tan_theta > 0.0) || !(kz > 0.0)) return NAN;
-  double mu = p->mu_t, D = p->D;
-  double cos2 = 1.0 / (1.0 + tan_theta * tan_theta);
+  double mu_w = gp_params_mu_t_wall(p), D = p->D;
+  double cos2 = 1.0 / (1.0 + tan_theta * tan_theta), lead;
+  double br = gp_wedge_bracket(p, phi0, cos2, &lead);
   double a = D * GP_RHO_P * nu_m * GP_G / (2.0 * kz);
-  return a * ((mu * kz * (1.0 + phi0 * phi0 * cos2) / tan_theta + 1.0) * exp(2.0 * mu * kz * L / D) - 1.0);
+  return a * ((lead * kz * br / tan_theta + 1.0) * exp(2.0 * mu_w * kz * L / D) - 1.0);
 }
 
 double gp_model_sigma_p_T(const gp_params *p, double nu_m, double sigma_T, double kz,
                           double L) {
   /* The model of gp_model_sigma_p with its first term, the predicted
    * threshold stress, written as sigma_T:
-   *   sigma(L) = sigma_T e^(a L) + (D rho_p nu_m g / (2 K_z)) (e^(a L) - 1) */
+   *   sigma(L) = sigma_T e^(a L) + (D rho_p nu_m g / (2 K_z)) (e^(a L) - 1),
+   *   a = 2 mu_w K_z / D */
   if (!(kz > 0.0) || !isfinite(sigma_T)) return NAN;
-  double e = exp(2.0 * p->mu_t * kz * L / p->D);
+  double e = exp(2.0 * gp_params_mu_t_wall(p) * kz * L / p->D);
   return sigma_T * e + p->D * GP_RHO_P * nu_m * GP_G / (2.0 * kz) * (e - 1.0);
 }
 
