@@ -17,9 +17,10 @@ static void bind_d(sqlite3_stmt *st, int k, double v) {
 static const char SAMPLE_SQL[] =
     "INSERT INTO sample_data (job_id, step, idx, t, s, sigma_p, sigma_p_now, max_overlap, "
     "ekin, n_contacts, top_contact_x, front_ok, npoints, b, tan_theta, theta_deg, L, "
-    "L_undisturbed, resid, L_direct, L_top, final) "
+    "L_undisturbed, resid, L_direct, L_top, final, mu_mob_plates, mu_mob_piston) "
     "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, "
-    "?19, ?20, ?21, ?22) ON CONFLICT (job_id, step) DO UPDATE SET idx = excluded.idx, "
+    "?19, ?20, ?21, ?22, ?23, ?24) "
+    "ON CONFLICT (job_id, step) DO UPDATE SET idx = excluded.idx, "
     "t = excluded.t, s = excluded.s, sigma_p = excluded.sigma_p, "
     "sigma_p_now = excluded.sigma_p_now, max_overlap = excluded.max_overlap, "
     "ekin = excluded.ekin, n_contacts = excluded.n_contacts, "
@@ -27,7 +28,8 @@ static const char SAMPLE_SQL[] =
     "npoints = excluded.npoints, b = excluded.b, tan_theta = excluded.tan_theta, "
     "theta_deg = excluded.theta_deg, L = excluded.L, L_undisturbed = excluded.L_undisturbed, "
     "resid = excluded.resid, L_direct = excluded.L_direct, L_top = excluded.L_top, "
-    "final = excluded.final";
+    "final = excluded.final, mu_mob_plates = excluded.mu_mob_plates, "
+    "mu_mob_piston = excluded.mu_mob_piston";
 
 static gp_rc sample_put(gp_queue *q, sqlite3_stmt *st, int64_t id, size_t idx,
                         const gp_sample *s, const gp_front *f, int final, gp_error *err) {
@@ -54,6 +56,8 @@ static gp_rc sample_put(gp_queue *q, sqlite3_stmt *st, int64_t id, size_t idx,
   bind_d(st, 20, f->L_direct);
   bind_d(st, 21, f->L_top);
   sqlite3_bind_int(st, 22, final);
+  bind_d(st, 23, s->mu_mob_plates);
+  bind_d(st, 24, s->mu_mob_piston);
   return gp_queue_step_done(q, st, "write sample", err);
 }
 
@@ -127,10 +131,13 @@ static gp_rc summary_put(gp_queue *q, int64_t id, const gp_summary *m, gp_error 
                          "max_overlap, n_samples, engine_version, Ls_resid, Ls_fit_slope, "
                          "Ls_fit_slope_err, n_Ls_fit, Kz_fit_meas, Kz_fit_meas_err, Kz_fit_abs, "
                          "Kz_fit_abs_err, L_direct_max, note, sigmaT_Lfit, sigmaT_Lfit_std, "
-                         "n_sigmaT_Lfit, Kz_fit_Lfit, Kz_fit_Lfit_err) VALUES (?1, ?2, ?3, ?4, ?5, "
+                         "n_sigmaT_Lfit, Kz_fit_Lfit, Kz_fit_Lfit_err, mu_mob_plates, "
+                         "mu_mob_plates_std, n_mob, mu_mob_piston, mu_mob_piston_std, "
+                         "n_mob_piston) VALUES (?1, ?2, ?3, ?4, ?5, "
                          "?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, "
                          "?20, ?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28, ?29, ?30, ?31, ?32, ?33, "
-                         "?34, ?35, ?36, ?37, ?38, ?39, ?40, ?41, ?42, ?43, ?44)",
+                         "?34, ?35, ?36, ?37, ?38, ?39, ?40, ?41, ?42, ?43, ?44, ?45, ?46, ?47, "
+                         "?48, ?49, ?50)",
                          &st, "write summary", err)) != GP_OK)
     goto end;
   sqlite3_bind_int64(st, 1, id);
@@ -178,6 +185,12 @@ static gp_rc summary_put(gp_queue *q, int64_t id, const gp_summary *m, gp_error 
   sqlite3_bind_int(st, 42, m->n_sigmaT_Lfit);
   bind_d(st, 43, m->Kz_fit_Lfit);
   bind_d(st, 44, m->Kz_fit_Lfit_err);
+  bind_d(st, 45, m->mu_mob_plates);
+  bind_d(st, 46, m->mu_mob_plates_std);
+  sqlite3_bind_int(st, 47, m->n_mob);
+  bind_d(st, 48, m->mu_mob_piston);
+  bind_d(st, 49, m->mu_mob_piston_std);
+  sqlite3_bind_int(st, 50, m->n_mob_piston);
   rc = gp_queue_step_done(q, st, "write summary", err);
 end:
   sqlite3_finalize(st);
@@ -228,7 +241,8 @@ static gp_rc observer_load(gp_queue *q, int64_t id, const gp_params *p, gp_obser
   gp_rc rc = GP_OK;
   if ((rc = gp_queue_prepare(q,
                              "SELECT step, t, s, sigma_p, sigma_p_now, max_overlap, ekin, "
-                             "n_contacts, top_contact_x FROM sample_data WHERE job_id = ?1 "
+                             "n_contacts, top_contact_x, mu_mob_plates, mu_mob_piston "
+                             "FROM sample_data WHERE job_id = ?1 "
                              "ORDER BY step",
                              &ss, "read samples", err)) != GP_OK)
     goto end;
@@ -253,6 +267,8 @@ static gp_rc observer_load(gp_queue *q, int64_t id, const gp_params *p, gp_obser
     smp.ekin = col_d(ss, 6);
     smp.n_contacts = col_d(ss, 7);
     smp.top_contact_x = col_d(ss, 8);
+    smp.mu_mob_plates = col_d(ss, 9);
+    smp.mu_mob_piston = col_d(ss, 10);
     /* the profile: bins 0 .. n-1 in order, none missing */
     sqlite3_reset(ps);
     sqlite3_bind_int64(ps, 1, id);

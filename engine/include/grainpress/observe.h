@@ -102,6 +102,11 @@ typedef struct gp_sample {
   double ekin;
   double n_contacts;
   double top_contact_x;/* farthest grain touching the top plate, piston frame (NaN if none) */
+  /* Mobilised wall friction (gp_mobilised_friction): sum |F_t| / sum |F_n|
+   * over the grain-plate contacts of the plug zone, the grains with
+   * 0 < x - x_p <= top_contact_x (where the bed spans the gap), and over
+   * the grain-piston contacts.  NaN where no contact counts. */
+  double mu_mob_plates, mu_mob_piston;
   gp_front front;      /* from gp_observer_analyse / gp_observer_provisional */
 } gp_sample;
 
@@ -132,6 +137,11 @@ typedef struct gp_summary {
   double sigmaT_Lfit, sigmaT_Lfit_std; int n_sigmaT_Lfit;
   double Kz_fit_Lfit, Kz_fit_Lfit_err;
   double alpha, Z; int n_plug;
+  /* The samples' mobilised wall friction averaged over the window samples
+   * (2D <= L_direct <= 10D) that have it, with the standard deviation;
+   * n_mob samples for the plates, n_mob_piston for the piston. */
+  double mu_mob_plates, mu_mob_plates_std; int n_mob;
+  double mu_mob_piston, mu_mob_piston_std; int n_mob_piston;
   double max_overlap;
   double L_direct_max; /* the longest direct plug length of the run */
   int n_samples;
@@ -214,6 +224,17 @@ void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
  * is averaged over; L grows linearly over one interval) and sigma =
  * sigma_p[i].  L and sigma need room for n values; returns the count. */
 size_t gp_summary_fit_pairs(const gp_sample *smp, size_t n, double *L, double *sigma);
+/* The mobilised friction of the walls at one step, from its recorded
+ * contacts ct[0..nc-1] (gp_sim_contacts: f the force on grain i) and the
+ * grains' positions x[0..n-1], piston face at xp: *plates = sum |F_t| /
+ * sum |F_n| over the contacts with the plates (z = 0, z = D) of grains
+ * with 0 < x - xp <= L, F_t the force's part in the plate's plane (x, y)
+ * and F_n its normal (z) part; *piston = the same over the contacts with
+ * the piston, F_t in its plane (y, z), F_n along x.  Summed in record
+ * order.  NaN where no contact counts or the sum of |F_n| is 0 (*plates
+ * also when L is NaN). */
+void gp_mobilised_friction(const gp_contact *ct, size_t nc, const double (*x)[3], size_t n,
+                           double xp, double L, double *plates, double *piston);
 /* |x-component| of the major principal stress eigenvector of a symmetric
  * tensor (xx, yy, zz, xy, xz, yz). */
 double gp_alpha_of(const double s6[6]);

@@ -90,6 +90,8 @@ static hid_t sample_type(void) {
   GP_DBL(ekin);
   GP_DBL(n_contacts);
   GP_DBL(top_contact_x);
+  GP_DBL(mu_mob_plates);
+  GP_DBL(mu_mob_piston);
   H5Tinsert(t, "front_ok", offsetof(gp_sample, front.ok), H5T_NATIVE_INT);
   H5Tinsert(t, "front_npoints", offsetof(gp_sample, front.npoints), H5T_NATIVE_INT);
   GP_FDBL(b);
@@ -532,6 +534,9 @@ static gp_rc restore_observer(gp_h5 *h, hid_t og, gp_observer *o) {
   smp = gp_calloc(ns ? ns : 1, sizeof *smp, "loaded samples");
   nb = gp_calloc(ns ? ns : 1, sizeof *nb, "loaded profile sizes");
   dx = gp_calloc(ns ? ns : 1, sizeof *dx, "loaded profile dx");
+  /* HDF5 matches compound members by name and leaves the others as they
+   * are: a file from before the mobilised friction existed loads it NaN */
+  for (size_t k = 0; k < ns; k++) smp[k].mu_mob_plates = smp[k].mu_mob_piston = NAN;
   if ((rc = gp_h5_read(h, og, "samples", st, 1, &d1, smp))) goto end;
   if ((rc = gp_h5_read(h, og, "profile_nbins", H5T_NATIVE_UINT64, 1, &d1, nb))) goto end;
   if ((rc = gp_h5_read(h, og, "profile_dx", H5T_NATIVE_DOUBLE, 1, &d1, dx))) goto end;

@@ -120,6 +120,28 @@ void gp_observer_provisional(const gp_observer *o, gp_front *out) {
   gp_front_fit(pr, &o->p, nu_m, phi0, s->top_contact_x, out);
 }
 
+void gp_mobilised_friction(const gp_contact *ct, size_t nc, const double (*x)[3], size_t n,
+                           double xp, double L, double *plates, double *piston) {
+  double ft_pl = 0.0, fn_pl = 0.0, ft_pi = 0.0, fn_pi = 0.0;
+  int n_pl = 0, n_pi = 0;
+  for (size_t c = 0; ct && c < nc; c++) {
+    const gp_contact *k = &ct[c];
+    if (k->i >= n) continue;
+    const double *f = k->f, xg = x[k->i][0] - xp;
+    if ((k->kind == GP_CONTACT_BOTTOM || k->kind == GP_CONTACT_TOP) && xg > 0.0 && xg <= L) {
+      ft_pl += sqrt(f[0] * f[0] + f[1] * f[1]);
+      fn_pl += fabs(f[2]);
+      n_pl++;
+    } else if (k->kind == GP_CONTACT_PISTON) {
+      ft_pi += sqrt(f[1] * f[1] + f[2] * f[2]);
+      fn_pi += fabs(f[0]);
+      n_pi++;
+    }
+  }
+  *plates = n_pl && fn_pl > 0.0 ? ft_pl / fn_pl : NAN;
+  *piston = n_pi && fn_pi > 0.0 ? ft_pi / fn_pi : NAN;
+}
+
 gp_rc gp_observer_sample(gp_observer *o, gp_sim *s, gp_error *err) {
   const gp_params *p = gp_sim_params(s);
   double area = p->W * p->D, xp = gp_sim_piston_x(s);
@@ -161,7 +183,13 @@ gp_rc gp_observer_sample(gp_observer *o, gp_sim *s, gp_error *err) {
   o->smp[o->n] = smp;
   o->pr[o->n] = pr;
   o->n++;
-  gp_observer_provisional(o, &o->smp[o->n - 1].front);
+  gp_sample *last = &o->smp[o->n - 1];
+  gp_observer_provisional(o, &last->front);
+  /* the plug zone of the plates' friction: where the bed touches both
+   * plates, a length read off this step's contacts like the friction
+   * itself (the fronts depend on nu_m, known only at the end) */
+  gp_mobilised_friction(ct, nc, pa.x, pa.n, xp, smp.top_contact_x, &last->mu_mob_plates,
+                        &last->mu_mob_piston);
   return GP_OK;
 }
 

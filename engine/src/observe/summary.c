@@ -297,6 +297,22 @@ static void gp_summary_fit(gp_summary *out, const char *what, const double *L,
   }
 }
 
+/* The mobilised wall friction over the window samples that have it. */
+static void gp_summary_mobilised(const gp_sample *smp, size_t n, double D, gp_summary *out) {
+  gp_acc pl = {0}, pi = {0};
+  for (size_t i = 0; i < n; i++) {
+    if (!gp_in_window(&smp[i], D)) continue;
+    gp_acc_add(&pl, smp[i].mu_mob_plates);
+    gp_acc_add(&pi, smp[i].mu_mob_piston);
+  }
+  out->mu_mob_plates = gp_acc_mean(&pl);
+  out->mu_mob_plates_std = gp_acc_std(&pl);
+  out->n_mob = pl.n;
+  out->mu_mob_piston = gp_acc_mean(&pi);
+  out->mu_mob_piston_std = gp_acc_std(&pi);
+  out->n_mob_piston = pi.n;
+}
+
 void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
                         const gp_params *p, double nu_m, int nu_m_fallback, int n_nu_m,
                         double phi0, int n_phi0, gp_summary *out) {
@@ -421,6 +437,7 @@ void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
   out->alpha = gp_acc_mean(&al);
   out->Z = gp_acc_mean(&zz);
   out->n_plug = nplug;
+  gp_summary_mobilised(smp, n, D, out);
 
   gp_free(xs);
   gp_free(ys);
