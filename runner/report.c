@@ -5,7 +5,9 @@
  *          six piston displacements, from snapshots);
  *   sweep: Figure 5, 6 or 7 (fig5/fig6/fig7: nu_m, theta, K, sigma_T and
  *          for I the L(s) slope, against the parameter the sweep varies)
- *          and Figure 4 (fig4: side views at L = 4D, from snapshots).
+ *          and Figure 4 (fig4: side views at L = 4D, from snapshots), and
+ *          for a sweep that sets the walls' friction the walls' page
+ *          (report_walls.c).
  * Files, gnuplot and HTML are report_fig.c's.  A running job is drawn with
  * what the database holds so far (its samples; profiles and summary come
  * when it finishes), and the titles say so. */
@@ -26,6 +28,7 @@
 #include "grainpress/observe.h"
 #include "queue.h"
 #include "report_fig.h"
+#include "report_walls.h"
 
 #define NSEL 5 /* Figure 3's five plug lengths */
 #define NSIDE 6 /* Figure 1's six displacements */
@@ -195,54 +198,6 @@ static gp_rc rprof_load(sqlite3 *d, int64_t id, int64_t step, rprof *pr, gp_erro
   gp_rc rc = r == SQLITE_DONE ? GP_OK : db_error(d, err, "report profiles");
   sqlite3_finalize(st);
   return rc;
-}
-
-/* ---- HTML tables --------------------------------------------------------- */
-
-/* The rows of sql (?1 bound to id, or to text when text != NULL) as an
- * HTML table with a heading. */
-static void html_table(gp_rep *r, sqlite3 *d, const char *heading, const char *sql,
-                       int64_t id, const char *text, int vertical) {
-  sqlite3_stmt *st = NULL;
-  FILE *h = r->html;
-  if (sqlite3_prepare_v2(d, sql, -1, &st, NULL) != SQLITE_OK) return;
-  if (text) sqlite3_bind_text(st, 1, text, -1, SQLITE_TRANSIENT);
-  else sqlite3_bind_int64(st, 1, id);
-  int nc = sqlite3_column_count(st), rows = 0;
-  fprintf(h, "<div>\n<h2>%s</h2>\n<table>\n", heading);
-  if (!vertical) {
-    fputs("<tr>", h);
-    for (int c = 0; c < nc; c++) {
-      fputs("<th>", h);
-      gp_html_put(h, sqlite3_column_name(st, c));
-      fputs("</th>", h);
-    }
-    fputs("</tr>\n", h);
-  }
-  while (sqlite3_step(st) == SQLITE_ROW) {
-    rows++;
-    if (!vertical) fputs("<tr>", h);
-    for (int c = 0; c < nc; c++) {
-      char buf[600];
-      switch (sqlite3_column_type(st, c)) {
-      case SQLITE_NULL: snprintf(buf, sizeof buf, "-"); break;
-      case SQLITE_FLOAT: snprintf(buf, sizeof buf, "%.6g", sqlite3_column_double(st, c)); break;
-      default: snprintf(buf, sizeof buf, "%.590s", (const char *)sqlite3_column_text(st, c));
-      }
-      if (vertical) {
-        fputs("<tr><th>", h);
-        gp_html_put(h, sqlite3_column_name(st, c));
-        fputs("</th>", h);
-      }
-      fputs("<td>", h);
-      gp_html_put(h, buf);
-      fputs(vertical ? "</td></tr>\n" : "</td>", h);
-    }
-    if (!vertical) fputs("</tr>\n", h);
-  }
-  if (!rows) fprintf(h, "<tr><td>(none)</td></tr>\n");
-  fputs("</table>\n</div>\n", h);
-  sqlite3_finalize(st);
 }
 
 /* ---- side views (Figures 1 and 4) --------------------------------------- */
@@ -1215,14 +1170,18 @@ int gp_report_sweep(const char *db, const char *sweep, const char *out, int with
   }
   fig4(&rep, jobs, nj, sweep, source);
   /* tables */
-  html_table(&rep, d, "Jobs of the sweep", "SELECT id, state, D, W, phi0, I, seed, s_max, "
-             "snapshot_s, (SELECT count(*) FROM sample_data s WHERE s.job_id = jobs.id) AS "
-             "samples FROM jobs WHERE sweep = ?1 ORDER BY id", 0, sweep, 0);
-  html_table(&rep, d, "Summary (view summary)", "SELECT job_id, D, W, phi0, I, nu_m, "
-             "phi0_measured, theta_deg, theta_std, Ls_slope, Ls_predicted, Ky, Ky_std, Kz, "
-             "Kz_std, Kz_fit, Kz_fit_err, sigmaT, sigmaT_std, sigmaT_pred, alpha, Z, "
-             "max_overlap, n_samples FROM summary WHERE sweep = ?1 ORDER BY D, phi0, I, job_id",
-             0, sweep, 0);
+  gp_report_table(&rep, d, "Jobs of the sweep", "SELECT id, state, D, W, phi0, I, seed, s_max, "
+                  "coalesce(mu_t_wall, mu_t) AS mu_t_wall, coalesce(mu_t_piston, mu_t) AS "
+                  "mu_t_piston, snapshot_s, (SELECT count(*) FROM sample_data s WHERE s.job_id "
+                  "= jobs.id) AS samples FROM jobs WHERE sweep = ?1 ORDER BY id", 0, sweep, 0);
+  gp_report_table(&rep, d, "Summary (view summary)", "SELECT job_id, D, W, phi0, I, nu_m, "
+                  "phi0_measured, theta_deg, theta_std, Ls_slope, Ls_predicted, Ky, Ky_std, Kz, "
+                  "Kz_std, Kz_fit, Kz_fit_err, sigmaT, sigmaT_std, sigmaT_pred, alpha, Z, "
+                  "max_overlap, n_samples FROM summary WHERE sweep = ?1 ORDER BY D, phi0, I, "
+                  "job_id", 0, sweep, 0);
+  /* the walls' page, when the sweep's jobs set their friction */
+  int wc = gp_report_walls(d, sweep, out, source, rep.html);
+  if (wc > code) code = wc;
   if (with_jobs) {
     fputs("<div>\n<h2>Job reports</h2>\n<ul>\n", rep.html);
     for (size_t i = 0; i < np; i++) {
@@ -1317,12 +1276,13 @@ static int job_report(const char *db, int64_t id, const char *out) {
     fprintf(stderr, "grainpress report: %s\n", e.msg);
     code = gp_exit_code(e.rc);
   }
-  html_table(&rep, d, "Job", "SELECT id, state, sweep, D, W, X, phi0, I, seed, dt, t_settle, "
-             "s_max, L_stop, sample_ds, cg_width, cg_dx, d_min, nu_ref, k_n, gamma_n, k_t, mu_t, "
-             "k_r, mu_r, mu_r_wall, snapshot_s, snapshots, progress_s, "
-             "(SELECT count(*) FROM sample_data WHERE job_id = ?1) AS samples "
-             "FROM jobs WHERE id = ?1", id, NULL, 1);
-  html_table(&rep, d, "Summary", "SELECT * FROM summary WHERE job_id = ?1", id, NULL, 1);
+  gp_report_table(&rep, d, "Job", "SELECT id, state, sweep, D, W, X, phi0, I, seed, dt, "
+                  "t_settle, s_max, L_stop, sample_ds, cg_width, cg_dx, d_min, nu_ref, k_n, "
+                  "gamma_n, k_t, mu_t, coalesce(mu_t_wall, mu_t) AS mu_t_wall, "
+                  "coalesce(mu_t_piston, mu_t) AS mu_t_piston, k_r, mu_r, mu_r_wall, "
+                  "integrator, snapshot_s, snapshots, progress_s, (SELECT count(*) FROM "
+                  "sample_data WHERE job_id = ?1) AS samples FROM jobs WHERE id = ?1", id, NULL, 1);
+  gp_report_table(&rep, d, "Summary", "SELECT * FROM summary WHERE job_id = ?1", id, NULL, 1);
   if (gp_report_draw(&rep) && code == GP_EXIT_OK) code = GP_EXIT_FAIL;
   char title[600];
   snprintf(title, sizeof title, "grainpress report: %s%s", j.label, j.state);

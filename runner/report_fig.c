@@ -276,6 +276,50 @@ int gp_report_draw(gp_rep *r) {
   return failed;
 }
 
+void gp_report_table(gp_rep *r, sqlite3 *d, const char *heading, const char *sql, int64_t id,
+                     const char *text, int vertical) {
+  sqlite3_stmt *st = NULL;
+  FILE *h = r->html;
+  if (sqlite3_prepare_v2(d, sql, -1, &st, NULL) != SQLITE_OK) return;
+  if (text) sqlite3_bind_text(st, 1, text, -1, SQLITE_TRANSIENT);
+  else sqlite3_bind_int64(st, 1, id);
+  int nc = sqlite3_column_count(st), rows = 0;
+  fprintf(h, "<div>\n<h2>%s</h2>\n<table>\n", heading);
+  if (!vertical) {
+    fputs("<tr>", h);
+    for (int c = 0; c < nc; c++) {
+      fputs("<th>", h);
+      gp_html_put(h, sqlite3_column_name(st, c));
+      fputs("</th>", h);
+    }
+    fputs("</tr>\n", h);
+  }
+  while (sqlite3_step(st) == SQLITE_ROW) {
+    rows++;
+    if (!vertical) fputs("<tr>", h);
+    for (int c = 0; c < nc; c++) {
+      char buf[600];
+      switch (sqlite3_column_type(st, c)) {
+      case SQLITE_NULL: snprintf(buf, sizeof buf, "-"); break;
+      case SQLITE_FLOAT: snprintf(buf, sizeof buf, "%.6g", sqlite3_column_double(st, c)); break;
+      default: snprintf(buf, sizeof buf, "%.590s", (const char *)sqlite3_column_text(st, c));
+      }
+      if (vertical) {
+        fputs("<tr><th>", h);
+        gp_html_put(h, sqlite3_column_name(st, c));
+        fputs("</th>", h);
+      }
+      fputs("<td>", h);
+      gp_html_put(h, buf);
+      fputs(vertical ? "</td></tr>\n" : "</td>", h);
+    }
+    if (!vertical) fputs("</tr>\n", h);
+  }
+  if (!rows) fprintf(h, "<tr><td>(none)</td></tr>\n");
+  fputs("</table>\n</div>\n", h);
+  sqlite3_finalize(st);
+}
+
 gp_rc gp_report_index(gp_rep *r, const char *title, gp_error *err) {
   char path[2200], tmp[2300];
   snprintf(path, sizeof path, "%s/index.html", r->out);

@@ -6,7 +6,9 @@
 #ifndef GP_RUNNER_REPORT_FIG_H
 #define GP_RUNNER_REPORT_FIG_H
 
+#include <sqlite3.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 
 #include "grainpress/error.h"
@@ -75,6 +77,13 @@ void gp_dat_num(FILE *f, double v);
 void gp_gnuplot_text(char *dst, size_t n, const char *src);
 /* src with &, <, >, " escaped for HTML. */
 void gp_html_put(FILE *f, const char *src);
+
+/* The rows of sql (?1 bound to id, or to text when text != NULL) as an
+ * HTML table with a heading, into the report's tables; vertical: one row
+ * a line of name and value (a single record).  A statement that does not
+ * prepare writes nothing. */
+void gp_report_table(gp_rep *r, sqlite3 *d, const char *heading, const char *sql, int64_t id,
+                     const char *text, int vertical);
 
 /* Run gnuplot NAME.gp in the folder for each ready figure.  A figure whose
  * script fails is marked missing with gnuplot's message; when gnuplot
