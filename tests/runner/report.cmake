@@ -8,7 +8,7 @@ find_program(GP_SQLITE3 sqlite3)
 find_program(GP_GNUPLOT gnuplot)
 find_program(GP_XMLLINT xmllint)
 if(GP_BASH AND GP_SQLITE3 AND GP_GNUPLOT AND GP_XMLLINT)
-  foreach(name report report_browser)
+  foreach(name report report_browser report_walls)
     add_test(NAME runner_${name}
              COMMAND ${GP_BASH} ${CMAKE_CURRENT_LIST_DIR}/${name}.sh $<TARGET_FILE:grainpress>
                      ${CMAKE_SOURCE_DIR})

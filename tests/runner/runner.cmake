@@ -19,7 +19,8 @@ if(GP_BASH AND GP_SQLITE3)
   # kill.sh, failures.sh, stress_disk.sh set GP_FAULT: they run grainpress-fault, the
   # test build with the worker's fault hooks (runner/CMakeLists.txt).
   foreach(name enqueue_cli workers kill resume_signal smoke priority_cancel failures summarize cost
-               slurm_script ingest slurm query_readonly db_damaged stress_workers stress_disk)
+               slurm_script ingest slurm query_readonly db_damaged stress_workers stress_disk
+               walls)
     if(NOT EXISTS ${CMAKE_CURRENT_LIST_DIR}/${name}.sh)
       continue()
     endif()
