@@ -120,9 +120,11 @@ static gp_rc load_points(sqlite3 *d, const char *sweep, wpt **out, size_t *n, si
   size_t cap = 0;
   *out = NULL;
   *n = *own = 0;
-  if (sqlite3_prepare_v2(d, WALL_SQL, -1, &st, NULL) != SQLITE_OK) return GP_ERR_IO; /* the caller reports sqlite3_errmsg */
+  /* a failed statement: the caller reports sqlite3_errmsg */
+  if (sqlite3_prepare_v2(d, WALL_SQL, -1, &st, NULL) != SQLITE_OK) return GP_ERR_IO;
   sqlite3_bind_text(st, 1, sweep, -1, SQLITE_TRANSIENT);
-  while (sqlite3_step(st) == SQLITE_ROW) {
+  int rc;
+  while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
     if (*n == cap) {
       cap = cap ? 2 * cap : 16;
       *out = gp_realloc(*out, cap * sizeof **out, "walls points");
@@ -134,6 +136,7 @@ static gp_rc load_points(sqlite3 *d, const char *sweep, wpt **out, size_t *n, si
     *own += sqlite3_column_int(st, 2 + C_MPIS - C_MUW + 1);
   }
   sqlite3_finalize(st);
+  if (rc != SQLITE_DONE) return GP_ERR_IO;
   size_t best = 0;
   *base_D = NAN;
   for (size_t i = 0; i < *n; i++) { /* the most common D */
@@ -425,6 +428,7 @@ int gp_report_walls(sqlite3 *d, const char *sweep, const char *out, const char *
   double base_D;
   if (load_points(d, sweep, &pt, &n, &own, &base_D) != GP_OK) {
     fprintf(stderr, "grainpress report: walls' page: database: %s\n", sqlite3_errmsg(d));
+    gp_free(pt);
     return GP_EXIT_DB;
   }
   char dir[2100];
