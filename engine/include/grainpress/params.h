@@ -109,7 +109,8 @@ const gp_param_info *gp_params_table(size_t *n);
 /* The row named name, or NULL. */
 const gp_param_info *gp_params_find(const char *name);
 
-/* SPEC.md defaults: D = 5, phi0 = 0.5, I = 0.01, seed 1, the contact table. */
+/* SPEC.md defaults: D = 5, phi0 = 0.5, I = 0.01, seed 1, the contact table;
+ * the GP_HASH_IF_SET numbers (mu_t_wall, mu_t_piston) GP_PARAM_UNSET. */
 void gp_params_defaults(gp_params *p);
 
 /* Parse value for the parameter name, check it against its range and store it.
@@ -122,8 +123,9 @@ gp_rc gp_params_set(gp_params *p, const char *name, const char *value, gp_error 
  * left unchanged. */
 gp_rc gp_params_resolve(gp_params *p, gp_error *err);
 
-/* Canonical text of the hashed parameters ("D=5;W=20;..." with %.17g),
- * written to buf (size n); returns the length it needs.  Call on resolved
+/* Canonical text of the hashed parameters ("D=5;W=20;..." with %.17g; the
+ * GP_HASH_IF_SET ones only when set), written to buf (size n); returns the
+ * length it needs.  Call on resolved
  * params so that defaults and explicit values hash alike. */
 size_t gp_params_canonical(const gp_params *p, char *buf, size_t n);
 /* 16 hex digits of the FNV-1a 64-bit hash of the canonical text, into hex[17]. */
