@@ -127,6 +127,8 @@ static void reference_where(char *buf, size_t n) {
     const char *dflt = gp_params_choice_default(t[i].name);
     if (t[i].type == GP_PT_STRING && dflt)
       len += (size_t)snprintf(buf + len, n - len, " AND j.%s = '%s'", t[i].name, dflt);
+    else if (t[i].type == GP_PT_DOUBLE && t[i].in_hash == GP_HASH_IF_SET) /* NULL: not set */
+      len += (size_t)snprintf(buf + len, n - len, " AND j.%s IS NULL", t[i].name);
     else if (t[i].type == GP_PT_DOUBLE)
       len += (size_t)snprintf(buf + len, n - len, " AND j.%s = %.17g", t[i].name,
                               gp_params_get(&d, &t[i]));

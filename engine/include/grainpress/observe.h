@@ -106,6 +106,11 @@ typedef struct gp_sample {
    * and the most grains outside the cell at one step (0 under abort) */
   double overlap_peak;
   double n_outside;
+  /* Mobilised wall friction (gp_mobilised_friction): sum |F_t| / sum |F_n|
+   * over the grain-plate contacts of the plug zone, the grains with
+   * 0 < x - x_p <= top_contact_x (where the bed spans the gap), and over
+   * the grain-piston contacts.  NaN where no contact counts. */
+  double mu_mob_plates, mu_mob_piston;
   gp_front front;      /* from gp_observer_analyse / gp_observer_provisional */
 } gp_sample;
 
@@ -136,6 +141,11 @@ typedef struct gp_summary {
   double sigmaT_Lfit, sigmaT_Lfit_std; int n_sigmaT_Lfit;
   double Kz_fit_Lfit, Kz_fit_Lfit_err;
   double alpha, Z; int n_plug;
+  /* The samples' mobilised wall friction averaged over the window samples
+   * (2D <= L_direct <= 10D) that have it, with the standard deviation;
+   * n_mob samples for the plates, n_mob_piston for the piston. */
+  double mu_mob_plates, mu_mob_plates_std; int n_mob;
+  double mu_mob_piston, mu_mob_piston_std; int n_mob_piston;
   double max_overlap;
   /* health = warn: the largest overlap_peak and n_outside of the samples
    * (0 under abort; a run with either above its limit is flagged) */
@@ -181,7 +191,8 @@ gp_rc gp_fit_kz(const double *L, const double *sigma, size_t n, const gp_params 
                 gp_error *err);
 /* The general fit: the model with threshold stress sigma_T (predicted or
  * measured) at the front, sigma(L) = sigma_T e^(a L) + (D rho_p nu_m g /
- * (2 K_z)) (e^(a L) - 1), a = 2 mu K_z / D; with the predicted sigma_T it is
+ * (2 K_z)) (e^(a L) - 1), a = 2 mu_w K_z / D (mu_w the plates' friction,
+ * gp_params_mu_t_wall); with the predicted sigma_T it is
  * gp_model_sigma_p.  absolute = 0: residuals relative to each sigma (the
  * paper's semilog view, every sample alike); 1: absolute residuals (the
  * largest stresses dominate).  Pairs with L/D >= 2 and sigma > 0 only. */
@@ -190,9 +201,14 @@ gp_rc gp_fit_kz_general(const double *L, const double *sigma, size_t n, const gp
                         double *kz_err, gp_error *err);
 /* The model with a given threshold stress sigma_T (see gp_fit_kz_general). */
 double gp_model_sigma_p_T(const gp_params *p, double nu_m, double sigma_T, double kz, double L);
-/* sigma_T predicted (SPEC). */
+/* sigma_T predicted by the wedge's limit equilibrium with the plates'
+ * friction mu_w at its base and mu_t on its failure plane:
+ * D rho_p nu_m g (mu_w + mu phi0^2 cos^2 theta) / (2 tan theta)
+ * (docs/physics.md "The model with a wall friction"; the paper's at mu_w = mu). */
 double gp_sigma_t_pred(const gp_params *p, double nu_m, double phi0, double tan_theta);
-/* The model sigma_xx(x = 0) at plug length L (SPEC). */
+/* The model sigma_xx(x = 0) at plug length L with the plates' friction mu_w:
+ * (D rho_p nu_m g / (2 K_z)) ((K_z (mu_w + mu phi0^2 cos^2 theta) / tan theta
+ * + 1) e^(2 mu_w K_z L / D) - 1). */
 double gp_model_sigma_p(const gp_params *p, double nu_m, double phi0, double tan_theta,
                         double kz, double L);
 /* The summary of n samples whose fronts were fitted with nu_m and phi0
@@ -215,6 +231,17 @@ void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
  * is averaged over; L grows linearly over one interval) and sigma =
  * sigma_p[i].  L and sigma need room for n values; returns the count. */
 size_t gp_summary_fit_pairs(const gp_sample *smp, size_t n, double *L, double *sigma);
+/* The mobilised friction of the walls at one step, from its recorded
+ * contacts ct[0..nc-1] (gp_sim_contacts: f the force on grain i) and the
+ * grains' positions x[0..n-1], piston face at xp: *plates = sum |F_t| /
+ * sum |F_n| over the contacts with the plates (z = 0, z = D) of grains
+ * with 0 < x - xp <= L, F_t the force's part in the plate's plane (x, y)
+ * and F_n its normal (z) part; *piston = the same over the contacts with
+ * the piston, F_t in its plane (y, z), F_n along x.  Summed in record
+ * order.  NaN where no contact counts or the sum of |F_n| is 0 (*plates
+ * also when L is NaN). */
+void gp_mobilised_friction(const gp_contact *ct, size_t nc, const double (*x)[3], size_t n,
+                           double xp, double L, double *plates, double *piston);
 /* |x-component| of the major principal stress eigenvector of a symmetric
  * tensor (xx, yy, zz, xy, xz, yz). */
 double gp_alpha_of(const double s6[6]);

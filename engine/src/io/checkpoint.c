@@ -97,6 +97,8 @@ static hid_t sample_type(void) {
   GP_DBL(top_contact_x);
   GP_DBL(overlap_peak);
   GP_DBL(n_outside);
+  GP_DBL(mu_mob_plates);
+  GP_DBL(mu_mob_piston);
   H5Tinsert(t, "front_ok", offsetof(gp_sample, front.ok), H5T_NATIVE_INT);
   H5Tinsert(t, "front_npoints", offsetof(gp_sample, front.npoints), H5T_NATIVE_INT);
   GP_FDBL(b);
@@ -420,15 +422,13 @@ static gp_rc get_params(gp_h5 *h, hid_t loc, gp_params *p) {
   gp_params_defaults(p);
   for (size_t k = 0; k < np && rc == GP_OK; k++) {
     char *base = (char *)p + tab[k].offset;
+    /* a checkpoint written before a parameter that is part of the job only
+     * when set (integrator, mu_t_wall, ...) existed ran it unset */
+    if (tab[k].in_hash == GP_HASH_IF_SET && !gp_h5_attr_exists(loc, tab[k].name)) continue;
     switch (tab[k].type) {
     case GP_PT_DOUBLE: rc = gp_h5_attr_get_f64(h, loc, tab[k].name, (double *)base, 1); break;
     case GP_PT_U64: rc = gp_h5_attr_get_u64(h, loc, tab[k].name, (uint64_t *)base, 1); break;
-    case GP_PT_STRING:
-      /* a checkpoint written before a choice parameter existed has its
-       * default ("" reads as it) */
-      if (gp_params_choice_default(tab[k].name) && !gp_h5_attr_exists(loc, tab[k].name)) break;
-      rc = gp_h5_attr_get_str(h, loc, tab[k].name, base, tab[k].size, 1);
-      break;
+    case GP_PT_STRING: rc = gp_h5_attr_get_str(h, loc, tab[k].name, base, tab[k].size, 1); break;
     }
   }
   return rc;
@@ -546,6 +546,9 @@ static gp_rc restore_observer(gp_h5 *h, hid_t og, gp_observer *o) {
   smp = gp_calloc(ns ? ns : 1, sizeof *smp, "loaded samples");
   nb = gp_calloc(ns ? ns : 1, sizeof *nb, "loaded profile sizes");
   dx = gp_calloc(ns ? ns : 1, sizeof *dx, "loaded profile dx");
+  /* HDF5 matches compound members by name and leaves the others as they
+   * are: a file from before the mobilised friction existed loads it NaN */
+  for (size_t k = 0; k < ns; k++) smp[k].mu_mob_plates = smp[k].mu_mob_piston = NAN;
   if ((rc = gp_h5_read(h, og, "samples", st, 1, &d1, smp))) goto end;
   if ((rc = gp_h5_read(h, og, "profile_nbins", H5T_NATIVE_UINT64, 1, &d1, nb))) goto end;
   if ((rc = gp_h5_read(h, og, "profile_dx", H5T_NATIVE_DOUBLE, 1, &d1, dx))) goto end;
@@ -616,7 +619,7 @@ static gp_rc load_one(const char *path, int threads, gp_run **out, gp_error *err
     for (size_t k = 0; k < np; k++) {
       if (tab[k].type == GP_PT_STRING) continue;
       double x = gp_params_get(&s->p, &tab[k]), y = gp_params_get(&p, &tab[k]);
-      if (!(x == y)) {
+      if (!(x == y) && !(isnan(x) && isnan(y))) { /* NaN: a number not set */
         rc = gp_error_set(err, GP_ERR_CORRUPT, "%s: parameter %s = %.17g became %.17g when resolved",
                           label, tab[k].name, y, x);
         goto end;

@@ -1,4 +1,4 @@
--- grainpress database schema: the health policy and the wall spin lock.
+-- grainpress database schema, version 7: the health policy and the wall spin lock.
 -- health = 'abort' fails a run whose grain leaves the cell or whose
 -- overlap passes overlap_max; 'warn' keeps it running and records, per
 -- sample, the largest overlap and the most grains outside the cell since
@@ -27,7 +27,12 @@ SELECT j.id AS job_id, j.sweep, j.D, j.W, j.phi0, j.I, j.seed, j.dt,
        s.Kz_fit_meas, s.Kz_fit_meas_err, s.Kz_fit_abs, s.Kz_fit_abs_err,
        s.Ls_resid, s.n_Ls, s.Ls_fit_slope, s.Ls_fit_slope_err, s.L_direct_max, s.note,
        s.sigmaT_Lfit, s.sigmaT_Lfit_std, s.n_sigmaT_Lfit, s.Kz_fit_Lfit, s.Kz_fit_Lfit_err,
-       j.integrator, j.health, j.wall_spin, s.overlap_peak, s.n_outside_max
+       j.integrator,
+       j.mu_t, coalesce(j.mu_t_wall, j.mu_t) AS mu_t_wall,
+       coalesce(j.mu_t_piston, j.mu_t) AS mu_t_piston,
+       s.mu_mob_plates, s.mu_mob_plates_std, s.n_mob,
+       s.mu_mob_piston, s.mu_mob_piston_std, s.n_mob_piston,
+       j.health, j.wall_spin, s.overlap_peak, s.n_outside_max
 FROM jobs j JOIN summaries s ON s.job_id = j.id
 WHERE j.state = 'done';
 
@@ -36,5 +41,6 @@ DROP VIEW samples;
 CREATE VIEW samples AS
 SELECT job_id, step, t, s, L, theta_deg, sigma_p, max_overlap, n_contacts,
        idx, b, tan_theta, npoints, resid, L_direct, L_top, L_undisturbed,
-       sigma_p_now, ekin, final, overlap_peak, n_outside
+       sigma_p_now, ekin, final,
+       mu_mob_plates, mu_mob_piston, overlap_peak, n_outside
 FROM sample_data;
