@@ -7,6 +7,9 @@
 #include <string.h>
 
 #include "grainpress/sim.h"
+#include "forces.h"
+#include "neighbors.h"
+#include "sim_impl.h"
 #include "state.h"
 
 /* Params of a cell D x W x X with the piston practically still, s_max 1. */

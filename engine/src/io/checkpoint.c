@@ -28,6 +28,8 @@
 
 #include "grainpress/alloc.h"
 #include "io/h5.h"
+#include "model/neighbors.h"
+#include "model/sim_impl.h"
 #include "model/state.h"
 #include "run_impl.h"
 

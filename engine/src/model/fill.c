@@ -18,6 +18,7 @@
 #include <string.h>
 
 #include "grainpress/alloc.h"
+#include "model/fill.h"
 #include "model/lattice.h"
 #include "model/state.h"
 

@@ -14,6 +14,8 @@
 
 #include "grainpress/alloc.h"
 #include "model/contact.h"
+#include "model/forces.h"
+#include "model/implicit.h"
 #include "model/state.h"
 
 static void law_of(const gp_params *p, gp_law *l) {
@@ -826,11 +828,4 @@ GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
   /* implicit barrier of the per-grain loop: every thread now combines the
    * threads' scalars and returns the same verdict, so no barrier follows */
   return combine(s, tid, step_end);
-}
-
-void gp_forces_compute(gp_sim *s) {
-  gp_sim_prepare_threads(s);
-  gp_sums_zero(s); /* as the step loop's drift leaves them */
-#pragma omp parallel num_threads(s->threads)
-  gp_forces_in_region(s, s->step, 0);
 }

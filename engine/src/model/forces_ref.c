@@ -6,6 +6,8 @@
 
 #include "grainpress/alloc.h"
 #include "model/contact.h"
+#include "model/neighbors.h"
+#include "model/sim_impl.h"
 #include "model/state.h"
 
 static void ref_wall(const gp_sim *s, const gp_law *pair_law, size_t i, int kind,

@@ -23,6 +23,7 @@
 #include <string.h>
 
 #include "grainpress/alloc.h"
+#include "model/implicit.h"
 #include "model/state.h"
 
 /* relative residual, in the preconditioner's norm, at which CG stops.  On

@@ -11,7 +11,36 @@
 #include <string.h>
 
 #include "grainpress/alloc.h"
+#include "model/neighbors.h"
 #include "model/state.h"
+
+/* ---- the list's lifetime ---- */
+
+void gp_nlist_init(gp_nlist *nl) { memset(nl, 0, sizeof *nl); }
+
+void gp_nlist_free(gp_nlist *nl) {
+  if (!nl) return;
+  gp_free(nl->pair);
+  gp_free(nl->hist);
+  gp_free(nl->touching);
+  gp_free(nl->xref);
+  gp_free(nl->cell_head);
+  gp_free(nl->cell_next);
+  gp_free(nl->order);
+  gp_free(nl->ef);
+  gp_free(nl->gstart);
+  gp_free(nl->epos);
+  gp_free(nl->seam);
+  gp_free(nl->act);
+  gp_free(nl->ai);
+  gp_free(nl->aj);
+  gp_free(nl->act_lo);
+  gp_free(nl->act_n);
+  gp_free(nl->cut);
+  gp_free(nl->xp);
+  memset(nl, 0, sizeof *nl);
+}
+
 
 /* ---- history hash: (id_a, id_b) -> record index, open addressing ---- */
 

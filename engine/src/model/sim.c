@@ -5,14 +5,21 @@
  * step counter + 1, neighbour list update, forces at the new positions with
  * the half-step velocities (so dashpots and spring rates see v(n + 1/2)),
  * half kick.  The piston is kinematic: x = u max(t, 0) (model/state.c).
- * sim drives the other parts of model/: fill.c, neighbors.c, forces.c. */
+ * sim owns the simulation's life (create, the threads' buffers, free) and
+ * drives the other parts of model/: fill.c, neighbors.c, forces.c,
+ * implicit.c. */
 #include <math.h>
 #include <omp.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "grainpress/alloc.h"
+#include "model/fill.h"
+#include "model/forces.h"
+#include "model/implicit.h"
 #include "model/lattice.h"
+#include "model/neighbors.h"
+#include "model/sim_impl.h"
 #include "model/state.h"
 
 gp_rc gp_sim_create_empty(const gp_params *p, gp_sim **out, gp_error *err) {
@@ -40,6 +47,68 @@ gp_rc gp_sim_create_empty(const gp_params *p, gp_sim **out, gp_error *err) {
   gp_nlist_init(&s->nl);
   *out = s;
   return GP_OK;
+}
+
+/* ---- the threads' buffers, one evaluation, freeing ---- */
+
+/* The threads' lists and the array of their buffers. */
+static void free_tbufs(gp_sim *s) {
+  for (int t = 0; t < s->ntb; t++) {
+    gp_free(s->tb[t].pist);
+    gp_free(s->tb[t].rec);
+    gp_free(s->tb[t].dp);
+  }
+  gp_free(s->tb);
+}
+
+void gp_sim_prepare_threads(gp_sim *s) {
+  gp_pair_test8_init();
+  if (s->implicit) gp_implicit_prepare(s);
+  if (s->sf_n != s->n) {
+    gp_free(s->sf);
+    gp_free(s->stq);
+    s->sf = gp_calloc(s->n ? s->n : 1, sizeof *s->sf, "grain force sums");
+    s->stq = gp_calloc(s->n ? s->n : 1, sizeof *s->stq, "grain torque sums");
+    s->sf_n = s->n;
+  }
+  /* pruned for this thread count's cut (the prune cuts the list first) */
+  const gp_nlist *nl = &s->nl;
+  if (nl->valid && (!gp_nlist_pruned(s) || nl->cut_version != nl->version ||
+                    nl->cut_nr != s->threads || nl->act_gen != nl->cut_gen))
+    gp_nlist_prune(s, s->threads);
+  if (s->ntb == s->threads && s->tb) return;
+  free_tbufs(s);
+  s->ntb = s->threads;
+  s->tb = gp_calloc_lines((size_t)s->ntb, sizeof *s->tb, "thread buffers");
+}
+
+
+void gp_forces_compute(gp_sim *s) {
+  gp_sim_prepare_threads(s);
+  gp_sums_zero(s); /* as the step loop's drift leaves them */
+#pragma omp parallel num_threads(s->threads)
+  gp_forces_in_region(s, s->step, 0);
+}
+
+void gp_sim_free_arrays(gp_sim *s) {
+  gp_free(s->id);
+  gp_free(s->x);
+  gp_free(s->v);
+  gp_free(s->w);
+  gp_free(s->f);
+  gp_free(s->tq);
+  gp_free(s->r);
+  gp_free(s->m);
+  gp_free(s->inv_m);
+  gp_free(s->inv_I);
+  gp_free(s->wall);
+  gp_free(s->wall_touch);
+  gp_nlist_free(&s->nl);
+  free_tbufs(s);
+  gp_free(s->sf);
+  gp_free(s->stq);
+  gp_free(s->rec);
+  gp_implicit_free(s);
 }
 
 gp_rc gp_sim_create(const gp_params *p, gp_sim **out, gp_error *err) {

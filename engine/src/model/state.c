@@ -1,8 +1,7 @@
 /* model/state.c: what every part of the model reads of a gp_sim besides
  * its arrays: the kinematics of gravity and the piston as functions of the
- * step counter (docs/physics.md), and the allocation of the grain arrays
- * and of the force loop's per-thread lists and one-thread sums.  No
- * physics of contacts, no stepping (sim.c), no I/O. */
+ * step counter (docs/physics.md), and the allocation of the grain arrays.
+ * No physics of contacts, no stepping and no freeing (sim.c), no I/O. */
 #include <math.h>
 #include <string.h>
 
@@ -44,80 +43,3 @@ void gp_sim_alloc_grains(gp_sim *s, size_t n) {
 }
 
 double gp_sim_piston_x(const gp_sim *s) { return gp_sim_piston_at(s, s->step); }
-
-/* The threads' lists and the array of their buffers. */
-static void free_tbufs(gp_sim *s) {
-  for (int t = 0; t < s->ntb; t++) {
-    gp_free(s->tb[t].pist);
-    gp_free(s->tb[t].rec);
-    gp_free(s->tb[t].dp);
-  }
-  gp_free(s->tb);
-}
-
-void gp_sim_prepare_threads(gp_sim *s) {
-  gp_pair_test8_init();
-  if (s->implicit) gp_implicit_prepare(s);
-  if (s->sf_n != s->n) {
-    gp_free(s->sf);
-    gp_free(s->stq);
-    s->sf = gp_calloc(s->n ? s->n : 1, sizeof *s->sf, "grain force sums");
-    s->stq = gp_calloc(s->n ? s->n : 1, sizeof *s->stq, "grain torque sums");
-    s->sf_n = s->n;
-  }
-  /* pruned for this thread count's cut (the prune cuts the list first) */
-  const gp_nlist *nl = &s->nl;
-  if (nl->valid && (!gp_nlist_pruned(s) || nl->cut_version != nl->version ||
-                    nl->cut_nr != s->threads || nl->act_gen != nl->cut_gen))
-    gp_nlist_prune(s, s->threads);
-  if (s->ntb == s->threads && s->tb) return;
-  free_tbufs(s);
-  s->ntb = s->threads;
-  s->tb = gp_calloc_lines((size_t)s->ntb, sizeof *s->tb, "thread buffers");
-}
-
-void gp_nlist_init(gp_nlist *nl) { memset(nl, 0, sizeof *nl); }
-
-void gp_nlist_free(gp_nlist *nl) {
-  if (!nl) return;
-  gp_free(nl->pair);
-  gp_free(nl->hist);
-  gp_free(nl->touching);
-  gp_free(nl->xref);
-  gp_free(nl->cell_head);
-  gp_free(nl->cell_next);
-  gp_free(nl->order);
-  gp_free(nl->ef);
-  gp_free(nl->gstart);
-  gp_free(nl->epos);
-  gp_free(nl->seam);
-  gp_free(nl->act);
-  gp_free(nl->ai);
-  gp_free(nl->aj);
-  gp_free(nl->act_lo);
-  gp_free(nl->act_n);
-  gp_free(nl->cut);
-  gp_free(nl->xp);
-  memset(nl, 0, sizeof *nl);
-}
-
-void gp_sim_free_arrays(gp_sim *s) {
-  gp_free(s->id);
-  gp_free(s->x);
-  gp_free(s->v);
-  gp_free(s->w);
-  gp_free(s->f);
-  gp_free(s->tq);
-  gp_free(s->r);
-  gp_free(s->m);
-  gp_free(s->inv_m);
-  gp_free(s->inv_I);
-  gp_free(s->wall);
-  gp_free(s->wall_touch);
-  gp_nlist_free(&s->nl);
-  free_tbufs(s);
-  gp_free(s->sf);
-  gp_free(s->stq);
-  gp_free(s->rec);
-  gp_implicit_free(s);
-}

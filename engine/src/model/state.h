@@ -1,9 +1,10 @@
 /* model/state.h: the inside of gp_sim (the struct, its neighbour list and
  * force buffers), the kinematics of the walls (gravity ramp, piston) and the
- * allocation of the grain arrays (model/state.c), and the prototypes of the
- * steps model/sim.c drives: neighbours (neighbors.c), forces (forces.c),
- * fill (fill.c).  Shared by the engine's own modules; not installed, not for
- * the runner.
+ * allocation of the grain arrays (model/state.c), and the small geometric
+ * helpers every part of the model uses on that state.  The steps that act
+ * on the state have their own headers: neighbors.h, forces.h, implicit.h,
+ * fill.h, and sim_impl.h for the simulation's life (sim.c).  Shared by the
+ * engine's own modules; not installed, not for the runner.
  *
  * Primary state (what a checkpoint saves): params, step, the grain arrays,
  * wall history, pair history (keyed by grain ids), the neighbour list's
@@ -198,105 +199,12 @@ struct gp_sim {
   size_t nrec, caprec;
 };
 
-/* The list's lifetime (state.c). */
-void gp_nlist_init(gp_nlist *nl);
-void gp_nlist_free(gp_nlist *nl);
-
-/* The steps of one Verlet step, in the files that own them. */
-/* Rebuild the list if any grain moved more than skin/2 since the last
- * build (or the list is invalid); sorts grains by cell on rebuild. */
-void gp_nlist_update(gp_sim *s);
-/* Unconditional rebuild: keep open contacts' history by ids, sort by cell,
- * xref = x, build, restore history. */
-void gp_nlist_rebuild(gp_sim *s);
-/* Largest squared displacement since the last build (minimum image in y). */
-double gp_nlist_max_displacement2(const gp_sim *s);
-/* Give the listed pairs (ids, lower id first) their history and mark them
- * touching; returns how many were not in the list. */
-size_t gp_nlist_set_history(gp_sim *s, size_t nrec, const uint32_t (*ids)[2],
-                            const gp_hist *h);
-/* Build the pair list from s->nl.xref (no sorting, no history change except
- * transfer by ids).  Used by update and after a checkpoint load. */
-void gp_nlist_build(gp_sim *s);
-/* The pruned list's skin, GP_PRUNE_SKIN or the Verlet skin if that is
- * smaller: an internal choice, not a job parameter, since it changes no
- * result (docs/performance.md, issue 11). */
-#define GP_PRUNE_SKIN 0.01
-static inline double gp_nlist_prune_skin(const gp_sim *s) {
-  return s->p.skin < GP_PRUNE_SKIN ? s->p.skin : GP_PRUNE_SKIN;
-}
-/* A touching pair's weight in the split of the list (gp_nlist.cut): the
- * force loop spends about this many times as long on it as on a listed
- * pair that is open (most of those are pruned out, the rest cost a test). */
-#define GP_CUT_TOUCH_WEIGHT 8
-/* Split the list into nr ranges of about equal weight and mark their seam
- * grains (gp_nlist.cut, seam), unless it is split so for this list version
- * already. */
-void gp_nlist_cuts(gp_sim *s, int nr);
-/* Prune the list at the current positions into nr ranges (gp_nlist.act,
- * xp): begin (one thread), then range r = 0..nr-1 (any thread each; returns
- * the largest squared displacement from xref of its share of the grains),
- * then end with the largest of those (one thread); gp_nlist_prune does
- * all three. */
-void gp_nlist_prune_begin(gp_sim *s, int nr);
-double gp_nlist_prune_range(gp_sim *s, int r);
-void gp_nlist_prune_end(gp_sim *s, double dref2);
-void gp_nlist_prune(gp_sim *s, int nr);
-/* 1 when the pruned list is of the current list and no grain has moved
- * further from xp than gp_nlist_prune_lim allows. */
-int gp_nlist_pruned(const gp_sim *s);
-/* (prune skin / 2)^2, less a margin for rounding: the step loop prunes
- * again once a grain's squared displacement from xp exceeds it. */
-static inline double gp_nlist_prune_lim(const gp_sim *s) {
-  const double h = 0.5 * 0.99 * gp_nlist_prune_skin(s);
-  return h * h;
-}
-
-/* Whether the force loop's distance test and its gather of the touching
- * pairs' velocities and springs take 8 pairs at a time with AVX-512
- * (forces.c: pair_test8, pair_gather8): -1 until gp_pair_test8_init asks
- * the CPU (called by gp_sim_prepare_threads), then 1 or 0.  Tests set it
- * to 0 to compare the two paths' bits. */
-extern int gp_pair_test8;
-void gp_pair_test8_init(void);
-/* Forces and torques at the current state, updating histories (forces.c). */
-void gp_forces_compute(gp_sim *s);
-/* The same, called by every thread inside an enclosing parallel region of
- * s->threads threads, at step `step` (the piston, gravity and growth phase
- * are taken at it; s->step is not read).  Ends with the per-thread results
- * combined; returns, in every thread alike, 1 when the evaluation found an
- * unhealthy grain or an overlap above overlap_max.  There is no barrier at
- * the end: s's scalars and contact list, stored by thread 0, are complete
- * for the other threads only after their next barrier (or after the
- * region).  step_end: also the closing half kick of the step and the
- * piston-force running sum (gp_sim_step), saving the step loop a pass. */
-int gp_forces_in_region(gp_sim *s, int64_t step, int step_end);
-/* implicit_damping (implicit.c): solve (M + dt C) dv = dt f for the
- * velocity change dv of a step, C the normal dashpots of the touching
- * pairs (the threads' dp lists) and of the walls (wall_touch), f = s->f the
- * total force with the dashpots at the half-step velocity; then s->f =
- * M dv / dt, the piston correction in s->dm and the contact records
- * corrected.  Serial; called by one thread. */
-void gp_implicit_solve(gp_sim *s);
-/* Size s->dm for s->n grains (implicit.c); free it. */
-void gp_implicit_prepare(gp_sim *s);
-void gp_implicit_free(gp_sim *s);
 /* Gravity ramp g(t) and piston position / velocity at step k (state.c). */
 double gp_sim_gravity_at(const gp_sim *s, int64_t k);
 double gp_sim_piston_at(const gp_sim *s, int64_t k);
 double gp_sim_piston_speed_at(const gp_sim *s, int64_t k);
-
-/* (Re)allocate the per-thread force buffers for s->threads and s->n (state.c). */
-void gp_sim_prepare_threads(gp_sim *s);
 /* Allocate the per-grain arrays for n grains (zeroed) (state.c). */
 void gp_sim_alloc_grains(gp_sim *s, size_t n);
-/* Free the grain arrays, the neighbour list and the thread buffers (state.c). */
-void gp_sim_free_arrays(gp_sim *s);
-/* A bare sim with params resolved and derived fields set, no grains (sim.c);
- * the checkpoint loader fills grains and history into it. */
-gp_rc gp_sim_create_empty(const gp_params *p, gp_sim **out, gp_error *err);
-/* Fill the cell (fill.c). */
-gp_rc gp_fill(gp_sim *s, gp_error *err);
 
 /* d = a - b with the minimum image in y (period W), and |d|^2: the force
  * loop's pair test, branch-free since its pairs touch about half the time. */
@@ -370,8 +278,5 @@ static inline double gp_sim_radius_cap_at(const gp_sim *s, int64_t k) {
   if (k >= s->grow_steps) return INFINITY;
   return 0.5 * s->fill_a + 0.5 * (1.0 - s->fill_a) * (double)k / (double)s->grow_steps;
 }
-
-/* Look up the pair history of grains with ids a, b (a < b); NULL when none. */
-const gp_hist *gp_nlist_find_hist(const gp_sim *s, uint32_t ida, uint32_t idb);
 
 #endif

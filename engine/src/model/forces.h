@@ -1,0 +1,33 @@
+/* model/forces.h: the fast force loop (model/forces.c): the pairs of the
+ * pruned list, the walls and gravity, summed in a fixed order so that a
+ * run is bitwise the same on any number of threads.  The contact law
+ * itself is model/contact.h; one evaluation outside a parallel region is
+ * gp_forces_compute (model/sim_impl.h), the O(N^2) reference
+ * gp_sim_forces_reference (forces_ref.c). */
+#ifndef GP_MODEL_FORCES_H
+#define GP_MODEL_FORCES_H
+
+#include <stdint.h>
+
+#include "model/state.h"
+
+/* Whether the force loop's distance test and its gather of the touching
+ * pairs' velocities and springs take 8 pairs at a time with AVX-512
+ * (forces.c: pair_test8, pair_gather8): -1 until gp_pair_test8_init asks
+ * the CPU (called by gp_sim_prepare_threads), then 1 or 0.  Tests set it
+ * to 0 to compare the two paths' bits. */
+extern int gp_pair_test8;
+void gp_pair_test8_init(void);
+/* Forces and torques at the current state, updating histories, called by
+ * every thread inside an enclosing parallel region of s->threads threads,
+ * at step `step` (the piston, gravity and growth phase are taken at it;
+ * s->step is not read).  Ends with the per-thread results combined;
+ * returns, in every thread alike, 1 when the evaluation found an unhealthy
+ * grain or an overlap above overlap_max.  There is no barrier at the end:
+ * s's scalars and contact list, stored by thread 0, are complete for the
+ * other threads only after their next barrier (or after the region).
+ * step_end: also the closing half kick of the step and the piston-force
+ * running sum (gp_sim_step), saving the step loop a pass. */
+int gp_forces_in_region(gp_sim *s, int64_t step, int step_end);
+
+#endif
