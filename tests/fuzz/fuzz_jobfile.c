@@ -2,7 +2,7 @@
  * on arbitrary bytes: it must return GP_OK or an error naming the file,
  * never crash, leak or read out of bounds; on error nothing is appended. */
 #include "fuzz_util.h"
-#include "jobfile.h"
+#include "jobs/jobfile.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   if (size > 4096) return 0; /* job files are short; long inputs only sweep more */

@@ -2,7 +2,7 @@
  * split at newlines into up to 8 arguments: GP_OK or an error naming the
  * argument ("--set #k ..."), never a crash; on error nothing appended. */
 #include "fuzz_util.h"
-#include "jobfile.h"
+#include "jobs/jobfile.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   if (size > 2048) return 0;

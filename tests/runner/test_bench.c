@@ -13,7 +13,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "bench.h"
+#include "cli/bench.h"
 #include "gp_test.h"
 
 static char g_out[1 << 16];

@@ -7,7 +7,7 @@
 #include <unistd.h>
 
 #include "gp_test.h"
-#include "jobfile.h"
+#include "jobs/jobfile.h"
 
 static void write_file(const char *path, const char *text) {
   FILE *f = fopen(path, "w");

@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "gp_test.h"
-#include "netfs.h"
+#include "queue/netfs.h"
 
 static int is(unsigned long ftype, const char *want) {
   const char *got = gp_netfs_classify(ftype);

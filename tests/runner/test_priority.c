@@ -7,8 +7,8 @@
 #include <unistd.h>
 
 #include "gp_test.h"
-#include "jobfile.h"
-#include "queue.h"
+#include "jobs/jobfile.h"
+#include "queue/queue.h"
 
 static void write_file(const char *path, const char *text) {
   FILE *f = fopen(path, "w");

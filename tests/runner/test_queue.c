@@ -8,7 +8,7 @@
 #include <unistd.h>
 
 #include "gp_test.h"
-#include "queue.h"
+#include "queue/queue.h"
 
 static gp_params job_params(double D, uint64_t seed) {
   gp_params p;

@@ -11,8 +11,8 @@
 #include "gp_test.h"
 #include "grainpress/observe.h"
 #include "grainpress/params.h"
-#include "queue.h"
-#include "schema.h"
+#include "queue/queue.h"
+#include "queue/schema.h"
 
 /* Columns of a table that are not parameters. */
 static const char *const JOB_META[] = {

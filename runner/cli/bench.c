@@ -1,0 +1,492 @@
+/* bench.c: `grainpress bench`, the benchmark of the force loop on the
+ * standard problem (issue 2; docs/performance.md).
+ *
+ * The problem: D = 5, W = 10, cell length X = 60, the densest hexagonal fill
+ * (every lattice layer that fits, about 3,550 grains), I = 0.01 and
+ * dt = 5e-5.  The bed is settled under the gravity ramp (t_settle, default
+ * 10, i.e. 2e5 steps) once and cached as a checkpoint keyed by the hash of
+ * the resolved parameters; later runs load it.  Then N steps with the piston
+ * moving are timed with CLOCK_MONOTONIC; settling and loading are not
+ * counted.
+ *
+ * What this is not: a physics run (no samples, no observer output), or a
+ * test of the answers (the engine tests do that).  It only reads the engine
+ * through its public headers. */
+#define _POSIX_C_SOURCE 200809L
+
+#include "cli/bench.h"
+
+#include <errno.h>
+#include <inttypes.h>
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <time.h>
+
+#include "grainpress/alloc.h"
+#include "grainpress/checkpoint.h"
+#include "grainpress/error.h"
+#include "grainpress/hash.h"
+#include "grainpress/params.h"
+#include "grainpress/observe.h"
+#include "grainpress/run.h"
+#include "grainpress/sim.h"
+#include "cli/args.h"
+#include "util/files.h"
+
+/* The standard problem (issue 2). */
+#define BENCH_D 5.0
+#define BENCH_W 10.0
+#define BENCH_X 60.0
+#define BENCH_I 0.01
+#define BENCH_DT 5e-5
+#define BENCH_STEPS 2000
+/* Piston travel allowed by the parameters; the benchmark refuses more steps
+ * than reach it.  Fixed (not derived from --steps) so that the settled state
+ * is cached once for every step count. */
+#define BENCH_S_MAX 5.0
+
+#define BENCH_PATH_MAX 4096
+
+typedef struct bench_opts {
+  int threads;
+  int64_t steps;
+  double dt;           /* 0: the benchmark's 5e-5 */
+  double settle_time;  /* < 0: the engine's default t_settle */
+  int use_cache;
+  char cache_dir[BENCH_PATH_MAX]; /* empty: the default directory */
+  const char *write_lammps;       /* data file of the state at t = 0, or NULL */
+  uint64_t seed;
+  int64_t samples;     /* sampled steps timed after the plain ones (0: none) */
+  const char *integrator; /* NULL: the engine's default (explicit) */
+  int64_t block;          /* time the steps in blocks of this many (0: in one) */
+} bench_opts;
+
+static const char BENCH_HELP[] =
+    "usage: grainpress bench [--threads T] [--steps N] [--dt DT]\n"
+    "                        [--settle-time T] [--cache DIR | --no-cache]\n"
+    "                        [--seed S] [--write-lammps FILE]\n"
+    "                        [--integrator explicit|implicit_damping]\n"
+    "                        [--samples K] [--blocks B]\n"
+    "\n"
+    "Times N steps (default 2000) of the standard problem: D = 5, W = 10,\n"
+    "cell length 60, the densest hexagonal fill (about 3,550 grains),\n"
+    "piston at I = 0.01, dt = 5e-5.  The bed is settled first (gravity ramp\n"
+    "over --settle-time, default the engine's t_settle = 10) and the settled\n"
+    "state is cached in DIR (default $XDG_CACHE_HOME/grainpress or\n"
+    "~/.cache/grainpress) as bench-settled-<params hash>.h5; settling and\n"
+    "loading are not timed.\n"
+    "\n"
+    "  --threads T        OpenMP threads of the force loop (default 1)\n"
+    "  --steps N          timed steps, N >= 1 (default 2000)\n"
+    "  --dt DT            time step (default 5e-5; must be below the engine's bound)\n"
+    "  --settle-time T    settling time before the piston starts (> 0)\n"
+    "  --cache DIR        where settled states are kept\n"
+    "  --no-cache         settle every time, write no cache\n"
+    "  --seed S           fill seed (default 1)\n"
+    "  --write-lammps F   write the state at t = 0 as a LIGGGHTS data file\n"
+    "  --integrator I     explicit (default) or implicit_damping; the settled\n"
+    "                     state is that integrator's (cached apart)\n"
+    "                     (bench/liggghts/in.bench reads it)\n"
+    "  --samples K        after the timed steps, time K sampled steps (contacts\n"
+    "                     recorded, coarse graining, front, observer) and report\n"
+    "                     sampling's share of a run that samples every sample_ds\n"
+    "  --blocks B         take the N steps in blocks of B (B divides N, B >= 100)\n"
+    "                     and report the blocks' rates too: quartiles and the\n"
+    "                     fastest, as block_rate_p25 .. block_rate_max (a\n"
+    "                     machine whose speed wanders shows it there; the\n"
+    "                     trajectory is the same bits)\n"
+    "\n"
+    "Output: one 'key: value' line each; the last is particle_steps_per_s.\n"
+    "Exit status: 0 done, 1 the simulation or a file failed, 2 bad usage.\n";
+
+/* Parse argv into o (the one option parser, args.c).  Returns 0 to go on,
+ * else the command ends with *code (0 after --help, 2 on bad usage, the
+ * message already on stderr). */
+static int bench_parse(int argc, char **argv, bench_opts *o, int *code) {
+  memset(o, 0, sizeof *o);
+  o->use_cache = 1;
+  const char *cache = NULL;
+  long long threads = 1, steps = BENCH_STEPS, seed = 1, samples = 0, block = 0;
+  double settle = -1.0;
+  const gp_opt opts[] = {
+      {.name = "--threads", .kind = GP_OPT_INT, .out = &threads,
+       .rule = "must be an integer in 1..1024", .ilo = 1, .ihi = 1024},
+      {.name = "--steps", .kind = GP_OPT_INT, .out = &steps, .rule = "must be an integer >= 1",
+       .ilo = 1, .ihi = INT64_MAX / 2},
+      {.name = "--dt", .kind = GP_OPT_REAL, .out = &o->dt, .rule = "must be a number > 0",
+       .lo = 0, .hi = INFINITY, .lo_open = 1},
+      {.name = "--settle-time", .kind = GP_OPT_REAL, .out = &settle,
+       .rule = "must be a number > 0", .lo = 0, .hi = INFINITY, .lo_open = 1},
+      {.name = "--cache", .kind = GP_OPT_TEXT, .out = &cache,
+       .rule = "must be a directory path of 1 to 4031 characters",
+       .max_len = sizeof o->cache_dir - 65},
+      {.name = "--no-cache", .kind = GP_OPT_FLAG, .out = &o->use_cache, .set_to = 0},
+      {.name = "--seed", .kind = GP_OPT_INT, .out = &seed, .rule = "must be an integer >= 0",
+       .ilo = 0, .ihi = INT64_MAX},
+      {.name = "--write-lammps", .kind = GP_OPT_TEXT, .out = &o->write_lammps,
+       .rule = "must be a file name", .max_len = BENCH_PATH_MAX},
+      {.name = "--samples", .kind = GP_OPT_INT, .out = &samples,
+       .rule = "must be an integer in 1..1000", .ilo = 1, .ihi = 1000},
+      {.name = "--integrator", .kind = GP_OPT_TEXT, .out = &o->integrator,
+       .rule = "must be explicit or implicit_damping", .max_len = GP_INTEGRATOR_MAX - 1},
+      {.name = "--blocks", .kind = GP_OPT_INT, .out = &block,
+       .rule = "must be an integer >= 100 that divides --steps", .ilo = 100,
+       .ihi = INT64_MAX / 2},
+  };
+  gp_cmdline cl = {.cmd = "bench", .help = BENCH_HELP, .opts = opts,
+                   .nopts = sizeof opts / sizeof opts[0]};
+  if (gp_args_done(gp_args_parse(&cl, argc, argv), code)) return 1;
+  o->threads = (int)threads;
+  o->steps = steps;
+  o->seed = (uint64_t)seed;
+  o->samples = samples;
+  o->block = block;
+  o->settle_time = settle;
+  if (block > 0 && steps % block != 0) {
+    fprintf(stderr,
+            "grainpress bench: --blocks %lld: must divide --steps (%lld)\n"
+            "(see grainpress bench --help)\n",
+            block, steps);
+    *code = 2;
+    return 1;
+  }
+  if (cache) snprintf(o->cache_dir, sizeof o->cache_dir, "%s", cache);
+  return 0;
+}
+
+/* The standard problem's parameters, resolved.  phi0 is the densest fill
+ * the engine can reach (every layer); when the exact maximum is refused for
+ * rounding, a hair below it. */
+static gp_rc bench_params(const bench_opts *o, gp_params *out, gp_error *err) {
+  gp_params p;
+  gp_params_defaults(&p);
+  p.D = BENCH_D;
+  p.W = BENCH_W;
+  p.X = BENCH_X;
+  p.I = BENCH_I;
+  p.seed = o->seed;
+  p.dt = o->dt > 0.0 ? o->dt : BENCH_DT;
+  if (o->integrator) snprintf(p.integrator, sizeof p.integrator, "%s", o->integrator);
+  if (o->settle_time > 0.0) p.t_settle = o->settle_time;
+  p.s_max = BENCH_S_MAX;
+  snprintf(p.sweep, sizeof p.sweep, "bench");
+  double phi_max = gp_params_phi0_lattice_max(&p);
+  gp_rc rc = GP_ERR_INVALID;
+  /* exact maximum first, then slightly below (floating-point slack) */
+  const double shrink[3] = {1.0, 1.0 - 1e-9, 1.0 - 1e-6};
+  for (int k = 0; k < 3; k++) {
+    gp_params q = p;
+    q.phi0 = phi_max * shrink[k];
+    rc = gp_params_resolve(&q, err);
+    if (rc == GP_OK) {
+      *out = q;
+      return GP_OK;
+    }
+    /* dt and other errors do not go away by lowering phi0 */
+    if (k == 0 && !strstr(err->msg, "phi0")) break;
+  }
+  gp_error_prefix(err, "benchmark problem: ");
+  return rc;
+}
+
+/* The default cache directory, or "" when there is none (no HOME). */
+static void bench_default_cache(char *dir, size_t n) {
+  const char *xdg = getenv("XDG_CACHE_HOME");
+  const char *home = getenv("HOME");
+  if (xdg && xdg[0] == '/')
+    snprintf(dir, n, "%s/grainpress", xdg);
+  else if (home && home[0])
+    snprintf(dir, n, "%s/.cache/grainpress", home);
+  else
+    dir[0] = '\0';
+}
+
+static int cmp_double(const void *a, const void *b) {
+  const double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* The rates of n timed blocks of `work` particle-steps each: quartiles
+ * and the fastest (the nearest-rank quantiles of the sorted rates). */
+static void bench_print_blocks(double *secs, int64_t n, double work) {
+  for (int64_t b = 0; b < n; b++) secs[b] = secs[b] > 0 ? work / secs[b] : 0.0;
+  qsort(secs, (size_t)n, sizeof *secs, cmp_double);
+  printf("blocks: %" PRId64 "\n", n);
+  printf("block_rate_p25: %.6g\n", secs[(n - 1) / 4]);
+  printf("block_rate_median: %.6g\n", secs[(n - 1) / 2]);
+  printf("block_rate_p75: %.6g\n", secs[(3 * (n - 1)) / 4]);
+  printf("block_rate_max: %.6g\n", secs[n - 1]);
+}
+
+static double bench_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* FNV-1a 64 over the grain state in id order (x, v, w, r), so two runs can
+ * be compared bitwise whatever order the engine keeps its arrays in. */
+static uint64_t bench_state_hash(const gp_sim *s) {
+  gp_particles P;
+  gp_sim_particles(s, &P);
+  size_t *where = gp_malloc((P.n ? P.n : 1) * sizeof *where, "bench id index");
+  for (size_t i = 0; i < P.n; i++) where[i] = SIZE_MAX;
+  for (size_t i = 0; i < P.n; i++)
+    if (P.id[i] < P.n) where[P.id[i]] = i;
+  uint64_t h = GP_FNV1A_OFFSET_JOB;
+  for (size_t k = 0; k < P.n; k++) {
+    size_t i = where[k];
+    double vals[10] = {0};
+    if (i != SIZE_MAX) {
+      for (int a = 0; a < 3; a++) {
+        vals[a] = P.x[i][a];
+        vals[3 + a] = P.v[i][a];
+        vals[6 + a] = P.w[i][a];
+      }
+      vals[9] = P.r[i];
+    } else {
+      vals[0] = NAN; /* ids not 0..n-1: make it visible */
+    }
+    h = gp_fnv1a(h, vals, sizeof vals);
+  }
+  gp_free(where);
+  return h;
+}
+
+/* Write the current state of s as a LAMMPS/LIGGGHTS data file (atom_style
+ * granular: id type diameter density x y z; then velocities and angular
+ * velocities).  Type 1: grains; type 2 is left for the walls. */
+static gp_rc bench_write_lammps(const gp_sim *s, const char *path, gp_error *err) {
+  const gp_params *p = gp_sim_params(s);
+  gp_particles P;
+  gp_sim_particles(s, &P);
+  FILE *f = fopen(path, "w");
+  if (!f) return gp_error_set(err, GP_ERR_IO, "--write-lammps %s: %s", path, strerror(errno));
+  const double pi = acos(-1.0);
+  fprintf(f, "grainpress bench state at t = %.17g (piston x = %.17g), %zu grains\n\n",
+          gp_sim_time(s), gp_sim_piston_x(s), P.n);
+  fprintf(f, "%zu atoms\n2 atom types\n\n", P.n);
+  fprintf(f, "0 %.17g xlo xhi\n0 %.17g ylo yhi\n0 %.17g zlo zhi\n\nAtoms\n\n", p->X, p->W,
+          p->D);
+  for (size_t i = 0; i < P.n; i++) {
+    double r = P.r[i];
+    double rho = P.m[i] / (4.0 / 3.0 * pi * r * r * r);
+    fprintf(f, "%zu 1 %.17g %.17g %.17g %.17g %.17g\n", i + 1, 2.0 * r, rho, P.x[i][0],
+            P.x[i][1], P.x[i][2]);
+  }
+  fprintf(f, "\nVelocities\n\n");
+  for (size_t i = 0; i < P.n; i++)
+    fprintf(f, "%zu %.17g %.17g %.17g %.17g %.17g %.17g\n", i + 1, P.v[i][0], P.v[i][1],
+            P.v[i][2], P.w[i][0], P.w[i][1], P.w[i][2]);
+  int bad = ferror(f);
+  if (fclose(f) != 0) bad = 1;
+  if (bad) return gp_error_set(err, GP_ERR_IO, "--write-lammps %s: write failed", path);
+  return GP_OK;
+}
+
+/* A settled run: loaded from the cache when a valid one is there, else made
+ * (fill + settle to t = 0) and saved to the cache.  *how says which. */
+static gp_rc bench_settled(const bench_opts *o, const gp_params *p, gp_run **out,
+                           char *how, size_t hown, gp_error *err) {
+  gp_rc rc = GP_OK;
+  gp_run *run = NULL;
+  char dir[BENCH_PATH_MAX] = "", path[BENCH_PATH_MAX + 64] = ""; /* room for the file name */
+  *out = NULL;
+  if (o->use_cache) {
+    if (o->cache_dir[0])
+      snprintf(dir, sizeof dir, "%s", o->cache_dir);
+    else
+      bench_default_cache(dir, sizeof dir);
+  }
+  if (dir[0]) {
+    char hex[17];
+    gp_params_hash(p, hex);
+    snprintf(path, sizeof path, "%s/bench-settled-%s.h5", dir, hex);
+    struct stat st;
+    if (stat(path, &st) == 0) {
+      gp_error lerr = {0};
+      int used_prev = 0;
+      gp_run *r = NULL;
+      if (gp_checkpoint_load(path, o->threads, &r, &used_prev, &lerr) == GP_OK) {
+        const gp_sim *s = gp_run_sim(r);
+        char hex2[17];
+        gp_params_hash(gp_sim_params(s), hex2);
+        if (strcmp(hex, hex2) == 0 && gp_sim_step_count(s) == gp_sim_settle_steps(s)) {
+          snprintf(how, hown, "loaded %s%s", path, used_prev ? ".prev" : "");
+          *out = r;
+          return GP_OK;
+        }
+        fprintf(stderr, "grainpress bench: cached %s is not the settled state of these "
+                        "parameters (hash %s, step %" PRId64 "); settling again\n",
+                path, hex2, gp_sim_step_count(s));
+        gp_run_destroy(r);
+      } else {
+        fprintf(stderr, "grainpress bench: cached %s refused (%s); settling again\n", path,
+                lerr.msg);
+      }
+    }
+  }
+
+  rc = gp_run_create(p, o->threads, &run, err);
+  if (rc != GP_OK) goto end;
+  gp_sim *s = gp_run_sim(run);
+  int64_t nsettle = gp_sim_settle_steps(s) - gp_sim_step_count(s);
+  double t0 = bench_now();
+  rc = gp_sim_step(s, nsettle, err);
+  if (rc != GP_OK) {
+    gp_error_prefix(err, "settling the benchmark bed: ");
+    goto end;
+  }
+  double tsettle = bench_now() - t0;
+  int saved = 0;
+  if (path[0]) {
+    gp_error serr = {0};
+    gp_provenance prov = {"grainpress bench settled state"};
+    if (gp_mkdir_p(dir, &serr) != GP_OK)
+      fprintf(stderr, "grainpress bench: cache directory %s: %s; not caching\n", dir,
+              serr.msg);
+    else if (gp_checkpoint_save(run, path, &prov, &serr) != GP_OK)
+      fprintf(stderr, "grainpress bench: caching the settled state in %s failed: %s\n", path,
+              serr.msg);
+    else
+      saved = 1;
+  }
+  snprintf(how, hown, "settled %" PRId64 " steps in %.3f s%s%s", nsettle, tsettle,
+           saved ? ", saved " : ", not cached", saved ? path : "");
+  *out = run;
+  run = NULL;
+end:
+  gp_run_destroy(run);
+  return rc;
+}
+
+int gp_cmd_bench(int argc, char **argv) {
+  bench_opts o;
+  int status = 1;
+  gp_run *run = NULL;
+  gp_error err = {0};
+  gp_params p;
+  char how[2 * BENCH_PATH_MAX];
+  double *bsecs = NULL; /* each block's seconds, then its rate */
+
+  int code;
+  if (bench_parse(argc, argv, &o, &code)) return code;
+
+  gp_gsl_quiet();
+  if (bench_params(&o, &p, &err) != GP_OK) {
+    fprintf(stderr, "grainpress bench: %s\n", err.msg);
+    /* a value the user gave (--dt, --settle-time) that the engine refuses */
+    return (o.dt > 0.0 || o.settle_time > 0.0 || o.integrator) ? 2 : 1;
+  }
+  double travel = gp_params_piston_speed(&p) * p.dt * (double)o.steps;
+  if (travel > p.s_max) {
+    fprintf(stderr, "grainpress bench: --steps %" PRId64 " moves the piston %.3g, more than "
+                    "the benchmark's %.3g; use fewer steps\n", o.steps, travel, p.s_max);
+    return 2;
+  }
+
+  if (bench_settled(&o, &p, &run, how, sizeof how, &err) != GP_OK) {
+    fprintf(stderr, "grainpress bench: %s\n", err.msg);
+    goto end;
+  }
+  gp_sim *s = gp_run_sim(run);
+  gp_sim_set_threads(s, o.threads);
+  gp_sim_record_contacts(s, 0);
+  if (o.write_lammps && bench_write_lammps(s, o.write_lammps, &err) != GP_OK) {
+    fprintf(stderr, "grainpress bench: %s\n", err.msg);
+    goto end;
+  }
+
+  gp_particles P;
+  gp_sim_particles(s, &P);
+  int64_t rebuilds0 = gp_sim_rebuilds(s);
+  int64_t prunes0 = gp_sim_prunes(s);
+  gp_sim_solver_stats_reset(s);
+  const int64_t nblocks = o.block > 0 ? o.steps / o.block : 1;
+  bsecs = gp_malloc((size_t)nblocks * sizeof *bsecs, "block times");
+  double t0 = bench_now(), tb = t0;
+  gp_rc rc = GP_OK;
+  for (int64_t b = 0; b < nblocks && rc == GP_OK; b++) {
+    rc = gp_sim_step(s, o.steps / nblocks, &err);
+    const double t = bench_now();
+    bsecs[b] = t - tb;
+    tb = t;
+  }
+  double secs = tb - t0;
+  int64_t solves, iters, unconverged;
+  gp_sim_solver_stats(s, &solves, &iters, &unconverged);
+  if (rc != GP_OK) {
+    fprintf(stderr, "grainpress bench: timed steps failed: %s\n", err.msg);
+    goto end;
+  }
+  /* Sampling cost (issue 3): a sampled step is a step with the contacts
+   * recorded plus gp_observer_sample; its extra time over a plain step, per
+   * sample, against the steps between two samples of a run (sample_ds of
+   * piston travel). */
+  double sample_extra = 0.0, sample_share = 0.0;
+  int64_t sample_every = 0;
+  if (o.samples > 0) {
+    double plain = secs / (double)o.steps;
+    gp_observer *obs = gp_run_observer(run);
+    double ts = bench_now();
+    for (int64_t k = 0; k < o.samples && rc == GP_OK; k++) {
+      gp_sim_record_contacts(s, 1);
+      rc = gp_sim_step(s, 1, &err);
+      gp_sim_record_contacts(s, 0);
+      if (rc == GP_OK) rc = gp_observer_sample(obs, s, &err);
+    }
+    double per = (bench_now() - ts) / (double)o.samples;
+    if (rc != GP_OK) {
+      fprintf(stderr, "grainpress bench: sampled steps failed: %s\n", err.msg);
+      goto end;
+    }
+    sample_every = (int64_t)llround(gp_sim_params(s)->sample_ds /
+                                    (gp_params_piston_speed(&p) * gp_sim_dt(s)));
+    if (sample_every < 1) sample_every = 1;
+    sample_extra = per - plain;
+    sample_share = sample_extra / (sample_extra + (double)sample_every * plain);
+  }
+  printf("problem: D=%g W=%g X=%g I=%g phi0=%.6g seed=%" PRIu64 " t_settle=%g\n", p.D, p.W,
+         p.X, p.I, p.phi0, p.seed, p.t_settle);
+  printf("settle: %s\n", how);
+  printf("piston_speed: %.12g\n", gp_params_piston_speed(&p));
+  printf("skin: %.6g\n", gp_sim_params(s)->skin);
+  printf("contacts: %zu\n", gp_sim_n_contacts(s));
+  printf("rebuilds: %" PRId64 "\n", gp_sim_rebuilds(s) - rebuilds0);
+  printf("prunes: %" PRId64 "\n", gp_sim_prunes(s) - prunes0);
+  size_t listed, active;
+  gp_sim_pair_counts(s, &listed, &active);
+  printf("pairs_listed: %zu\npairs_active: %zu\n", listed, active);
+  printf("state_hash: %016" PRIx64 "\n", bench_state_hash(s));
+  printf("particles: %zu\n", P.n);
+  printf("steps: %" PRId64 "\n", o.steps);
+  printf("threads: %d\n", gp_sim_threads(s));
+  printf("dt: %.6g\n", gp_sim_dt(s));
+  printf("integrator: %s\n", gp_sim_params(s)->integrator);
+  if (solves > 0) {
+    printf("cg_iterations_per_step: %.4g\n", (double)iters / (double)solves);
+    printf("cg_unconverged_steps: %" PRId64 "\n", unconverged);
+  }
+  printf("seconds: %.6f\n", secs);
+  if (o.block > 0) bench_print_blocks(bsecs, nblocks, (double)P.n * (double)o.block);
+  if (o.samples > 0) {
+    printf("samples: %" PRId64 "\n", o.samples);
+    printf("sample_seconds: %.6g\n", sample_extra);
+    printf("sample_every_steps: %" PRId64 "\n", sample_every);
+    printf("sample_share: %.6g\n", sample_share);
+  }
+  /* time to solution compares integrators of different dt: simulated time per second */
+  printf("simulated_time_per_s: %.6g\n", secs > 0 ? gp_sim_dt(s) * (double)o.steps / secs : 0.0);
+  printf("particle_steps_per_s: %.6g\n", secs > 0 ? (double)P.n * (double)o.steps / secs : 0.0);
+  fflush(stdout);
+  status = 0;
+end:
+  gp_free(bsecs);
+  gp_run_destroy(run);
+  return status;
+}

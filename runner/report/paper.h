@@ -1,0 +1,17 @@
+/* paper.h: the paper's table from a results database (`grainpress report
+ * --paper`, docs/cli.md "report"; the rows and their rules:
+ * docs/validation.md "The table"). */
+#ifndef GP_RUNNER_PAPER_H
+#define GP_RUNNER_PAPER_H
+
+#include "grainpress/error.h"
+
+/* Print the table (markdown) of database db to stdout and, when out is not
+ * NULL, write out/paper.md and out/paper.html (each replaced atomically).
+ * Jobs whose plug never reached min_plug D are left out.  The database is
+ * opened read-only.  Returns GP_OK, or the error in err: GP_ERR_DB (or
+ * another database error) when the database cannot be read, GP_ERR_IO
+ * when the folder cannot be written. */
+gp_rc gp_report_paper(const char *db, const char *out, double min_plug, gp_error *err);
+
+#endif
