@@ -109,7 +109,7 @@ const gp_param_info *gp_params_table(size_t *n);
 /* The row named name, or NULL. */
 const gp_param_info *gp_params_find(const char *name);
 
-/* SPEC.md defaults: D = 5, phi0 = 0.5, I = 0.01, seed 1, the contact table;
+/* The defaults: D = 5, phi0 = 0.5, I = 0.01, seed 1, the contact table;
  * the GP_HASH_IF_SET numbers (mu_t_wall, mu_t_piston) GP_PARAM_UNSET. */
 void gp_params_defaults(gp_params *p);
 
