@@ -582,6 +582,50 @@ static int same_double(double a, double b) {
 }
 
 /* Load one file (no fallback). */
+/* The parameters as the sim resolved them are those of the file, and so
+ * are dt and the settle steps derived from them. */
+static gp_rc check_resolved(const char *label, const gp_params *p, const gp_sim *s,
+                            const state_attrs *a, gp_error *err) {
+  size_t np;
+  const gp_param_info *tab = gp_params_table(&np);
+  for (size_t k = 0; k < np; k++) {
+    if (tab[k].type == GP_PT_STRING) continue;
+    double x = gp_params_get(&s->p, &tab[k]), y = gp_params_get(p, &tab[k]);
+    if (!(x == y) && !(isnan(x) && isnan(y))) /* NaN: a number not set */
+      return gp_error_set(err, GP_ERR_CORRUPT,
+                          "%s: parameter %s = %.17g became %.17g when resolved", label,
+                          tab[k].name, y, x);
+  }
+  size_t kdt = 1; /* SIM_SCALARS[1] is dt */
+  if (s->dt != a->v[kdt].f || s->settle_steps != a->settle_steps)
+    return gp_error_set(err, GP_ERR_CORRUPT,
+                        "%s: dt %.17g and settle steps %lld in the file, the parameters give "
+                        "%.17g and %lld",
+                        label, a->v[kdt].f, (long long)a->settle_steps, s->dt,
+                        (long long)s->settle_steps);
+  return GP_OK;
+}
+
+/* Rebuild the pair list from the saved reference positions: the same
+ * list, in the same order, as the run that was saved held; then give its
+ * pairs their saved history (group g: /grainpress/history). */
+static gp_rc rebuild_pairs(gp_h5 *h, hid_t g, gp_sim *s, const state_attrs *a) {
+  int64_t bstep = s->nl.build_step, nb = s->nl.nbuilds;
+  double pref = s->nl.piston_ref;
+  gp_nlist_build(s);
+  s->nl.build_step = bstep;
+  s->nl.nbuilds = nb;
+  s->nl.piston_ref = pref;
+  if (s->nl.npairs != a->npairs)
+    return gp_error_set(h->err, GP_ERR_CORRUPT,
+                        "%s: the pair list rebuilt with %zu pairs, the saved run had %llu",
+                        h->path, s->nl.npairs, (unsigned long long)a->npairs);
+  gp_rc rc = restore_pairs(h, g, s);
+  if (rc) return rc;
+  s->nl.valid = 1;
+  return GP_OK;
+}
+
 static gp_rc load_one(const char *path, int threads, gp_run **out, gp_error *err) {
   gp_rc rc;
   char label[600];
@@ -615,30 +659,7 @@ static gp_rc load_one(const char *path, int threads, gp_run **out, gp_error *err
     gp_error_prefix(err, "%s: parameters: ", label);
     goto end;
   }
-  {
-    size_t np;
-    const gp_param_info *tab = gp_params_table(&np);
-    for (size_t k = 0; k < np; k++) {
-      if (tab[k].type == GP_PT_STRING) continue;
-      double x = gp_params_get(&s->p, &tab[k]), y = gp_params_get(&p, &tab[k]);
-      if (!(x == y) && !(isnan(x) && isnan(y))) { /* NaN: a number not set */
-        rc = gp_error_set(err, GP_ERR_CORRUPT, "%s: parameter %s = %.17g became %.17g when resolved",
-                          label, tab[k].name, y, x);
-        goto end;
-      }
-    }
-  }
-  {
-    size_t kdt = 1; /* SIM_SCALARS[1] is dt */
-    if (s->dt != a.v[kdt].f || s->settle_steps != a.settle_steps) {
-      rc = gp_error_set(err, GP_ERR_CORRUPT,
-                        "%s: dt %.17g and settle steps %lld in the file, the parameters give "
-                        "%.17g and %lld",
-                        label, a.v[kdt].f, (long long)a.settle_steps, s->dt,
-                        (long long)s->settle_steps);
-      goto end;
-    }
-  }
+  if ((rc = check_resolved(label, &p, s, &a, err))) goto end;
   gp_sim_alloc_grains(s, (size_t)a.n);
   set_scalars(s, &a);
   {
@@ -671,24 +692,7 @@ static gp_rc load_one(const char *path, int threads, gp_run **out, gp_error *err
                       label, a.piston_x, a.gravity, gp_sim_piston_x(s), gp_sim_gravity(s));
     goto end;
   }
-  {
-    /* Rebuild the pair list from the saved reference positions: the same
-     * list, in the same order, as the run that was saved held. */
-    int64_t bstep = s->nl.build_step, nb = s->nl.nbuilds;
-    double pref = s->nl.piston_ref;
-    gp_nlist_build(s);
-    s->nl.build_step = bstep;
-    s->nl.nbuilds = nb;
-    s->nl.piston_ref = pref;
-    if (s->nl.npairs != a.npairs) {
-      rc = gp_error_set(err, GP_ERR_CORRUPT,
-                        "%s: the pair list rebuilt with %zu pairs, the saved run had %llu", label,
-                        s->nl.npairs, (unsigned long long)a.npairs);
-      goto end;
-    }
-    if ((rc = restore_pairs(&h, g, s))) goto end;
-    s->nl.valid = 1;
-  }
+  if ((rc = rebuild_pairs(&h, g, s, &a))) goto end;
   H5Gclose(g);
   o = gp_observer_create(&s->p);
   if ((g = gp_h5_group_open(&h, gp, "observer")) < 0) goto fail;

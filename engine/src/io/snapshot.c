@@ -128,12 +128,110 @@ end:
   return rc;
 }
 
+/* Grain k's position, velocity, radius and mass at row id[k] of x, v, rad,
+ * mass (the file's rows are in id order); GP_ERR_INTERNAL when the ids are
+ * not a permutation of 0..n-1. */
+static gp_rc snap_by_id(const gp_sim *s, double (*x)[3], double (*v)[3], double *rad,
+                        double *mass, const char *label, gp_error *err) {
+  const size_t n = s->n;
+  unsigned char *seen = gp_calloc(n ? n : 1, 1, "snapshot id check");
+  for (size_t k = 0; k < n; k++) {
+    uint32_t id = s->id[k];
+    if (id >= n || seen[id]) {
+      gp_free(seen);
+      return gp_error_set(err, GP_ERR_INTERNAL,
+                          "%s: grain ids are not a permutation of 0..%zu (id %u at row %zu)",
+                          label, n - 1, id, k);
+    }
+    seen[id] = 1;
+    memcpy(x[id], s->x[k], sizeof x[id]);
+    memcpy(v[id], s->v[k], sizeof v[id]);
+    rad[id] = s->r[k];
+    mass[id] = s->m[k];
+  }
+  gp_free(seen);
+  return GP_OK;
+}
+
+/* h->file: tmp, open for writing, either new (no file at path yet) with
+ * the grains' constant data, or a copy of path once path is found to be a
+ * snapshot file of this run's n grains. */
+static gp_rc snap_open_tmp(gp_h5 *h, const char *path, const char *tmp, const gp_sim *s,
+                           const double *rad, const double *mass) {
+  gp_error *err = h->err;
+  const char *label = h->path;
+  struct stat st;
+  hid_t gp = -1;
+  gp_rc rc = GP_OK;
+  if (stat(path, &st) != 0) {
+    hid_t fapl = gp_h5_fapl();
+    h->file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    if (h->file < 0) {
+      char hs[256];
+      gp_h5_stack_text(hs, sizeof hs); /* before H5Pclose clears the stack */
+      H5Pclose(fapl);
+      return gp_error_set(err, GP_ERR_IO, "%s: cannot create: %s", label, hs);
+    }
+    H5Pclose(fapl);
+    return snap_create(h, s, rad, mass);
+  }
+  hsize_t dims[1];
+  if ((rc = gp_h5_open_checked(h, path, "snapshots", 0, &gp))) goto end; /* refuse first */
+  H5Gclose(gp);
+  gp = -1;
+  H5Fclose(h->file);
+  h->file = -1;
+  if ((rc = copy_file(path, tmp, label, err))) goto end;
+  if ((rc = gp_h5_open_checked(h, tmp, "snapshots", 1, &gp))) goto end;
+  H5Gclose(gp);
+  gp = -1;
+  if ((rc = gp_h5_shape(h, h->file, "particles/grains/id", 1, dims))) goto end;
+  if (dims[0] != s->n)
+    rc = gp_error_set(err, GP_ERR_INVALID, "%s: holds %llu grains, this run has %zu", label,
+                      (unsigned long long)dims[0], s->n);
+end:
+  if (gp >= 0) H5Gclose(gp);
+  return rc;
+}
+
+/* Append the frame (step, time, positions and velocities in id order x,
+ * v) to the position and velocity series and the piston's position to
+ * its own; *gg is left open on particles/grains for the caller. */
+static gp_rc snap_append_frame(gp_h5 *h, const gp_sim *s, double (*x)[3], double (*v)[3],
+                               hid_t *gg) {
+  gp_error *err = h->err;
+  gp_rc rc = GP_OK;
+  hid_t el = -1;
+  int64_t step = s->step;
+  double t = gp_sim_time(s), px = gp_sim_piston_x(s);
+  hsize_t rec1[1] = {1}, rec3[3] = {1, s->n, 3};
+  if ((*gg = gp_h5_group_open(h, h->file, "particles/grains")) < 0) goto fail;
+  for (int k = 0; k < 2; k++) {
+    if ((el = gp_h5_group_open(h, *gg, SNAP_SERIES[k])) < 0) goto fail;
+    if ((rc = gp_h5_append(h, el, "step", H5T_NATIVE_INT64, 1, rec1, &step))) goto end;
+    if ((rc = gp_h5_append(h, el, "time", H5T_NATIVE_DOUBLE, 1, rec1, &t))) goto end;
+    if ((rc = gp_h5_append(h, el, "value", H5T_NATIVE_DOUBLE, 3, rec3, k ? (void *)v : (void *)x)))
+      goto end;
+    H5Gclose(el);
+    el = -1;
+  }
+  if ((el = gp_h5_group_open(h, h->file, "observables/piston_position")) < 0) goto fail;
+  if ((rc = gp_h5_append(h, el, "step", H5T_NATIVE_INT64, 1, rec1, &step))) goto end;
+  if ((rc = gp_h5_append(h, el, "time", H5T_NATIVE_DOUBLE, 1, rec1, &t))) goto end;
+  if ((rc = gp_h5_append(h, el, "value", H5T_NATIVE_DOUBLE, 1, rec1, &px))) goto end;
+  goto end;
+fail:
+  rc = err ? err->rc : GP_ERR_IO;
+end:
+  if (el >= 0) H5Gclose(el);
+  return rc;
+}
+
 gp_rc gp_snapshot_append(const gp_run *r, const char *path, gp_error *err) {
   gp_rc rc = GP_OK;
   char label[600];
   gp_h5 h = {-1, label, GP_H5_FNV_OFFSET, err};
-  hid_t gp = -1, gg = -1, el = -1;
-  struct stat st;
+  hid_t gg = -1;
   double (*x)[3] = NULL, (*v)[3] = NULL, *rad = NULL, *mass = NULL, *times = NULL;
   char *xmf = gp_xdmf_path(path), *tmp = gp_path_cat(path, ".tmp");
   gp_h5_quiet();
@@ -148,77 +246,12 @@ gp_rc gp_snapshot_append(const gp_run *r, const char *path, gp_error *err) {
   v = gp_malloc((n ? n : 1) * sizeof *v, "snapshot velocities");
   rad = gp_malloc((n ? n : 1) * sizeof *rad, "snapshot radii");
   mass = gp_malloc((n ? n : 1) * sizeof *mass, "snapshot masses");
-  unsigned char *seen = gp_calloc(n ? n : 1, 1, "snapshot id check");
-  for (size_t k = 0; k < n; k++) {
-    uint32_t id = s->id[k];
-    if (id >= n || seen[id]) {
-      gp_free(seen);
-      rc = gp_error_set(err, GP_ERR_INTERNAL,
-                        "%s: grain ids are not a permutation of 0..%zu (id %u at row %zu)", label,
-                        n - 1, id, k);
-      goto end;
-    }
-    seen[id] = 1;
-    memcpy(x[id], s->x[k], sizeof x[id]);
-    memcpy(v[id], s->v[k], sizeof v[id]);
-    rad[id] = s->r[k];
-    mass[id] = s->m[k];
-  }
-  gp_free(seen);
+  if ((rc = snap_by_id(s, x, v, rad, mass, label, err))) goto end;
 
   /* The frame goes into tmp, a copy of path (or a new file), which
    * replaces path once complete: path never holds a half-written frame. */
-  if (stat(path, &st) != 0) {
-    hid_t fapl = gp_h5_fapl();
-    h.file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
-    if (h.file < 0) {
-      char hs[256];
-      gp_h5_stack_text(hs, sizeof hs); /* before H5Pclose clears the stack */
-      H5Pclose(fapl);
-      rc = gp_error_set(err, GP_ERR_IO, "%s: cannot create: %s", label, hs);
-      goto end;
-    }
-    H5Pclose(fapl);
-    if ((rc = snap_create(&h, s, rad, mass))) goto end;
-  } else {
-    hsize_t dims[1];
-    if ((rc = gp_h5_open_checked(&h, path, "snapshots", 0, &gp))) goto end; /* refuse first */
-    H5Gclose(gp);
-    gp = -1;
-    H5Fclose(h.file);
-    h.file = -1;
-    if ((rc = copy_file(path, tmp, label, err))) goto end;
-    if ((rc = gp_h5_open_checked(&h, tmp, "snapshots", 1, &gp))) goto end;
-    H5Gclose(gp);
-    gp = -1;
-    if ((rc = gp_h5_shape(&h, h.file, "particles/grains/id", 1, dims))) goto end;
-    if (dims[0] != n) {
-      rc = gp_error_set(err, GP_ERR_INVALID, "%s: holds %llu grains, this run has %zu", label,
-                        (unsigned long long)dims[0], n);
-      goto end;
-    }
-  }
-  {
-    int64_t step = s->step;
-    double t = gp_sim_time(s), px = gp_sim_piston_x(s);
-    hsize_t rec1[1] = {1}, rec3[3] = {1, n, 3};
-    if ((gg = gp_h5_group_open(&h, h.file, "particles/grains")) < 0) goto fail;
-    for (int k = 0; k < 2; k++) {
-      if ((el = gp_h5_group_open(&h, gg, SNAP_SERIES[k])) < 0) goto fail;
-      if ((rc = gp_h5_append(&h, el, "step", H5T_NATIVE_INT64, 1, rec1, &step))) goto end;
-      if ((rc = gp_h5_append(&h, el, "time", H5T_NATIVE_DOUBLE, 1, rec1, &t))) goto end;
-      if ((rc = gp_h5_append(&h, el, "value", H5T_NATIVE_DOUBLE, 3, rec3, k ? (void *)v : (void *)x)))
-        goto end;
-      H5Gclose(el);
-      el = -1;
-    }
-    if ((el = gp_h5_group_open(&h, h.file, "observables/piston_position")) < 0) goto fail;
-    if ((rc = gp_h5_append(&h, el, "step", H5T_NATIVE_INT64, 1, rec1, &step))) goto end;
-    if ((rc = gp_h5_append(&h, el, "time", H5T_NATIVE_DOUBLE, 1, rec1, &t))) goto end;
-    if ((rc = gp_h5_append(&h, el, "value", H5T_NATIVE_DOUBLE, 1, rec1, &px))) goto end;
-    H5Gclose(el);
-    el = -1;
-  }
+  if ((rc = snap_open_tmp(&h, path, tmp, s, rad, mass))) goto end;
+  if ((rc = snap_append_frame(&h, s, x, v, &gg))) goto end;
   hsize_t nf;
   if ((rc = gp_h5_shape(&h, gg, "position/time", 1, &nf))) goto end;
   times = gp_malloc((nf ? nf : 1) * sizeof *times, "snapshot times");
@@ -249,13 +282,8 @@ gp_rc gp_snapshot_append(const gp_run *r, const char *path, gp_error *err) {
     if ((rc = gp_xdmf_write(xmf, &d, err))) goto end;
   }
   rc = gp_file_replace(tmp, path, NULL, err);
-  goto end;
-fail:
-  rc = err ? err->rc : GP_ERR_IO;
 end:
-  if (el >= 0) H5Gclose(el);
   if (gg >= 0) H5Gclose(gg);
-  if (gp >= 0) H5Gclose(gp);
   if (h.file >= 0) H5Fclose(h.file);
   if (rc != GP_OK) unlink(tmp);
   gp_free(tmp);

@@ -390,126 +390,157 @@ static void resolve_unset(gp_params *q) {
   }
 }
 
-gp_rc gp_params_resolve(gp_params *p, gp_error *err) {
-  gp_params q = *p;
+/* Each double parameter within its table range. */
+static gp_rc check_ranges(const gp_params *q, gp_error *err) {
   size_t n;
   const gp_param_info *t = gp_params_table(&n);
   for (size_t i = 0; i < n; i++) {
     if (t[i].type != GP_PT_DOUBLE) continue;
-    double v = gp_params_get(&q, &t[i]);
+    double v = gp_params_get(q, &t[i]);
     if (!in_range(&t[i], v)) {
       char range[96];
       range_text(&t[i], range, sizeof range);
       return gp_error_set(err, GP_ERR_INVALID, "%s = %.17g: must be %s", t[i].name, v, range);
     }
   }
-  resolve_unset(&q);
-  gp_rc crc = check_choices(&q, err);
-  if (crc) return crc;
-  if (q.W == 0) q.W = 100.0 / q.D;
-  if (q.W < 3)
+  return GP_OK;
+}
+
+/* W from D when unset, and dt from the stability bound when unset; both
+ * checked (p: the parameters as given, to tell a derived value). */
+static gp_rc resolve_width_dt(const gp_params *p, gp_params *q, gp_error *err) {
+  if (q->W == 0) q->W = 100.0 / q->D;
+  if (q->W < 3)
     return gp_error_set(err, GP_ERR_INVALID,
-                        "W = %g (100/D for D = %g): must be >= 3; set W explicitly", q.W, q.D);
-  double bound = gp_params_dt_bound(&q);
-  const int implicit = gp_params_implicit(&q);
-  if (q.dt == 0) q.dt = (implicit ? GP_IMPLICIT_DT_SHARE : 0.8) * bound;
+                        "W = %g (100/D for D = %g): must be >= 3; set W explicitly", q->W, q->D);
+  double bound = gp_params_dt_bound(q);
+  const int implicit = gp_params_implicit(q);
+  if (q->dt == 0) q->dt = (implicit ? GP_IMPLICIT_DT_SHARE : 0.8) * bound;
   const gp_param_info *dt_info = gp_params_find("dt");
-  if (!derived_in_range(dt_info, p->dt, q.dt))
+  if (!derived_in_range(dt_info, p->dt, q->dt))
     return gp_error_set(err, GP_ERR_INVALID,
                         "dt = %g, derived from the stability bound %g of k_n = %g, gamma_n = %g: "
                         "must be in (0, %g]; set dt",
-                        q.dt, bound, q.k_n, q.gamma_n, dt_info->max);
-  if (q.dt > bound)
+                        q->dt, bound, q->k_n, q->gamma_n, dt_info->max);
+  if (q->dt > bound)
     return gp_error_set(err, GP_ERR_INVALID,
                         "dt = %g: above the stability bound %.4g of velocity Verlet for the "
                         "lightest contact (d_min = %g, %s; docs/physics.md); use "
                         "dt <= %.4g",
-                        q.dt, bound, q.d_min,
+                        q->dt, bound, q->d_min,
                         implicit ? "k_n, k_t, k_r with implicit damping" : "k_n, gamma_n",
                         bound);
+  return GP_OK;
+}
+
+/* The travel and the cell: L_stop, s_max and X when unset, and whether
+ * the cell holds the travel and the plug. */
+static gp_rc resolve_travel(const gp_params *p, gp_params *q, gp_error *err) {
   /* 11 D, not 10 D: the summary window 2D <= L <= 10D and the nu_m window
-   * (the plug spanning 5D..10D) stay whole up to the last sample (issue 9) */
-  if (q.L_stop == 0 && q.s_max == 0) q.L_stop = 11.0 * q.D;
-  double ratio = q.phi0 / (1.0 - q.phi0); /* L/s without slip (SPEC) */
-  if (q.s_max == 0) {
+   * (the plug spanning 5D..10D) stay whole up to the last sample */
+  if (q->L_stop == 0 && q->s_max == 0) q->L_stop = 11.0 * q->D;
+  double ratio = q->phi0 / (1.0 - q->phi0); /* L/s without slip (SPEC) */
+  if (q->s_max == 0) {
     /* enough travel for the plug to reach L_stop: mass conservation with
      * 50% slack, plus the travel before the loose bed touches the top plate */
-    q.s_max = 1.5 * q.L_stop / ratio + 3.0 * q.D;
+    q->s_max = 1.5 * q->L_stop / ratio + 3.0 * q->D;
   }
-  double L_reach = q.s_max * ratio;
-  if (q.L_stop > 0 && q.L_stop < L_reach) L_reach = q.L_stop;
+  double L_reach = q->s_max * ratio;
+  if (q->L_stop > 0 && q->L_stop < L_reach) L_reach = q->L_stop;
   /* the cell holds the travel, the plug, the transition zone (about
    * D (1 - phi0) / tan 10 deg) and the phi0 window 5D..10D at t = 0 */
-  double X_min = q.s_max + L_reach + 2.0 * q.D;
-  double X_window = 10.0 * q.D + 3.0 * q.cg_width;
+  double X_min = q->s_max + L_reach + 2.0 * q->D;
+  double X_window = 10.0 * q->D + 3.0 * q->cg_width;
   if (X_min < X_window) X_min = X_window;
-  if (q.X == 0) q.X = ceil(q.s_max + L_reach + 6.0 * q.D * (1.0 - q.phi0) + 2.0 * q.D);
-  if (q.X < X_window) q.X = ceil(X_window);
+  if (q->X == 0) q->X = ceil(q->s_max + L_reach + 6.0 * q->D * (1.0 - q->phi0) + 2.0 * q->D);
+  if (q->X < X_window) q->X = ceil(X_window);
   /* phi0 = 1e-30 asks for a travel of 1e31 (found by fuzz_jobfile, an
    * overflow counting lattice sites) */
   const gp_param_info *s_info = gp_params_find("s_max"), *x_info = gp_params_find("X");
-  if (!derived_in_range(s_info, p->s_max, q.s_max))
+  if (!derived_in_range(s_info, p->s_max, q->s_max))
     return gp_error_set(err, GP_ERR_INVALID,
                         "s_max = %.6g, derived from L_stop = %g and phi0 = %g: must be <= %g; "
                         "set s_max, or use a larger phi0",
-                        q.s_max, q.L_stop, q.phi0, s_info->max);
-  if (!derived_in_range(x_info, p->X, q.X))
+                        q->s_max, q->L_stop, q->phi0, s_info->max);
+  if (!derived_in_range(x_info, p->X, q->X))
     return gp_error_set(err, GP_ERR_INVALID,
                         "X = %.6g, derived from s_max = %g and a plug of up to %g: must be <= "
                         "%g; use a smaller s_max or L_stop",
-                        q.X, q.s_max, L_reach, x_info->max);
-  if (q.X < X_min)
+                        q->X, q->s_max, L_reach, x_info->max);
+  if (q->X < X_min)
     return gp_error_set(err, GP_ERR_INVALID,
                         "X = %g: too short for s_max = %g and a plug of up to %g (needs "
                         "X >= %.1f so the front never reaches the far wall)",
-                        q.X, q.s_max, L_reach, X_min);
+                        q->X, q->s_max, L_reach, X_min);
+  return GP_OK;
+}
+
+/* What the run needs of the resolved parameters: a whole number of steps,
+ * a fill that reaches phi0 and grows within t_settle, samples and a
+ * coarse-graining step that fit. */
+static gp_rc check_run(const gp_params *q, gp_error *err) {
   /* the step counts (run.c) must be whole int64 numbers: a tiny I or dt
    * asks for more steps than a run could take (found by fuzzing) */
-  const double u = gp_params_piston_speed(&q);
-  const double nsteps = q.t_settle / q.dt + q.s_max / (u * q.dt);
+  const double u = gp_params_piston_speed(q);
+  const double nsteps = q->t_settle / q->dt + q->s_max / (u * q->dt);
   if (!(nsteps <= GP_STEPS_MAX))
     return gp_error_set(err, GP_ERR_INVALID,
                         "I = %g, dt = %g: the run would take %.3g steps (t_settle / dt + s_max / "
                         "(u dt), u = I D^1.5 = %g); at most %g",
-                        q.I, q.dt, nsteps, u, GP_STEPS_MAX);
-  double phi_max = gp_params_phi0_max(&q);
-  if (q.phi0 > phi_max)
+                        q->I, q->dt, nsteps, u, GP_STEPS_MAX);
+  double phi_max = gp_params_phi0_max(q);
+  if (q->phi0 > phi_max)
     return gp_error_set(err, GP_ERR_INVALID,
                         "phi0 = %g: the hexagonal fill reaches at most phi0 = %.3f for D = %g, "
                         "W = %g (nu_ref = %g, d_min = %g)",
-                        q.phi0, phi_max, q.D, q.W, q.nu_ref, q.d_min);
-  double a = gp_fill_spacing(&q);
-  double t_grow = (double)gp_fill_grow_steps(&q, a) * q.dt;
-  if (t_grow > 0.9 * q.t_settle)
+                        q->phi0, phi_max, q->D, q->W, q->nu_ref, q->d_min);
+  double a = gp_fill_spacing(q);
+  double t_grow = (double)gp_fill_grow_steps(q, a) * q->dt;
+  if (t_grow > 0.9 * q->t_settle)
     return gp_error_set(err, GP_ERR_INVALID,
                         "t_settle = %g: too short for phi0 = %g, whose fill starts on a lattice "
                         "of spacing %.2f and must grow the grains over t = %.3g; use t_settle >= "
                         "%.3g",
-                        q.t_settle, q.phi0, a, t_grow, t_grow / 0.9);
-  if (q.sample_ds > q.s_max)
+                        q->t_settle, q->phi0, a, t_grow, t_grow / 0.9);
+  if (q->sample_ds > q->s_max)
     return gp_error_set(err, GP_ERR_INVALID, "sample_ds = %g: larger than s_max = %g",
-                        q.sample_ds, q.s_max);
-  if (!(q.sample_ds / (u * q.dt) >= 0.5)) /* rounds to no step (run.c) */
+                        q->sample_ds, q->s_max);
+  if (!(q->sample_ds / (u * q->dt) >= 0.5)) /* rounds to no step (run.c) */
     return gp_error_set(err, GP_ERR_INVALID,
                         "sample_ds = %g: shorter than one step of the piston (u dt = %g)",
-                        q.sample_ds, u * q.dt);
-  if (q.cg_dx > q.X / 4)
-    return gp_error_set(err, GP_ERR_INVALID, "cg_dx = %g: must be <= X/4 = %g", q.cg_dx,
-                        q.X / 4);
-  {
-    /* snapshot_s against the resolved s_max, parsed here once into
-     * q.snapshot; the message starts "snapshot_s = " like every
-     * one-parameter error (the job file reader points at its line) */
-    gp_error e;
-    if (gp_snapshot_list_parse(q.snapshot_s, q.s_max, q.snapshot, GP_SNAPSHOT_MAX,
-                               &q.n_snapshot, &e) != GP_OK) {
-      char pre[GP_SNAPSHOT_TEXT_MAX + 40];
-      snprintf(pre, sizeof pre, "snapshot displacements \"%s\": ", q.snapshot_s);
-      size_t lp = strlen(pre);
-      const char *why = strncmp(e.msg, pre, lp) == 0 ? e.msg + lp : e.msg;
-      return gp_error_set(err, GP_ERR_INVALID, "snapshot_s = \"%s\": %s", q.snapshot_s, why);
-    }
+                        q->sample_ds, u * q->dt);
+  if (q->cg_dx > q->X / 4)
+    return gp_error_set(err, GP_ERR_INVALID, "cg_dx = %g: must be <= X/4 = %g", q->cg_dx,
+                        q->X / 4);
+  return GP_OK;
+}
+
+/* snapshot_s parsed against the resolved s_max into q->snapshot. */
+static gp_rc resolve_snapshots(gp_params *q, gp_error *err) {
+  /* snapshot_s against the resolved s_max, parsed here once into
+   * q->snapshot; the message starts "snapshot_s = " like every
+   * one-parameter error (the job file reader points at its line) */
+  gp_error e;
+  if (gp_snapshot_list_parse(q->snapshot_s, q->s_max, q->snapshot, GP_SNAPSHOT_MAX,
+                             &q->n_snapshot, &e) != GP_OK) {
+    char pre[GP_SNAPSHOT_TEXT_MAX + 40];
+    snprintf(pre, sizeof pre, "snapshot displacements \"%s\": ", q->snapshot_s);
+    size_t lp = strlen(pre);
+    const char *why = strncmp(e.msg, pre, lp) == 0 ? e.msg + lp : e.msg;
+    return gp_error_set(err, GP_ERR_INVALID, "snapshot_s = \"%s\": %s", q->snapshot_s, why);
   }
+  return GP_OK;
+}
+
+gp_rc gp_params_resolve(gp_params *p, gp_error *err) {
+  gp_params q = *p;
+  gp_rc rc = check_ranges(&q, err);
+  if (rc) return rc;
+  resolve_unset(&q);
+  if ((rc = check_choices(&q, err)) || (rc = resolve_width_dt(p, &q, err)) ||
+      (rc = resolve_travel(p, &q, err)) || (rc = check_run(&q, err)) ||
+      (rc = resolve_snapshots(&q, err)))
+    return rc;
   *p = q;
   return GP_OK;
 }

@@ -132,7 +132,8 @@ static void gp_profile_derive(gp_profile *pr, double D, double g) {
   if (ws) gsl_eigen_symmv_free(ws);
 }
 
-gp_rc gp_cg_compute_arrays(const gp_cg_input *in, gp_profile *out, gp_error *err) {
+/* The input's sizes and contacts are valid. */
+static gp_rc cg_check(const gp_cg_input *in, gp_error *err) {
   if (!(in->W > 0.0) || !(in->D > 0.0))
     return gp_error_set(err, GP_ERR_INVALID, "coarse graining: cross-section W = %g, D = %g must be > 0",
                         in->W, in->D);
@@ -149,44 +150,22 @@ gp_rc gp_cg_compute_arrays(const gp_cg_input *in, gp_profile *out, gp_error *err
                           "coarse graining: contact %zu names grain %u/%u of %zu", c, ct->i,
                           ct->j, in->n);
   }
+  return GP_OK;
+}
 
-  size_t nb = (size_t)floor(in->length / in->dx);
-  if (nb < 1) nb = 1;
-  if (out->nbins != nb || !out->v) {
-    gp_free(out->v);
-    gp_profile_init(out, nb, in->dx);
-  } else {
-    memset(out->v, 0, nb * GP_NFIELDS * sizeof(double));
-  }
-  out->dx = in->dx;
-
-  gp_kernel K;
-  gp_kernel_init(&K, in->width);
-  const double dx = in->dx, inv_area = 1.0 / (in->W * in->D);
-  double *zsum = gp_calloc(nb, sizeof(double), "cg Z sum");
-  double *ksum = gp_calloc(nb, sizeof(double), "cg number density");
-  double *mvv = gp_calloc(nb * 6, sizeof(double), "cg m v v");
-  int *zc = gp_calloc(in->n ? in->n : 1, sizeof(int), "cg contacts per grain");
-
-  /* Pair contacts per grain, for Z (wall contacts are not counted: Z is the
-   * grain-grain coordination, docs/physics.md). */
-  for (size_t c = 0; c < in->ncontacts; c++) {
-    const gp_contact *ct = &in->contacts[c];
-    if (ct->kind != GP_CONTACT_PAIR) continue;
-    zc[ct->i]++;
-    zc[ct->j]++;
-  }
-
-  /* Grain sums: nu, rho, momentum, m v v, Z. */
+/* Grain sums: nu, rho, momentum, m v v, Z (zc: each grain's pair contacts). */
+static void cg_grain_sums(const gp_cg_input *in, const gp_kernel *K, size_t nb, const int *zc,
+                          gp_profile *out, double *mvv, double *zsum, double *ksum) {
+  const double dx = in->dx;
   for (size_t i = 0; i < in->n; i++) {
     double xp = in->x[i][0] - in->x0;
     size_t k0, k1;
-    if (!gp_bin_range(xp - K.cut, xp + K.cut, dx, nb, &k0, &k1)) continue;
+    if (!gp_bin_range(xp - K->cut, xp + K->cut, dx, nb, &k0, &k1)) continue;
     double r = in->r[i], m = in->m[i];
     double vol = 4.0 / 3.0 * M_PI * r * r * r;
     const double *v = in->v[i];
     for (size_t k = k0; k <= k1; k++) {
-      double wk = gp_kernel_value(&K, (k + 0.5) * dx - xp);
+      double wk = gp_kernel_value(K, (k + 0.5) * dx - xp);
       if (wk == 0.0) continue;
       double *b = out->v + k * GP_NFIELDS;
       b[GP_F_NU] += vol * wk;
@@ -205,11 +184,15 @@ gp_rc gp_cg_compute_arrays(const gp_cg_input *in, gp_profile *out, gp_error *err
       ksum[k] += wk;
     }
   }
+}
 
-  /* Contact sums: F_a r_b times the kernel averaged along the branch,
-   * (Phi(x - lo) - Phi(x - hi)) / (hi - lo) over the branch's x-extent
-   * [lo, hi], or the kernel at the contact point for a branch perpendicular
-   * to x (Weinhart et al. 2012, eq. 13 reduced to one dimension). */
+/* Contact sums: F_a r_b times the kernel averaged along the branch,
+ * (Phi(x - lo) - Phi(x - hi)) / (hi - lo) over the branch's x-extent
+ * [lo, hi], or the kernel at the contact point for a branch perpendicular
+ * to x (Weinhart et al. 2012, eq. 13 reduced to one dimension). */
+static void cg_contact_sums(const gp_cg_input *in, const gp_kernel *K, size_t nb,
+                            gp_profile *out) {
+  const double dx = in->dx;
   for (size_t c = 0; c < in->ncontacts; c++) {
     const gp_contact *ct = &in->contacts[c];
     double xP = in->x[ct->i][0] - in->x0;
@@ -223,26 +206,62 @@ gp_rc gp_cg_compute_arrays(const gp_cg_input *in, gp_profile *out, gp_error *err
                     0.5 * (fr[0][2] + fr[2][0]), 0.5 * (fr[1][2] + fr[2][1])};
     static const int fi[6] = {GP_F_SXX, GP_F_SYY, GP_F_SZZ, GP_F_SXY, GP_F_SXZ, GP_F_SYZ};
     size_t k0, k1;
-    if (ext < GP_CG_PERP * K.w) {
+    if (ext < GP_CG_PERP * K->w) {
       double xc = ct->c[0] - in->x0;
-      if (!gp_bin_range(xc - K.cut, xc + K.cut, dx, nb, &k0, &k1)) continue;
+      if (!gp_bin_range(xc - K->cut, xc + K->cut, dx, nb, &k0, &k1)) continue;
       for (size_t k = k0; k <= k1; k++) {
-        double wk = gp_kernel_value(&K, (k + 0.5) * dx - xc);
+        double wk = gp_kernel_value(K, (k + 0.5) * dx - xc);
         double *b = out->v + k * GP_NFIELDS;
         for (int q = 0; q < 6; q++) b[fi[q]] += s6[q] * wk;
       }
     } else {
-      if (!gp_bin_range(lo - K.cut, hi + K.cut, dx, nb, &k0, &k1)) continue;
+      if (!gp_bin_range(lo - K->cut, hi + K->cut, dx, nb, &k0, &k1)) continue;
       double inv_ext = 1.0 / ext;
       for (size_t k = k0; k <= k1; k++) {
         double xk = (k + 0.5) * dx;
-        double wk = (gp_kernel_cumulative(&K, xk - lo) - gp_kernel_cumulative(&K, xk - hi)) * inv_ext;
+        double wk = (gp_kernel_cumulative(K, xk - lo) - gp_kernel_cumulative(K, xk - hi)) * inv_ext;
         if (wk == 0.0) continue;
         double *b = out->v + k * GP_NFIELDS;
         for (int q = 0; q < 6; q++) b[fi[q]] += s6[q] * wk;
       }
     }
   }
+}
+
+gp_rc gp_cg_compute_arrays(const gp_cg_input *in, gp_profile *out, gp_error *err) {
+  gp_rc rc = cg_check(in, err);
+  if (rc) return rc;
+
+  size_t nb = (size_t)floor(in->length / in->dx);
+  if (nb < 1) nb = 1;
+  if (out->nbins != nb || !out->v) {
+    gp_free(out->v);
+    gp_profile_init(out, nb, in->dx);
+  } else {
+    memset(out->v, 0, nb * GP_NFIELDS * sizeof(double));
+  }
+  out->dx = in->dx;
+
+  gp_kernel K;
+  gp_kernel_init(&K, in->width);
+  const double inv_area = 1.0 / (in->W * in->D);
+  double *zsum = gp_calloc(nb, sizeof(double), "cg Z sum");
+  double *ksum = gp_calloc(nb, sizeof(double), "cg number density");
+  double *mvv = gp_calloc(nb * 6, sizeof(double), "cg m v v");
+  int *zc = gp_calloc(in->n ? in->n : 1, sizeof(int), "cg contacts per grain");
+
+  /* Pair contacts per grain, for Z (wall contacts are not counted: Z is the
+   * grain-grain coordination, docs/physics.md). */
+  for (size_t c = 0; c < in->ncontacts; c++) {
+    const gp_contact *ct = &in->contacts[c];
+    if (ct->kind != GP_CONTACT_PAIR) continue;
+    zc[ct->i]++;
+    zc[ct->j]++;
+  }
+
+  cg_grain_sums(in, &K, nb, zc, out, mvv, zsum, ksum);
+
+  cg_contact_sums(in, &K, nb, out);
 
   /* Normalise by the cross-section; kinetic stress about the local mean velocity. */
   for (size_t k = 0; k < nb; k++) {

@@ -323,6 +323,42 @@ static void gp_summary_mobilised(const gp_sample *smp, size_t n, double D, gp_su
   out->n_mob_piston = pi.n;
 }
 
+/* The K_z fits of the piston stress against L (fl, fs: scratch of n
+ * entries): on the predicted sigma_T, with absolute residuals, on the
+ * measured sigma_T and on the fitted front's L; tt = tan(theta), nls the
+ * samples in the window. */
+static void summary_kz_fits(const gp_sample *smp, size_t n, const gp_params *p, double tt,
+                            size_t nls, double *fl, double *fs, gp_summary *out) {
+  const double D = p->D;
+  size_t nfit = gp_summary_fit_pairs(smp, n, fl, fs);
+  size_t nfit_used = 0;
+  for (size_t i = 0; i < nfit; i++)
+    if (fl[i] >= 2.0 * D && fs[i] > 0.0) nfit_used++;
+  out->n_fit = (int)nfit_used;
+  out->Kz_fit = out->Kz_fit_err = out->Kz_fit_meas = out->Kz_fit_meas_err = NAN;
+  out->Kz_fit_abs = out->Kz_fit_abs_err = NAN;
+  if (!(tt > 0.0)) {
+    gp_note(out, "K_z fits", "no front angle");
+  } else {
+    gp_summary_fit(out, "K_z fit", fl, fs, nfit, p, out->sigmaT_pred, 0, &out->Kz_fit,
+                   &out->Kz_fit_err);
+    gp_summary_fit(out, "K_z fit (absolute residuals)", fl, fs, nfit, p, out->sigmaT_pred, 1,
+                   &out->Kz_fit_abs, &out->Kz_fit_abs_err);
+  }
+  if (isfinite(out->sigmaT))
+    gp_summary_fit(out, "K_z fit (measured sigma_T)", fl, fs, nfit, p, out->sigmaT, 0,
+                   &out->Kz_fit_meas, &out->Kz_fit_meas_err);
+  else if (nls > 0)
+    gp_note(out, "K_z fit (measured sigma_T)", "no measured sigma_T");
+  /* The paper's recipe as written, on the straight-line front's L: pairs on
+   * its mid-interval value (docs/validation.md compares the two). */
+  out->Kz_fit_Lfit = out->Kz_fit_Lfit_err = NAN;
+  nfit = gp_fit_pairs_on(smp, n, gp_fitted_length, fl, fs);
+  if (tt > 0.0 && nfit > 0)
+    gp_summary_fit(out, "K_z fit (fitted L)", fl, fs, nfit, p, out->sigmaT_pred, 0,
+                   &out->Kz_fit_Lfit, &out->Kz_fit_Lfit_err);
+}
+
 void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
                         const gp_params *p, double nu_m, int nu_m_fallback, int n_nu_m,
                         double phi0, int n_phi0, gp_summary *out) {
@@ -420,33 +456,7 @@ void gp_summary_compute(const gp_sample *smp, const gp_profile *pr, size_t n,
   out->sigmaT_Lfit_std = gp_acc_std(&stf);
   out->n_sigmaT_Lfit = stf.n;
 
-  size_t nfit = gp_summary_fit_pairs(smp, n, fl, fs);
-  size_t nfit_used = 0;
-  for (size_t i = 0; i < nfit; i++)
-    if (fl[i] >= 2.0 * D && fs[i] > 0.0) nfit_used++;
-  out->n_fit = (int)nfit_used;
-  out->Kz_fit = out->Kz_fit_err = out->Kz_fit_meas = out->Kz_fit_meas_err = NAN;
-  out->Kz_fit_abs = out->Kz_fit_abs_err = NAN;
-  if (!(tt > 0.0)) {
-    gp_note(out, "K_z fits", "no front angle");
-  } else {
-    gp_summary_fit(out, "K_z fit", fl, fs, nfit, p, out->sigmaT_pred, 0, &out->Kz_fit,
-                   &out->Kz_fit_err);
-    gp_summary_fit(out, "K_z fit (absolute residuals)", fl, fs, nfit, p, out->sigmaT_pred, 1,
-                   &out->Kz_fit_abs, &out->Kz_fit_abs_err);
-  }
-  if (isfinite(out->sigmaT))
-    gp_summary_fit(out, "K_z fit (measured sigma_T)", fl, fs, nfit, p, out->sigmaT, 0,
-                   &out->Kz_fit_meas, &out->Kz_fit_meas_err);
-  else if (nls > 0)
-    gp_note(out, "K_z fit (measured sigma_T)", "no measured sigma_T");
-  /* The paper's recipe as written, on the straight-line front's L: pairs on
-   * its mid-interval value (docs/validation.md compares the two). */
-  out->Kz_fit_Lfit = out->Kz_fit_Lfit_err = NAN;
-  nfit = gp_fit_pairs_on(smp, n, gp_fitted_length, fl, fs);
-  if (tt > 0.0 && nfit > 0)
-    gp_summary_fit(out, "K_z fit (fitted L)", fl, fs, nfit, p, out->sigmaT_pred, 0,
-                   &out->Kz_fit_Lfit, &out->Kz_fit_Lfit_err);
+  summary_kz_fits(smp, n, p, tt, nls, fl, fs, out);
 
   out->alpha = gp_acc_mean(&al);
   out->Z = gp_acc_mean(&zz);
