@@ -1,4 +1,4 @@
-/* args.c: the one option parser of the grainpress commands (args.h). */
+/* cli/args.c: the one option parser of the grainpress commands (args.h). */
 #include "cli/args.h"
 
 #include <errno.h>

@@ -1,4 +1,4 @@
-/* args.h: the one option parser of every grainpress command (main.c
+/* cli/args.h: the one option parser of every grainpress command (main.c
  * dispatches; commands.c, inspect.c and bench.c describe their options in
  * a table and call gp_args_parse).  Options are "--name VALUE" or
  * "--name=VALUE" (flags: "--name"); every command takes --help / -h.  Every

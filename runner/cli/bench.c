@@ -1,4 +1,4 @@
-/* bench.c: `grainpress bench`, the benchmark of the force loop on the
+/* cli/bench.c: `grainpress bench`, the benchmark of the force loop on the
  * standard problem (issue 2; docs/performance.md).
  *
  * The problem: D = 5, W = 10, cell length X = 60, the densest hexagonal fill
@@ -365,6 +365,56 @@ end:
   return rc;
 }
 
+/* Sampling cost: a sampled step is a step with the contacts recorded plus
+ * gp_observer_sample; its extra time over a plain step (plain seconds),
+ * per sample, against the steps between two samples of a run (sample_ds
+ * of piston travel): *extra seconds, *share of a run's time, a sample
+ * *every steps.  Steps samples sampled steps of run's sim. */
+static gp_rc bench_sampling(gp_run *run, const gp_params *p, int64_t samples, double plain,
+                            double *extra, double *share, int64_t *every, gp_error *err) {
+  gp_sim *s = gp_run_sim(run);
+  gp_observer *obs = gp_run_observer(run);
+  gp_rc rc = GP_OK;
+  double ts = bench_now();
+  for (int64_t k = 0; k < samples && rc == GP_OK; k++) {
+    gp_sim_record_contacts(s, 1);
+    rc = gp_sim_step(s, 1, err);
+    gp_sim_record_contacts(s, 0);
+    if (rc == GP_OK) rc = gp_observer_sample(obs, s, err);
+  }
+  double per = (bench_now() - ts) / (double)samples;
+  if (rc != GP_OK) return rc;
+  *every = (int64_t)llround(gp_sim_params(s)->sample_ds /
+                            (gp_params_piston_speed(p) * gp_sim_dt(s)));
+  if (*every < 1) *every = 1;
+  *extra = per - plain;
+  *share = *extra / (*extra + (double)*every * plain);
+  return GP_OK;
+}
+
+/* The problem and the state after the timed steps, one "key: value" a
+ * line: what the bench ran, and the state hash two builds must agree on. */
+static void bench_print_state(gp_sim *s, const gp_params *p, const char *how, int64_t rebuilds,
+                              int64_t prunes, size_t n, int64_t steps) {
+  printf("problem: D=%g W=%g X=%g I=%g phi0=%.6g seed=%" PRIu64 " t_settle=%g\n", p->D, p->W,
+         p->X, p->I, p->phi0, p->seed, p->t_settle);
+  printf("settle: %s\n", how);
+  printf("piston_speed: %.12g\n", gp_params_piston_speed(p));
+  printf("skin: %.6g\n", gp_sim_params(s)->skin);
+  printf("contacts: %zu\n", gp_sim_n_contacts(s));
+  printf("rebuilds: %" PRId64 "\n", rebuilds);
+  printf("prunes: %" PRId64 "\n", prunes);
+  size_t listed, active;
+  gp_sim_pair_counts(s, &listed, &active);
+  printf("pairs_listed: %zu\npairs_active: %zu\n", listed, active);
+  printf("state_hash: %016" PRIx64 "\n", bench_state_hash(s));
+  printf("particles: %zu\n", n);
+  printf("steps: %" PRId64 "\n", steps);
+  printf("threads: %d\n", gp_sim_threads(s));
+  printf("dt: %.6g\n", gp_sim_dt(s));
+  printf("integrator: %s\n", gp_sim_params(s)->integrator);
+}
+
 int gp_cmd_bench(int argc, char **argv) {
   bench_opts o;
   int status = 1;
@@ -424,50 +474,16 @@ int gp_cmd_bench(int argc, char **argv) {
     fprintf(stderr, "grainpress bench: timed steps failed: %s\n", err.msg);
     goto end;
   }
-  /* Sampling cost (issue 3): a sampled step is a step with the contacts
-   * recorded plus gp_observer_sample; its extra time over a plain step, per
-   * sample, against the steps between two samples of a run (sample_ds of
-   * piston travel). */
   double sample_extra = 0.0, sample_share = 0.0;
   int64_t sample_every = 0;
-  if (o.samples > 0) {
-    double plain = secs / (double)o.steps;
-    gp_observer *obs = gp_run_observer(run);
-    double ts = bench_now();
-    for (int64_t k = 0; k < o.samples && rc == GP_OK; k++) {
-      gp_sim_record_contacts(s, 1);
-      rc = gp_sim_step(s, 1, &err);
-      gp_sim_record_contacts(s, 0);
-      if (rc == GP_OK) rc = gp_observer_sample(obs, s, &err);
-    }
-    double per = (bench_now() - ts) / (double)o.samples;
-    if (rc != GP_OK) {
-      fprintf(stderr, "grainpress bench: sampled steps failed: %s\n", err.msg);
-      goto end;
-    }
-    sample_every = (int64_t)llround(gp_sim_params(s)->sample_ds /
-                                    (gp_params_piston_speed(&p) * gp_sim_dt(s)));
-    if (sample_every < 1) sample_every = 1;
-    sample_extra = per - plain;
-    sample_share = sample_extra / (sample_extra + (double)sample_every * plain);
+  if (o.samples > 0 &&
+      bench_sampling(run, &p, o.samples, secs / (double)o.steps, &sample_extra, &sample_share,
+                     &sample_every, &err) != GP_OK) {
+    fprintf(stderr, "grainpress bench: sampled steps failed: %s\n", err.msg);
+    goto end;
   }
-  printf("problem: D=%g W=%g X=%g I=%g phi0=%.6g seed=%" PRIu64 " t_settle=%g\n", p.D, p.W,
-         p.X, p.I, p.phi0, p.seed, p.t_settle);
-  printf("settle: %s\n", how);
-  printf("piston_speed: %.12g\n", gp_params_piston_speed(&p));
-  printf("skin: %.6g\n", gp_sim_params(s)->skin);
-  printf("contacts: %zu\n", gp_sim_n_contacts(s));
-  printf("rebuilds: %" PRId64 "\n", gp_sim_rebuilds(s) - rebuilds0);
-  printf("prunes: %" PRId64 "\n", gp_sim_prunes(s) - prunes0);
-  size_t listed, active;
-  gp_sim_pair_counts(s, &listed, &active);
-  printf("pairs_listed: %zu\npairs_active: %zu\n", listed, active);
-  printf("state_hash: %016" PRIx64 "\n", bench_state_hash(s));
-  printf("particles: %zu\n", P.n);
-  printf("steps: %" PRId64 "\n", o.steps);
-  printf("threads: %d\n", gp_sim_threads(s));
-  printf("dt: %.6g\n", gp_sim_dt(s));
-  printf("integrator: %s\n", gp_sim_params(s)->integrator);
+  bench_print_state(s, &p, how, gp_sim_rebuilds(s) - rebuilds0, gp_sim_prunes(s) - prunes0, P.n,
+                    o.steps);
   if (solves > 0) {
     printf("cg_iterations_per_step: %.4g\n", (double)iters / (double)solves);
     printf("cg_unconverged_steps: %" PRId64 "\n", unconverged);

@@ -1,4 +1,4 @@
-/* bench.h: `grainpress bench`, the standard benchmark problem (D = 5,
+/* cli/bench.h: `grainpress bench`, the standard benchmark problem (D = 5,
  * W = 10, X = 60, densest fill, I = 0.01) timed over N piston steps.
  * See docs/performance.md for the problem, the LIGGGHTS comparison and the
  * numbers measured. */

@@ -1,6 +1,6 @@
-/* cluster.c: `grainpress slurm` and `grainpress ingest`: arguments,
- * messages, exit codes.  The work is in slurm.c (the script, sbatch) and
- * taskfile.c (assign, ingest); docs/cluster.md is the user's side. */
+/* cli/cluster.c: `grainpress slurm` and `grainpress ingest`: arguments,
+ * messages, exit codes.  The work is in cluster/slurm.c (the script,
+ * sbatch) and cluster/taskfile.c (assign, ingest); docs/cluster.md is the user's side. */
 #define _XOPEN_SOURCE 700
 #include "cli/cluster.h"
 
@@ -68,6 +68,60 @@ static const char SLURM_HELP[] =
     "Explained line by line in docs/cluster.md.\n"
     "Exit status: 0, 1 sbatch failed, 2 bad usage, 3 database error, 4 file error.\n";
 
+/* The checks of slurm's options that the parser cannot make: 0 when they
+ * hold (and *time_s the --time limit in seconds, if given), else the
+ * usage error's exit status. */
+static int slurm_check_args(const char *time_arg, long *time_s, const char *partition,
+                            long long tasks) {
+  if (time_arg) {
+    *time_s = gp_slurm_parse_time(time_arg);
+    if (*time_s < 0)
+      return gp_usage_error("slurm", "--time %s: must be [D-]HH:MM:SS (minutes, seconds 0..59)",
+                            time_arg);
+    if (*time_s <= 180)
+      return gp_usage_error("slurm", "--time %s: must be more than 00:03:00 (USR1 comes 120 s "
+                            "before the limit, up to 60 s sooner)", time_arg);
+  }
+  if (partition && strspn(partition, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                     "0123456789_.,-") != strlen(partition))
+    return gp_usage_error("slurm", "--partition %s: must be a partition name (letters, digits, "
+                          "_ . - , only)", partition);
+  if (!tasks) return gp_usage_error("slurm", "%s", "give --tasks N (the number of array tasks)");
+  return 0;
+}
+
+/* The command line, for the script's header (gp_malloc'd). */
+static char *slurm_cmdline(int argc, char **argv) {
+  size_t len = 0, cap = 64;
+  for (int i = 0; i < argc; i++) cap += strlen(argv[i]) + 1;
+  char *cmdline = gp_malloc(cap, "command line");
+  len += (size_t)snprintf(cmdline, cap, "grainpress");
+  for (int i = 0; i < argc; i++) len += (size_t)snprintf(cmdline + len, cap - len, " %s", argv[i]);
+  return cmdline;
+}
+
+/* Without --assign: the script's path (--script, else the database's
+ * name with .sbatch for .db), and a note when no job is queued. */
+static void slurm_direct_path(gp_queue *q, const char *db, const char *absdb, const char *script,
+                              char *path, size_t n) {
+  sqlite3_stmt *st = NULL;
+  int queued = 0;
+  if (gp_queue_prepare(q, "SELECT count(*) FROM jobs WHERE state = 'queued'", &st, "count",
+                       NULL) == GP_OK && sqlite3_step(st) == SQLITE_ROW)
+    queued = sqlite3_column_int(st, 0);
+  sqlite3_finalize(st);
+  if (!queued)
+    fprintf(stderr, "grainpress slurm: note: no job is queued in %s; the tasks will find "
+            "nothing to do\n", db);
+  if (script) {
+    snprintf(path, n, "%s", script);
+  } else {
+    size_t l = strlen(absdb);
+    int cut = l > 3 && !strcmp(absdb + l - 3, ".db") ? 3 : 0;
+    snprintf(path, n, "%.*s.sbatch", (int)(l - (size_t)cut), absdb);
+  }
+}
+
 int gp_cmd_slurm(int argc, char **argv) {
   const char *db = DEFAULT_DB, *time_arg = NULL, *partition = NULL, *script = NULL;
   long long tasks = 0, threads = 1;
@@ -99,20 +153,7 @@ int gp_cmd_slurm(int argc, char **argv) {
   gp_cmdline cl = {.cmd = "slurm", .help = SLURM_HELP, .opts = opts,
                    .nopts = sizeof opts / sizeof opts[0]};
   if (gp_args_done(gp_args_parse(&cl, argc, argv), &code)) return code;
-  if (time_arg) {
-    time_s = gp_slurm_parse_time(time_arg);
-    if (time_s < 0)
-      return gp_usage_error("slurm", "--time %s: must be [D-]HH:MM:SS (minutes, seconds 0..59)",
-                            time_arg);
-    if (time_s <= 180)
-      return gp_usage_error("slurm", "--time %s: must be more than 00:03:00 (USR1 comes 120 s "
-                            "before the limit, up to 60 s sooner)", time_arg);
-  }
-  if (partition && strspn(partition, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                     "0123456789_.,-") != strlen(partition))
-    return gp_usage_error("slurm", "--partition %s: must be a partition name (letters, digits, "
-                          "_ . - , only)", partition);
-  if (!tasks) return gp_usage_error("slurm", "%s", "give --tasks N (the number of array tasks)");
+  if ((code = slurm_check_args(time_arg, &time_s, partition, tasks))) return code;
   if ((code = open_existing("slurm", db, &q))) goto end;
   absdb = realpath(db, NULL);
   exe = realpath("/proc/self/exe", NULL);
@@ -137,14 +178,7 @@ int gp_cmd_slurm(int argc, char **argv) {
     code = fail("slurm", &e);
     goto end;
   }
-  /* The command line, for the script's header. */
-  {
-    size_t len = 0, cap = 64;
-    for (int i = 0; i < argc; i++) cap += strlen(argv[i]) + 1;
-    cmdline = gp_malloc(cap, "command line");
-    len += (size_t)snprintf(cmdline, cap, "grainpress");
-    for (int i = 0; i < argc; i++) len += (size_t)snprintf(cmdline + len, cap - len, " %s", argv[i]);
-  }
+  cmdline = slurm_cmdline(argc, argv);
   gp_slurm_script s = {exe, absdb, runs, NULL, (int)tasks, (int)threads, time_s, partition,
                        ckpt, lease, cmdline};
   gp_assignment as;
@@ -163,22 +197,7 @@ int gp_cmd_slurm(int argc, char **argv) {
     if (script) snprintf(path, sizeof path, "%s", script);
     else snprintf(path, sizeof path, "%s/batch%d.sbatch", runs, as.batch);
   } else {
-    sqlite3_stmt *st = NULL;
-    int queued = 0;
-    if (gp_queue_prepare(q, "SELECT count(*) FROM jobs WHERE state = 'queued'", &st, "count",
-                         NULL) == GP_OK && sqlite3_step(st) == SQLITE_ROW)
-      queued = sqlite3_column_int(st, 0);
-    sqlite3_finalize(st);
-    if (!queued)
-      fprintf(stderr, "grainpress slurm: note: no job is queued in %s; the tasks will find "
-              "nothing to do\n", db);
-    if (script) {
-      snprintf(path, sizeof path, "%s", script);
-    } else {
-      size_t l = strlen(absdb);
-      int cut = l > 3 && !strcmp(absdb + l - 3, ".db") ? 3 : 0;
-      snprintf(path, sizeof path, "%.*s.sbatch", (int)(l - (size_t)cut), absdb);
-    }
+    slurm_direct_path(q, db, absdb, script, path, sizeof path);
   }
   if (gp_slurm_write_script(&s, path, &e) != GP_OK) {
     code = fail("slurm", &e);

@@ -1,4 +1,4 @@
-/* cluster.h: the subcommands for running past one machine: `grainpress
+/* cli/cluster.h: the subcommands for running past one machine: `grainpress
  * slurm` (write, and with --submit submit, the batch script of an array
  * of workers) and `grainpress ingest` (load the results of task files into
  * the main database).  Same contract as commands.h: argv[0] is the

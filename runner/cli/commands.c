@@ -1,4 +1,4 @@
-/* commands.c: the job commands of grainpress: enqueue, cost, work, run, demo.
+/* cli/commands.c: the job commands of grainpress: enqueue, cost, work, run, demo.
  * Each parses its options with the one parser (args.c), then leaves the
  * work to jobfile.c (job files), queue.c (the database) and worker.c
  * (running jobs).  The inspection commands (query, status, show, cancel,
@@ -496,7 +496,7 @@ static const char DEMO_HELP[] =
     "workers checkpoint and stop; run the demo again to go on.\n"
     "Exit status: 0, 1 when a job failed, 2 bad input, 3 database error.\n";
 
-/* The report of the demo's sweep (report.c) into <db less .db>-report/,
+/* The report of the demo's sweep (report/) into <db less .db>-report/,
  * with a job report per job; prints where it is.  Returns its exit code. */
 static int demo_report(const char *db, const batch *b) {
   const char *sweep = b->l.n ? b->l.v[0].p.sweep : "";

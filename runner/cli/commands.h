@@ -1,4 +1,4 @@
-/* commands.h: the subcommands of `grainpress` (main.c dispatches): the job
+/* cli/commands.h: the subcommands of `grainpress` (main.c dispatches): the job
  * commands (commands.c) and the inspection commands (inspect.c).  Each
  * takes argv with argv[0] = the subcommand name, parses it with args.c,
  * prints its own errors to stderr and returns the process exit status

@@ -1,4 +1,4 @@
-/* inspect.c: the commands that read or nudge the queue without running
+/* cli/inspect.c: the commands that read or nudge the queue without running
  * jobs: query (read-only SQL), status, show, cancel, retry and summarize
  * (done jobs' summaries again from their rows), and the table printer they
  * and the demo share.  Options through args.c; the

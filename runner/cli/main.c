@@ -1,4 +1,4 @@
-/* main.c: the grainpress command: subcommand dispatch, --help, --version.
+/* cli/main.c: the grainpress command: subcommand dispatch, --help, --version.
  * The only place that decides the process's exit status (docs/cli.md). */
 #include <stdio.h>
 #include <string.h>

@@ -1,4 +1,4 @@
-/* slurm.c: the batch script, sbatch, worker ids.  The script is meant to
+/* cluster/slurm.c: the batch script, sbatch, worker ids.  The script is meant to
  * be read: every #SBATCH line has the reason for it next to it, and
  * docs/cluster.md walks through one. */
 #define _XOPEN_SOURCE 700

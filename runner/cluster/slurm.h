@@ -1,4 +1,4 @@
-/* slurm.h: grainpress under Slurm: the batch script of an array of workers
+/* cluster/slurm.h: grainpress under Slurm: the batch script of an array of workers
  * (`grainpress slurm`, docs/cluster.md explains it line by line), its
  * submission with sbatch, and the worker ids that say on which host, in
  * which array task and after how many requeues a worker ran.  Not here:

@@ -1,4 +1,4 @@
-/* taskfile.c: assign queued jobs to per-task files, ingest their results.
+/* cluster/taskfile.c: assign queued jobs to per-task files, ingest their results.
  * Both sides are plain SQL between two attached databases of one schema
  * (the same migrations made both, so their tables have the same columns in
  * the same order and SELECT * copies rows faithfully). */

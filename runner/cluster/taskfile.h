@@ -1,4 +1,4 @@
-/* taskfile.h: the pattern for a database on a network filesystem, where
+/* cluster/taskfile.h: the pattern for a database on a network filesystem, where
  * workers on several hosts must not share one SQLite file (netfs.h).
  * assign: at submit time, the queued jobs of the main database are dealt
  * out to N task files, <runs>/batch<B>-task<k>.db, small grainpress

@@ -1,4 +1,4 @@
-/* jobfile.c: job files and --set arguments to validated parameter sets.
+/* jobs/jobfile.c: job files and --set arguments to validated parameter sets.
  * The INI syntax is libinih's (comments start with ; or #, "key = value",
  * [section]); this file adds line numbers (through a counting reader),
  * duplicate detection, the section kinds and the sweep expansion.  Every

@@ -1,4 +1,4 @@
-/* jobfile.h: job files (INI, parsed with libinih) and --set arguments,
+/* jobs/jobfile.h: job files (INI, parsed with libinih) and --set arguments,
  * expanded to validated, resolved parameter sets.  Knows the engine's
  * parameter table only (gp_params_*), nothing of the database.
  *

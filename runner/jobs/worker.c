@@ -1,4 +1,4 @@
-/* worker.c: claim -> resume or start -> checkpoint cadence -> finish;
+/* jobs/worker.c: claim -> resume or start -> checkpoint cadence -> finish;
  * signals.  The job's state lives in the database and its checkpoint;
  * this process can die at any instruction and another worker picks the
  * job up from the newest checkpoint once the lease expires.

@@ -1,9 +1,9 @@
-/* worker.h: the worker loop of `grainpress work` and `grainpress run`:
+/* jobs/worker.h: the worker loop of `grainpress work` and `grainpress run`:
  * claim a job -> resume from its checkpoint or start it -> advance in
  * short chunks, heartbeat, write samples, checkpoint on the wall-clock
  * cadence and on SIGINT/SIGTERM/SIGUSR1 -> finish (summary, rows, state) -> repeat.
  * One worker is one process with one database connection; `work --jobs N`
- * forks N of them (runner/commands.c). */
+ * forks N of them (cli/commands.c). */
 #ifndef GP_RUNNER_WORKER_H
 #define GP_RUNNER_WORKER_H
 

@@ -1,4 +1,4 @@
-/* netfs.c: statfs(2) f_type -> network filesystem name.  The numbers are
+/* queue/netfs.c: statfs(2) f_type -> network filesystem name.  The numbers are
  * the filesystems' superblock magics: linux/magic.h for those in the
  * kernel (NFS, SMB/CIFS, Ceph, AFS, Coda, 9p, ...), the vendors' sources
  * for the others (Lustre LL_SUPER_MAGIC, GPFS, BeeGFS, PanFS, Quobyte).

@@ -1,4 +1,4 @@
-/* netfs.h: is a path on a network filesystem?  SQLite's WAL mode needs
+/* queue/netfs.h: is a path on a network filesystem?  SQLite's WAL mode needs
  * shared memory between every process that opens the database, so all of
  * them must be on one host (sqlite.org/wal.html), and POSIX advisory locks
  * are unreliable on many NFS servers (sqlite.org/howtocorrupt.html 2.1).

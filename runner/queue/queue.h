@@ -1,4 +1,4 @@
-/* queue.h: the job queue in SQLite.  Opening migrates the schema
+/* queue/queue.h: the job queue in SQLite.  Opening migrates the schema
  * (schema/NNN_*.sql, PRAGMA user_version); enqueue, claim, heartbeat,
  * release, fail, cancel and retry are each one short transaction; finish
  * (running -> done) runs inside the store's.

@@ -1,4 +1,4 @@
-/* sqlguard.c: the read-only authorizer of grainpress query (sqlguard.h). */
+/* queue/sqlguard.c: the read-only authorizer of grainpress query (sqlguard.h). */
 #include "queue/sqlguard.h"
 
 #include <stdio.h>

@@ -1,11 +1,11 @@
-/* sqlguard.h: keeps user SQL (grainpress query) read-only.  On top of the
+/* queue/sqlguard.h: keeps user SQL (grainpress query) read-only.  On top of the
  * read-only open, PRAGMA query_only and sqlite3_stmt_readonly, an authorizer
  * refuses at prepare time everything that is not reading: ATTACH/DETACH,
  * writes of any table (temp ones too), schema changes, transactions and
  * savepoints, pragmas outside a list of read-only ones (writable_schema
  * among those refused), and load_extension; extension loading and schema
  * writes are switched off on the connection as well (SQLITE_DBCONFIG_*).
- * Not here: running and printing the statement (commands.c). */
+ * Not here: running and printing the statement (cli/commands.c). */
 #ifndef GP_RUNNER_SQLGUARD_H
 #define GP_RUNNER_SQLGUARD_H
 

@@ -1,4 +1,4 @@
-/* store.c: samples, profiles and summaries as rows.  NaN values are
+/* queue/store.c: samples, profiles and summaries as rows.  NaN values are
  * stored as NULL (SQLite's own rule for bound NaN, made explicit here). */
 #include "queue/store.h"
 

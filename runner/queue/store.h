@@ -1,4 +1,4 @@
-/* store.h: a run's samples, profiles and summary as database rows
+/* queue/store.h: a run's samples, profiles and summary as database rows
  * (tables sample_data, profile_data, summaries of schema/001_init.sql).
  * Rows are keyed by (job, step) and written with upserts, so a run that
  * is resumed from an older checkpoint and replays samples leaves neither

@@ -277,6 +277,72 @@ static void fig4(gp_rep *r, rjob *jobs, size_t nj, const char *sweep, const char
   gp_free(D);
 }
 
+/* Figures 5-7: the sweep's descriptors against the parameter it varies
+ * (the one of D, phi0, I with the most distinct values), or why not. */
+static void sweep_descriptors(gp_rep *rep, sqlite3 *d, const char *sweep, rpoint *pt, size_t np,
+                              size_t nj, const char *source) {
+  /* which parameter varies: the one with the most distinct values (D, phi0, I) */
+  size_t ndist[3] = {0, 0, 0};
+  for (int w = 0; w < 3; w++)
+    for (size_t i = 0; i < np; i++) {
+      double xi = w == 0 ? pt[i].D : w == 1 ? pt[i].phi0 : pt[i].I;
+      int seen = 0;
+      for (size_t k = 0; k < i && !seen; k++)
+        seen = (w == 0 ? pt[k].D : w == 1 ? pt[k].phi0 : pt[k].I) == xi;
+      if (!seen) ndist[w]++;
+    }
+  int which = 0;
+  for (int w = 1; w < 3; w++)
+    if (ndist[w] > ndist[which]) which = w;
+  static const char *const PN[3] = {"D", "phi0", "I"};
+  if (ndist[which] < 2) {
+    gp_rfig *f = gp_report_fig(rep, "fig5", 100, 100, "Figures 5-7: descriptors against D, "
+                               "phi0 or I, sweep %s", sweep);
+    gp_rfig_missing(rep, f, "the %zu done job(s) of sweep %s do not vary D, phi0 or I (a sweep "
+                    "with one job, or seeds only): Figures 5-7 need two values or more", np,
+                    sweep);
+  } else {
+    for (int w = 0; w < 3; w++)
+      if (w != which && ndist[w] > 1)
+        gp_report_note(rep, "%s varies too in sweep %s (%zu values); the figure is drawn "
+                       "against %s", PN[w], sweep, ndist[w], PN[which]);
+    sweep_figure(rep, d, sweep, pt, np, which, nj, source);
+  }
+}
+
+/* The sweep's tables: its jobs and their summary rows. */
+static void sweep_tables(gp_rep *rep, sqlite3 *d, const char *sweep) {
+  gp_report_table(rep, d, "Jobs of the sweep", "SELECT id, state, D, W, phi0, I, seed, s_max, "
+                  "coalesce(mu_t_wall, mu_t) AS mu_t_wall, coalesce(mu_t_piston, mu_t) AS "
+                  "mu_t_piston, snapshot_s, (SELECT count(*) FROM sample_data s WHERE s.job_id "
+                  "= jobs.id) AS samples FROM jobs WHERE sweep = ?1 ORDER BY id", 0, sweep, 0);
+  gp_report_table(rep, d, "Summary (view summary)", "SELECT job_id, D, W, phi0, I, nu_m, "
+                  "phi0_measured, theta_deg, theta_std, Ls_slope, Ls_predicted, Ky, Ky_std, Kz, "
+                  "Kz_std, Kz_fit, Kz_fit_err, sigmaT, sigmaT_std, sigmaT_pred, alpha, Z, "
+                  "max_overlap, n_samples FROM summary WHERE sweep = ?1 ORDER BY D, phi0, I, "
+                  "job_id", 0, sweep, 0);
+}
+
+/* With --with-jobs: each done job's report in out/job-ID/ and a link to
+ * it; returns code raised to the worst of their exit statuses. */
+static int sweep_job_reports(gp_rep *rep, const char *db, const char *out, const rpoint *pt,
+                             size_t np, int code) {
+  fputs("<div>\n<h2>Job reports</h2>\n<ul>\n", rep->html);
+  for (size_t i = 0; i < np; i++) {
+    char sub[2300], idx[2400];
+    snprintf(sub, sizeof sub, "%s/job-%lld", out, (long long)pt[i].id);
+    int c = gp_report_job(db, pt[i].id, sub);
+    if (c > code) code = c;
+    snprintf(idx, sizeof idx, "%s/index.html", sub);
+    struct stat sb;
+    if (stat(idx, &sb) == 0)
+      fprintf(rep->html, "<li><a href=\"job-%lld/index.html\">job %lld</a>: Figures 3 and 1"
+              "</li>\n", (long long)pt[i].id, (long long)pt[i].id);
+  }
+  fputs("</ul>\n</div>\n", rep->html);
+  return code;
+}
+
 /* The sweep report (report --sweep). */
 int gp_report_sweep(const char *db, const char *sweep, const char *out, int with_jobs) {
   gp_queue *q = NULL;
@@ -351,62 +417,13 @@ int gp_report_sweep(const char *db, const char *sweep, const char *out, int with
   began = 1;
   char source[4200];
   snprintf(source, sizeof source, "sweep %.100s of %.4000s", sweep, db);
-  /* which parameter varies: the one with the most distinct values (D, phi0, I) */
-  size_t ndist[3] = {0, 0, 0};
-  for (int w = 0; w < 3; w++)
-    for (size_t i = 0; i < np; i++) {
-      double xi = w == 0 ? pt[i].D : w == 1 ? pt[i].phi0 : pt[i].I;
-      int seen = 0;
-      for (size_t k = 0; k < i && !seen; k++)
-        seen = (w == 0 ? pt[k].D : w == 1 ? pt[k].phi0 : pt[k].I) == xi;
-      if (!seen) ndist[w]++;
-    }
-  int which = 0;
-  for (int w = 1; w < 3; w++)
-    if (ndist[w] > ndist[which]) which = w;
-  static const char *const PN[3] = {"D", "phi0", "I"};
-  if (ndist[which] < 2) {
-    gp_rfig *f = gp_report_fig(&rep, "fig5", 100, 100, "Figures 5-7: descriptors against D, "
-                               "phi0 or I, sweep %s", sweep);
-    gp_rfig_missing(&rep, f, "the %zu done job(s) of sweep %s do not vary D, phi0 or I (a sweep "
-                    "with one job, or seeds only): Figures 5-7 need two values or more", np,
-                    sweep);
-  } else {
-    for (int w = 0; w < 3; w++)
-      if (w != which && ndist[w] > 1)
-        gp_report_note(&rep, "%s varies too in sweep %s (%zu values); the figure is drawn "
-                       "against %s", PN[w], sweep, ndist[w], PN[which]);
-    sweep_figure(&rep, d, sweep, pt, np, which, nj, source);
-  }
+  sweep_descriptors(&rep, d, sweep, pt, np, nj, source);
   fig4(&rep, jobs, nj, sweep, source);
-  /* tables */
-  gp_report_table(&rep, d, "Jobs of the sweep", "SELECT id, state, D, W, phi0, I, seed, s_max, "
-                  "coalesce(mu_t_wall, mu_t) AS mu_t_wall, coalesce(mu_t_piston, mu_t) AS "
-                  "mu_t_piston, snapshot_s, (SELECT count(*) FROM sample_data s WHERE s.job_id "
-                  "= jobs.id) AS samples FROM jobs WHERE sweep = ?1 ORDER BY id", 0, sweep, 0);
-  gp_report_table(&rep, d, "Summary (view summary)", "SELECT job_id, D, W, phi0, I, nu_m, "
-                  "phi0_measured, theta_deg, theta_std, Ls_slope, Ls_predicted, Ky, Ky_std, Kz, "
-                  "Kz_std, Kz_fit, Kz_fit_err, sigmaT, sigmaT_std, sigmaT_pred, alpha, Z, "
-                  "max_overlap, n_samples FROM summary WHERE sweep = ?1 ORDER BY D, phi0, I, "
-                  "job_id", 0, sweep, 0);
+  sweep_tables(&rep, d, sweep);
   /* the walls' page, when the sweep's jobs set their friction */
   int wc = gp_report_walls(d, sweep, out, source, rep.html);
   if (wc > code) code = wc;
-  if (with_jobs) {
-    fputs("<div>\n<h2>Job reports</h2>\n<ul>\n", rep.html);
-    for (size_t i = 0; i < np; i++) {
-      char sub[2300], idx[2400];
-      snprintf(sub, sizeof sub, "%s/job-%lld", out, (long long)pt[i].id);
-      int c = gp_report_job(db, pt[i].id, sub);
-      if (c > code) code = c;
-      snprintf(idx, sizeof idx, "%s/index.html", sub);
-      struct stat sb;
-      if (stat(idx, &sb) == 0)
-        fprintf(rep.html, "<li><a href=\"job-%lld/index.html\">job %lld</a>: Figures 3 and 1"
-                "</li>\n", (long long)pt[i].id, (long long)pt[i].id);
-    }
-    fputs("</ul>\n</div>\n", rep.html);
-  }
+  if (with_jobs) code = sweep_job_reports(&rep, db, out, pt, np, code);
   if (gp_report_draw(&rep)) code = code > GP_EXIT_FAIL ? code : GP_EXIT_FAIL;
   char title[300];
   snprintf(title, sizeof title, "grainpress report: sweep %s (%zu of %zu jobs done)", sweep, np,

@@ -1,5 +1,5 @@
-/* report_fig.c: the files of a report: data files, gnuplot scripts, the
- * pictures gnuplot draws from them, index.html (report_fig.h).  A user can
+/* report/page.c: the files of a report: data files, gnuplot scripts, the
+ * pictures gnuplot draws from them, index.html (page.h).  A user can
  * restyle any figure by editing NAME.gp and running `gnuplot NAME.gp` in
  * the report's folder. */
 #define _XOPEN_SOURCE 700

@@ -1,8 +1,9 @@
-/* report_fig.h: the files of one report (grainpress report, report.c):
- * each figure as NAME.dat (the numbers it shows), NAME.gp (the gnuplot
+/* report/page.h: the files of one report (grainpress report: fig_job.c,
+ * fig_sweep.c, walls.c): each figure as NAME.dat (the numbers it shows), NAME.gp (the gnuplot
  * script that reads NAME.dat and writes NAME.png and NAME.svg), the two
  * pictures, and index.html showing them with the tables.  This module
- * knows files, gnuplot and HTML; what a figure shows is report.c's. */
+ * knows files, gnuplot and HTML; what a figure shows is fig_job.c's,
+ * fig_sweep.c's and walls.c's. */
 #ifndef GP_RUNNER_REPORT_FIG_H
 #define GP_RUNNER_REPORT_FIG_H
 

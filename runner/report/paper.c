@@ -1,4 +1,4 @@
-/* paper.c: the paper's table from a results database (`grainpress report
+/* report/paper.c: the paper's table from a results database (`grainpress report
  * --paper`): for each of the paper's results, its value, this database's
  * value over the jobs that measure it (mean +- std across jobs, which are
  * seeds where the parameters repeat), the jobs' own within-run scatter, and
@@ -6,7 +6,7 @@
  * contact and coarse-graining parameter at its default, the explicit
  * integrator at its default dt, free wall spin (the probes of the model
  * are left out), and a plug that reached the paper's window.  Not here: the
- * figures (report.c), the SQL views (schema/). */
+ * figures (fig_job.c, fig_sweep.c), the SQL views (schema/). */
 #define _POSIX_C_SOURCE 200809L /* open_memstream, fsync */
 #include "report/paper.h"
 

@@ -1,4 +1,4 @@
-/* paper.h: the paper's table from a results database (`grainpress report
+/* report/paper.h: the paper's table from a results database (`grainpress report
  * --paper`, docs/cli.md "report"; the rows and their rules:
  * docs/validation.md "The table"). */
 #ifndef GP_RUNNER_PAPER_H

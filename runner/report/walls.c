@@ -1,4 +1,4 @@
-/* report_walls.c: the walls' page of a sweep report (report_walls.h).  Each
+/* report/walls.c: the walls' page of a sweep report (walls.h).  Each
  * figure against the walls' sliding friction, mu_w = mu_t_wall for the
  * plates (the wall of the model, docs/physics.md "The model with a wall
  * friction") and mu_t_piston for the piston:

@@ -1,11 +1,11 @@
-/* report_walls.h: the walls' page of a sweep report (grainpress report
+/* report/walls.h: the walls' page of a sweep report (grainpress report
  * --sweep, docs/cli.md "report"): for a sweep whose jobs set the walls'
  * sliding friction (mu_t_wall, mu_t_piston), what a smoother boundary does
  * to the plug, against the walls' friction, drawn from the summary view
  * and the samples into DIR/walls/ (its own index.html, figures walls1 ..
  * walls5), with the rough-wall jobs of the same cell from any sweep as the
- * reference.  Not here: the paper's figures (report.c), files and gnuplot
- * (report_fig.c). */
+ * reference.  Not here: the paper's figures (fig_job.c, fig_sweep.c),
+ * files and gnuplot (page.c). */
 #ifndef GP_RUNNER_REPORT_WALLS_H
 #define GP_RUNNER_REPORT_WALLS_H
 

@@ -1,4 +1,4 @@
-/* files.c: small filesystem helpers the runner shares (files.h). */
+/* util/files.c: small filesystem helpers the runner shares (files.h). */
 #define _POSIX_C_SOURCE 200809L
 
 #include "util/files.h"

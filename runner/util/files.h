@@ -1,4 +1,4 @@
-/* files.h: small filesystem helpers the runner shares (worker, bench). */
+/* util/files.h: small filesystem helpers the runner shares (worker, bench). */
 #ifndef GP_RUNNER_FILES_H
 #define GP_RUNNER_FILES_H
 

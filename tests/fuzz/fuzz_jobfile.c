@@ -1,4 +1,4 @@
-/* fuzz_jobfile.c: the job-file parser (runner/jobfile.c, libinih underneath)
+/* fuzz_jobfile.c: the job-file parser (runner/jobs/jobfile.c, libinih underneath)
  * on arbitrary bytes: it must return GP_OK or an error naming the file,
  * never crash, leak or read out of bounds; on error nothing is appended. */
 #include "fuzz_util.h"

@@ -1,4 +1,4 @@
-/* test_bench.c: `grainpress bench` (runner/bench.c) end to end, on a short
+/* test_bench.c: `grainpress bench` (runner/cli/bench.c) end to end, on a short
  * settle: usage errors exit 2 with a message, the report has every key and
  * a rate that is particles * steps / seconds, the settled-state cache is
  * written, reused and bitwise the state a fresh settle gives, and the
