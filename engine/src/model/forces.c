@@ -593,6 +593,59 @@ GP_HOT_INLINE void wall_blocks(gp_sim *s, const gp_law *law, const double wall_m
   }
 }
 
+/* Grain i's sum over its pair ends e0..e1-1 of the list, in list order:
+ * every end, the open pairs' zero (x + 0 is x: the sums start at +0). */
+GP_HOT_INLINE void grain_end_sums(const double (*restrict ef)[6], uint32_t e0, uint32_t e1,
+                                  double *fi, double *ti) {
+  double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0;
+  for (uint32_t e = e0; e < e1; e++) {
+    const double *c = ef[e];
+    f0 += c[0];
+    f1 += c[1];
+    f2 += c[2];
+    t0 += c[3];
+    t1 += c[4];
+    t2 += c[5];
+  }
+  fi[0] = f0;
+  fi[1] = f1;
+  fi[2] = f2;
+  ti[0] = t0;
+  ti[1] = t1;
+  ti[2] = t2;
+}
+
+/* The health test, the chunk's at once: isfinite(a) as |a| <= DBL_MAX
+ * (false for NaN), & for &&, over the flat positions and forces, then
+ * the walls; the grain only when one fails.  Grains c0..c1-1, their
+ * forces fc[0..]; the first bad grain goes to tb->bad, the escaped ones
+ * under health = warn to tb->nout. */
+GP_HOT_INLINE void chunk_health(const double (*restrict x)[3], double (*fc)[3], size_t c0,
+                                size_t c1, double xp, double X, double D, int warn,
+                                gp_tbuf *tb) {
+  const size_t ng = c1 - c0;
+  const double *restrict xq = x[c0], *restrict fq = fc[0];
+  int ok = 1, in = 1;
+  for (size_t q = 0; q < 3 * ng; q++) ok &= (fabs(xq[q]) <= DBL_MAX) & (fabs(fq[q]) <= DBL_MAX);
+  for (size_t i = c0; i < c1; i++)
+    in &= (x[i][2] > 0) & (x[i][2] < D) & (x[i][0] > xp) & (x[i][0] < X);
+  if (!in && warn) /* health = warn: an escaped grain is counted, not failed */
+    for (size_t i = c0; i < c1; i++)
+      tb->nout += !((x[i][2] > 0) & (x[i][2] < D) & (x[i][0] > xp) & (x[i][0] < X));
+  if (!(ok & (in | warn)) && tb->bad < 0)
+    for (size_t i = c0; i < c1; i++) {
+      const double *fi = fc[i - c0];
+      const int fin = (fabs(x[i][0]) <= DBL_MAX) & (fabs(x[i][1]) <= DBL_MAX) &
+                      (fabs(x[i][2]) <= DBL_MAX) & (fabs(fi[0]) <= DBL_MAX) &
+                      (fabs(fi[1]) <= DBL_MAX) & (fabs(fi[2]) <= DBL_MAX);
+      const int ini = (x[i][2] > 0) & (x[i][2] < D) & (x[i][0] > xp) & (x[i][0] < X);
+      if (!(fin & (ini | warn))) {
+        tb->bad = (long)i;
+        break;
+      }
+    }
+}
+
 /* Step 3 (after the barrier), the per-grain pass over this thread's share
  * of the grains (gp_share, the step loop's drift has the same): each
  * grain's touching pairs summed in list order, the plate, piston and far-wall
@@ -636,23 +689,7 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, const double wall_m
           memset(stq[i], 0, sizeof stq[i]);
         }
       } else {
-        /* every end, the open pairs' zero (x + 0 is x: the sums start at +0) */
-        double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0;
-        for (uint32_t e = gstart[i]; e < gstart[i + 1]; e++) {
-          const double *c = ef[e];
-          f0 += c[0];
-          f1 += c[1];
-          f2 += c[2];
-          t0 += c[3];
-          t1 += c[4];
-          t2 += c[5];
-        }
-        fi[0] = f0;
-        fi[1] = f1;
-        fi[2] = f2;
-        ti[0] = t0;
-        ti[1] = t1;
-        ti[2] = t2;
+        grain_end_sums(ef, gstart[i], gstart[i + 1], fi, ti);
       }
       /* the radius min(r, rcap) of the growth phase (r itself once it is over) */
       const double ri = r[i] < rcap ? r[i] : rcap;
@@ -695,29 +732,7 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, const double wall_m
     if (step_end && !s->implicit)
       gp_kick_chunk(s->v[c0], s->w[c0], fc[0], tc[0], s->inv_m + c0, s->inv_I + c0, ng,
                     0.5 * s->dt);
-    /* The health test, the chunk's at once: isfinite(a) as |a| <= DBL_MAX
-     * (false for NaN), & for &&, over the flat positions and forces, then
-     * the walls; the grain only when one fails. */
-    const double *restrict xq = x[c0], *restrict fq = fc[0];
-    int ok = 1, in = 1;
-    for (size_t q = 0; q < 3 * ng; q++) ok &= (fabs(xq[q]) <= DBL_MAX) & (fabs(fq[q]) <= DBL_MAX);
-    for (size_t i = c0; i < c1; i++)
-      in &= (x[i][2] > 0) & (x[i][2] < D) & (x[i][0] > xp) & (x[i][0] < X);
-    if (!in && warn) /* health = warn: an escaped grain is counted, not failed */
-      for (size_t i = c0; i < c1; i++)
-        tb->nout += !((x[i][2] > 0) & (x[i][2] < D) & (x[i][0] > xp) & (x[i][0] < X));
-    if (!(ok & (in | warn)) && tb->bad < 0)
-      for (size_t i = c0; i < c1; i++) {
-        const double *fi = fc[i - c0];
-        const int fin = (fabs(x[i][0]) <= DBL_MAX) & (fabs(x[i][1]) <= DBL_MAX) &
-                        (fabs(x[i][2]) <= DBL_MAX) & (fabs(fi[0]) <= DBL_MAX) &
-                        (fabs(fi[1]) <= DBL_MAX) & (fabs(fi[2]) <= DBL_MAX);
-        const int ini = (x[i][2] > 0) & (x[i][2] < D) & (x[i][0] > xp) & (x[i][0] < X);
-        if (!(fin & (ini | warn))) {
-          tb->bad = (long)i;
-          break;
-        }
-      }
+    chunk_health(x, fc, c0, c1, xp, X, D, warn, tb);
   }
 #pragma omp barrier
 }
