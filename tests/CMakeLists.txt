@@ -29,7 +29,7 @@ function(gp_add_test_program area src)
   endif()
 endfunction()
 
-foreach(area engine runner smoke)
+foreach(area engine runner smoke lint)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/test_*.c
                                    ${CMAKE_CURRENT_SOURCE_DIR}/${area}/long_*.c)
   foreach(src ${srcs})
