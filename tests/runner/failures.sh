@@ -23,15 +23,11 @@ events() { # DB ID: the job's events, in order
            ORDER BY id)"
 }
 last_error() { q "$1" "SELECT last_error FROM jobs WHERE id = $2" >"$3"; } # DB ID FILE
-lease_over() { # DB ID: the job has no lease, or it has run out
-  [ "$(q "$1" "SELECT coalesce(lease_expires, 0) < (julianday('now') - 2440587.5) * 86400.0
-               FROM jobs WHERE id = $2")" = 1 ]
-}
 
 # The worker after the fault: it fails job 1 (or gives it up) and runs job 2.
 last_worker() { # NAME DB EXIT ERROR_REGEX EVENTS
   local name=$1 db=$2
-  wait_for 30 lease_over "$db" 1
+  await "$name: job 1's lease is given back or has run out" 300 lease_over "$db" 1
   "$G" work --db "$db" --until-empty --lease $LEASE 2>"$name.last.log"
   check_eq "$name: the last worker's exit status" "$?" "$3"
   check "$name: job 1 failed" state_is "$db" 1 failed
@@ -71,7 +67,8 @@ cd ..
 mkdir dying && cd dying || exit 1
 add d.db
 for k in 1 2 3 4 5; do
-  wait_for 30 lease_over d.db 1 # else this worker would claim job 2 (job 1 is leased)
+  # else this worker would claim job 2 (job 1 is leased)
+  await "dying: job 1's lease has run out before attempt $k" 300 lease_over d.db 1
   GP_FAULT=ckpt-kill:1 "$G" work --db d.db --until-empty --lease $LEASE --checkpoint-every 0 \
     2>"d.$k.log"
   check_eq "dying: attempt $k died of SIGKILL" "$?" 137

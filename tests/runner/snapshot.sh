@@ -87,7 +87,7 @@ ck_step=$(h5dump -a /grainpress/state/step j.runs/job-1/checkpoint.h5 2>/dev/nul
 f1=$(values $F /particles/grains/position/step | head -1)
 check "A's newest checkpoint (step $ck_step) is before frame 1 (step $f1)" \
   test -n "$ck_step" -a "${ck_step:-0}" -lt "${f1:-0}"
-sleep 2.5 # A's lease expires
+await "A's lease has run out" 300 lease_over j.db 1
 "$G" work --db j.db --until-empty 2>b.log
 check_eq "job done after the take-over" "$(q j.db "SELECT state FROM jobs WHERE id = 1")" done
 check_match "B resumed from the checkpoint" b.log "job 1: resuming from checkpoint.h5 at step $ck_step"
@@ -115,7 +115,7 @@ a=$!
 check_eq "damaged: worker A died of SIGKILL" "$?" 137
 size=$(stat -c %s $F)
 truncate -s $((size / 2)) $F
-sleep 2.5
+await "damaged: A's lease has run out" 300 lease_over j.db 1
 "$G" work --db j.db --until-empty 2>b.log
 check_eq "damaged: job done" "$(q j.db "SELECT state FROM jobs WHERE id = 1")" done
 check "damaged: the cut file moved aside" test -e $F.refused
