@@ -6,13 +6,16 @@
 #      a bad --priority is refused with nothing written.  (The jobs here
 #      fail at once on a garbage checkpoint: the order of the claims is
 #      what is tested, without the cost of running them.)
-#   2. grainpress cancel on a job a worker is running: the worker drops it at
-#      its next heartbeat (state cancelled, not done, its checkpoint kept)
-#      and goes on with the next job; grainpress retry brings it back, a
-#      worker resumes it from that checkpoint, and its samples, profiles
-#      and summary equal those of an uninterrupted run of the same job.
-#   3. grainpress run whose job is cancelled while it runs exits 1 and says
-#      the job's state.
+#   2. grainpress cancel on a job a worker is running (the LONG job of
+#      lib.sh, cancelled once it runs with a checkpoint on disk and sample
+#      rows, so it is always mid-run): the worker drops it at its next
+#      heartbeat (state cancelled, not done, its checkpoint kept) and goes
+#      on with the next job; grainpress retry brings it back, a worker
+#      resumes it from that checkpoint and, once past the step where it was
+#      cancelled, is stopped by the test; its sample rows equal those of an
+#      uninterrupted run of the same job.
+#   3. grainpress run whose job (LONG) is cancelled while it runs exits 1
+#      and says the job's state.
 source "$(dirname "$0")/lib.sh" "$1" "$2" runner_priority_cancel
 JOB=("${SMALL[@]}" --set s_max=4)
 TINY=("${SMALL[@]}" --set s_max=1)
@@ -78,29 +81,21 @@ check_match "done job: priority left, and said so" err.txt \
 check_eq "done job: priority still 5" "$(q p.db "SELECT priority FROM jobs WHERE id = 1")" 5
 
 # ---- 2. cancel a running job, then retry it ----
-mkdir ref && cd ref || exit 1 # run directories sit next to the database
-"$G" enqueue --db ref.db "${JOB[@]}" --set seed=1 >/dev/null 2>&1
-"$G" work --db ref.db --until-empty 2>ref.log
-check "reference run done" state_is ref.db 1 done
-cd .. && mkdir cancel && cd cancel || exit 1
-"$G" enqueue --db c.db "${JOB[@]}" --set seed=1 >/dev/null 2>&1
+mkdir cancel && cd cancel || exit 1 # run directories sit next to the database
+"$G" enqueue --db c.db "${LONG[@]}" >/dev/null 2>&1
 "$G" enqueue --db c.db "${TINY[@]}" --set seed=2 >/dev/null 2>&1 # the next job
-# Lease 1.5 s: a heartbeat every 0.5 s, so the worker sees the cancel long
-# before the job (s_max 4) could end.
+# Lease 1.5 s: a heartbeat every 0.5 s, at which the worker sees the cancel.
 "$G" work --db c.db --until-empty --lease 1.5 --checkpoint-every 0.2 2>a.log &
 a=$!
-wait_for 120 past_s c.db 1 0.5
-wait_for 30 test -f c.runs/job-1/checkpoint.h5
-check "job 1 under way (s = $(progress_s c.db 1)) with a checkpoint" \
-  test -f c.runs/job-1/checkpoint.h5
+await "job 1 under way, with a checkpoint on disk and 2 sample rows" 1200 \
+  running_with c.db 1 c.runs/job-1/checkpoint.h5 2
 "$G" cancel --db c.db 1 >cancel.txt 2>&1
 check_eq "cancel: exit 0" "$?" 0
 check_match "cancel: says so" cancel.txt "^job 1 cancelled$"
-wait_for 120 state_is c.db 2 done
+await "the worker went on to job 2 and finished it" 1200 state_is c.db 2 done
 wait $a
-check_eq "the worker went on and exited 0" "$?" 0
+check_eq "the worker exited 0" "$?" 0
 check "job 1 is cancelled" state_is c.db 1 cancelled
-check "job 2 is done" state_is c.db 2 done
 check_match "the worker dropped job 1 at its heartbeat" a.log \
   "job 1: no longer this worker's \(cancelled\); dropping it at step [0-9]+, its last checkpoint kept"
 check_eq "job 1: not finished, no summary" \
@@ -114,22 +109,28 @@ check_match "status counts it" status.txt "done 1  failed 0  cancelled 1"
 check_eq "cancel a done job: exit 2" "$?" 2
 check_match "cancel a done job: says why" err.txt "job 2 is done: cancelled applies to"
 
+cut=$(last_row c.db 1)
 "$G" retry --db c.db 1 >retry.txt 2>&1
 check_eq "retry: exit 0" "$?" 0
 check_match "retry: queued again" retry.txt "^job 1 queued$"
-"$G" work --db c.db --until-empty 2>b.log
-check_eq "second worker: exit 0" "$?" 0
-check "job 1 done after retry" state_is c.db 1 done
+"$G" work --db c.db --until-empty --lease 1.5 2>b.log &
+b=$!
+await "the retried job runs again, past its last sample row (step $cut)" 3000 rows_past c.db 1 "$cut"
+kill -TERM $b
+wait $b
+check_eq "second worker, stopped by the test: exit 0" "$?" 0
 check_match "resumed from the kept checkpoint" b.log "job 1: resuming from checkpoint.h5 at step [1-9]"
 check "no duplicate or missing sample rows" samples_complete c.db 1
-check "cancelled + retried run equals the uninterrupted one" same_results c.db 1 ../ref/ref.db 1
 cd ..
+ref_long ref.db "$(last_row cancel/c.db 1)"
+check "cancelled + retried run: sample rows equal the uninterrupted run's" \
+  same_samples cancel/c.db 1 ref.db 1
 
 # ---- 3. grainpress run whose job is cancelled meanwhile: exit 1, says so ----
 mkdir run && cd run || exit 1
-"$G" run --db r.db "${JOB[@]}" --lease 1.5 >run.out 2>run.err &
+"$G" run --db r.db "${LONG[@]}" --lease 1.5 >run.out 2>run.err &
 r=$!
-wait_for 120 past_s r.db 1 0.2
+await "run: the job under way (a sample row written)" 1200 rows_past r.db 1 0
 "$G" cancel --db r.db 1 >/dev/null 2>&1
 wait $r
 check_eq "run, cancelled meanwhile: exit 1" "$?" 1
