@@ -7,7 +7,9 @@
 #           tmpfs, so the third or fourth checkpoint (tmp + newest + .prev)
 #           no longer fits; B puts the database on a 2 MB tmpfs (its run
 #           directory linked out to the normal disk) and fills that tmpfs
-#           with a file once the job is under way.
+#           with a file once the job runs with a checkpoint on disk and
+#           sample rows written (B's job is the LONG one of lib.sh, so it
+#           is always mid-run then).
 #   inject  (no mount): A uses GP_FAULT=ckpt-nospace:4 (the 4th checkpoint
 #           save fails with ENOSPC before it writes); B uses GP_FAULT=db-full:2
 #           (after the 2nd checkpoint the database may not grow by another
@@ -20,14 +22,18 @@
 # or in B, if even the release cannot be written, running with a lease that
 # runs out), not done, not failed; PRAGMA integrity_check is ok; no
 # checkpoint.h5.tmp is left.  After space is freed, a worker resumes the job
-# from its previous checkpoint and finishes it with samples, profiles and
-# summary bitwise equal to the uninterrupted run.  The test never passes
-# without filling a disk one way or the other.
+# from its previous checkpoint; in A it finishes it with samples, profiles
+# and summary bitwise equal to the uninterrupted run; in B the test stops it
+# (SIGTERM) once it has gone past the step where the disk filled, and its
+# sample rows equal an uninterrupted run's.  (A's fault comes at the third
+# or fourth checkpoint, a few hundred steps in however fast the machine:
+# chunks start at 50 steps, at most double, and each one is checkpointed.)
+# The test never passes without filling a disk one way or the other.
 source "$(dirname "$0")/lib.sh" "$1" "$2" runner_stress_disk
 JOB=("${SMALL[@]}" --set s_max=4)
 MOUNTS=()
 cleanup() { for m in "${MOUNTS[@]}"; do umount "$m" 2>/dev/null; done; }
-trap cleanup EXIT
+on_exit cleanup
 try_mount() { # DIR SIZE
   mkdir -p "$1" && [ "$(id -u)" = 0 ] && mount -t tmpfs -o "size=$2" tmpfs "$1" 2>/dev/null &&
     MOUNTS+=("$PWD/$1")
@@ -41,8 +47,6 @@ say "note: mode $MODE"
 "$G" work --db ref.db --until-empty 2>ref.log
 check_eq "reference run done" "$(q ref.db "SELECT state FROM jobs WHERE id = 1")" done
 
-lease_over() { [ "$(q "$1" "SELECT coalesce(lease_expires, 0) < (julianday('now') - 2440587.5) * 86400.0
-                             FROM jobs WHERE id = 1")" = 1 ]; }
 after_full() { # NAME DB RUNDIR EXIT_LOG: the checks once the worker has stopped
   local name=$1 db=$2 rd=$3 log=$4
   check_eq "$name: integrity_check" "$(q "$db" "PRAGMA integrity_check")" ok
@@ -61,7 +65,7 @@ after_full() { # NAME DB RUNDIR EXIT_LOG: the checks once the worker has stopped
 }
 resume() { # NAME DB
   local name=$1 db=$2
-  wait_for 30 lease_over "$db"
+  await "$name: the lease is given back or has run out" 300 lease_over "$db" 1
   "$G" work --db "$db" --until-empty --lease 3 2>"$name.resume.log"
   check_eq "$name: after space is freed, the worker exits 0" "$?" 0
   check_match "$name: it resumed from the previous checkpoint" "$name.resume.log" \
@@ -70,6 +74,21 @@ resume() { # NAME DB
   check "$name: no duplicate or missing sample rows" samples_complete "$db" 1
   check "$name: samples, profiles and summary equal the uninterrupted run" \
     same_results "$db" 1 "$PWD/ref.db" 1
+}
+resume_long() { # NAME DB: the same for the LONG job, stopped by the test
+  local name=$1 db=$2 cut w
+  await "$name: the lease is given back or has run out" 300 lease_over "$db" 1
+  cut=$(last_row "$db" 1)
+  "$G" work --db "$db" --until-empty --lease 1.5 2>"$name.resume.log" &
+  w=$!
+  await "$name: after space is freed, the job runs again, past its last sample row ($cut)" 3000 \
+    rows_past "$db" 1 "$cut"
+  kill -TERM $w
+  wait $w
+  check_eq "$name: the worker, stopped by the test, exits 0" "$?" 0
+  check_match "$name: it resumed from the previous checkpoint" "$name.resume.log" \
+    "job 1: resuming from checkpoint.h5"
+  check "$name: no duplicate or missing sample rows" samples_complete "$db" 1
 }
 
 # ---- A. full during a checkpoint write ----
@@ -104,16 +123,16 @@ mkdir -p B/fs B/runs
 if [ $MODE = tmpfs ]; then
   try_mount B/fs 2m || { say "FAIL B: mount"; FAILS=$((FAILS + 1)); }
   ln -s "$PWD/B/runs" B/fs/b.runs # the run directory on the normal disk
-  "$G" enqueue --db B/fs/b.db "${JOB[@]}" >/dev/null 2>&1
+  "$G" enqueue --db B/fs/b.db "${LONG[@]}" >/dev/null 2>&1
   "$G" work --db B/fs/b.db --until-empty --lease 1.5 --checkpoint-every 0.5 2>B.log &
   w=$!
-  wait_for 60 test -f B/runs/job-1/checkpoint.h5
-  wait_for 60 past_s B/fs/b.db 1 1
+  await "B: the job runs, with a checkpoint on disk and 2 sample rows" 1200 \
+    running_with B/fs/b.db 1 B/runs/job-1/checkpoint.h5 2
   dd if=/dev/zero of=B/fs/filler bs=4k 2>/dev/null # until the tmpfs is full
   wait $w
   rc=$?
 else
-  "$G" enqueue --db B/fs/b.db "${JOB[@]}" >/dev/null 2>&1
+  "$G" enqueue --db B/fs/b.db "${LONG[@]}" >/dev/null 2>&1
   ln -s "$PWD/B/runs" B/fs/b.runs
   GP_FAULT=db-full:2 "$G" work --db B/fs/b.db --until-empty --lease 1.5 --checkpoint-every 0 \
     2>B.log
@@ -124,5 +143,7 @@ check_match "B: the message names the database and says there is no space" B.log
   "grainpress: database [^ ]*B/fs/b\.db: [^:]+: database or disk is full \(no space left on the device\)"
 rm -f B/fs/filler
 after_full B B/fs/b.db B/runs/job-1 B.log
-resume B B/fs/b.db
+resume_long B B/fs/b.db
+ref_long ref_long.db "$(last_row B/fs/b.db 1)"
+check "B: sample rows equal the uninterrupted run's" same_samples B/fs/b.db 1 ref_long.db 1
 finish
