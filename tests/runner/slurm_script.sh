@@ -5,12 +5,13 @@
 # --signal=B:USR1@120 sends before the time limit) reaches the worker
 # through the exec and is handled like SIGTERM: checkpoint, give the job
 # back, exit 0; the worker id carries the host, the array job and task and
-# the restart count; the next task resumes the job to the very result of an
-# uninterrupted run.  --submit without sbatch on PATH fails clearly.
+# the restart count; the next task resumes the job, and its sample rows
+# equal those of an uninterrupted run.  The job is LONG (lib.sh): USR1 is
+# sent once it runs and has written sample rows, so it always lands
+# mid-run, and the next task is stopped the same way once past that step.
+# --submit without sbatch on PATH fails clearly.
 source "$(dirname "$0")/lib.sh" "$1" "$2" runner_slurm_script
-# s_max 12: a few seconds of an idle core, so USR1 lands mid-job (s_max 4
-# finished in about 1 s on an idle machine, before the signal)
-JOB=("${SMALL[@]}" --set s_max=12)
+JOB=("${LONG[@]}")
 
 "$G" slurm --help >help.out
 check_eq "--help exit status" "$?" 0
@@ -37,8 +38,6 @@ check_eq "a database that does not exist: exit 3" "$?" 3
 check "and none is created" test ! -e missing.db
 
 "$G" enqueue --db s.db "${JOB[@]}" >/dev/null 2>&1
-mkdir ref && (cd ref && "$G" enqueue --db ref.db "${JOB[@]}" >/dev/null 2>&1 &&
-  "$G" work --db ref.db --until-empty 2>ref.log)
 "$G" slurm --db s.db --tasks 3 --threads 1 --time 1-02:03:04 --partition short --lease 3 \
   >path.out 2>slurm.err
 check_eq "slurm exit status" "$?" 0
@@ -64,7 +63,8 @@ check_match "no --time: the partition's default, said in a comment" other.sh "^#
 SLURM_JOB_ID=41 SLURM_ARRAY_JOB_ID=40 SLURM_ARRAY_TASK_ID=2 SLURM_RESTART_COUNT=1 \
   bash "$S" 2>task.log &
 pid=$!
-wait_for 60 past_s s.db 1 1
+await "the task's worker runs the job and has written 2 sample rows" 1200 \
+  eval 'state_is s.db 1 running && [ "$(nrows s.db 1)" -ge 2 ]'
 check_eq "the worker id names host, pid, array job 40, task 2, restart 1" \
   "$(q s.db "SELECT worker FROM jobs WHERE id = 1")" "$(hostname):$pid:slurm-40_2.r1"
 check_eq "exec: the batch shell is the worker" "$(cat /proc/$pid/comm 2>/dev/null)" grainpress
@@ -74,9 +74,17 @@ check_eq "USR1: the worker exits 0" "$?" 0
 check_match "USR1: checkpointed and released" task.log "job 1: signal 10: checkpointed at step [0-9]+ and released"
 check_eq "the job is back in the queue, attempts not counted" \
   "$(q s.db "SELECT state || ' ' || attempts FROM jobs WHERE id = 1")" "queued 0"
-SLURM_ARRAY_JOB_ID=40 SLURM_ARRAY_TASK_ID=0 bash "$S" 2>task2.log
-check_match "the next task resumes from that checkpoint" task2.log "job 1: resuming from checkpoint.h5 at step"
-check "and ends with the uninterrupted run's results" same_results s.db 1 ref/ref.db 1
+cut=$(last_row s.db 1)
+SLURM_ARRAY_JOB_ID=40 SLURM_ARRAY_TASK_ID=0 bash "$S" 2>task2.log &
+pid=$!
+await "the next task runs the job past its last sample row (step $cut)" 3000 rows_past s.db 1 "$cut"
+kill -USR1 $pid
+wait $pid
+check_eq "the next task, stopped the same way: exit 0" "$?" 0
+check_match "the next task resumed from that checkpoint" task2.log "job 1: resuming from checkpoint.h5 at step"
+check "no duplicate or missing sample rows" samples_complete s.db 1
+ref_long ref.db "$(last_row s.db 1)"
+check "sample rows equal the uninterrupted run's" same_samples s.db 1 ref.db 1
 
 PATH=/nonexistent "$(realpath "$G")" slurm --db s.db --tasks 1 --script x.sh --submit >/dev/null 2>nosbatch.err
 check_eq "--submit without sbatch: exit 1" "$?" 1
