@@ -110,9 +110,6 @@ await() { # DESCRIPTION TRIES CMD...: wait_for as a check
 
 q() { sqlite3 -batch -cmd ".timeout 10000" "$@"; } # DB SQL
 
-# Piston travel the job's worker has reported (-1 before the first heartbeat).
-progress_s() { q "$1" "SELECT coalesce(progress_s, -1) FROM jobs WHERE id = $2"; }
-past_s() { awk -v a="$(progress_s "$1" "$2")" -v b="$3" 'BEGIN { exit !(a > b) }'; }
 state_is() { [ "$(q "$1" "SELECT state FROM jobs WHERE id = $2")" = "$3" ]; }
 # Sample rows the job has in the database, and the step of its last one (0 if none).
 nrows() { q "$1" "SELECT count(*) FROM sample_data WHERE job_id = $2"; }
