@@ -2,9 +2,10 @@
 # Every job is claimed once and finished once by the worker that claimed it
 # (none taken over, released or retried), every worker exits 0: none gives
 # up on a busy database (SQLITE_BUSY), as the busy handler retries with a
-# bounded, jittered wait.  Then the bound itself: a lock held for 3 s by
-# another process makes a writer log that it waits (after 2 s) and go on,
-# and with GP_BUSY_TIMEOUT=1 give up with exit 3 and a message saying so.
+# bounded, jittered wait.  Then the bound itself: a lock held by another
+# process makes a writer log that it waits (after 2 s) and, once the lock
+# is let go (after that line), go on; with GP_BUSY_TIMEOUT=1 the writer
+# gives up while the lock is held, with exit 3 and a message saying so.
 source "$(dirname "$0")/lib.sh" "$1" "$2" runner_stress_workers
 N=40
 W=8
@@ -47,25 +48,34 @@ say "note: jobs per worker: $(q w.db "SELECT group_concat(n, ' ') FROM (SELECT c
                                      WHERE event = 'claimed' GROUP BY worker ORDER BY n DESC)")"
 check "the jobs were shared ($nw of $W workers claimed some)" test "$nw" -ge 4
 
-# A lock held by another process for 3 s.
+# A lock held by another process: the sqlite3 shell in an open BEGIN
+# IMMEDIATE, fed through a pipe, until the test lets it go.
 locked() { ! sqlite3 w.db "PRAGMA busy_timeout = 0; BEGIN IMMEDIATE; ROLLBACK;" 2>/dev/null; }
-hold() { # SECONDS: BEGIN IMMEDIATE in the sqlite3 shell, held, then committed
-  { echo ".timeout 5000"; echo "BEGIN IMMEDIATE;"; sleep "$1"; echo "COMMIT;"; } | sqlite3 w.db &
+hold() {
+  rm -f lock.fifo && mkfifo lock.fifo
+  sqlite3 w.db <lock.fifo >/dev/null 2>&1 &
   holder=$!
-  wait_for 10 locked # on a loaded machine the shell may take a while to get it
+  exec 7>lock.fifo
+  printf '.timeout 5000\nBEGIN IMMEDIATE;\n' >&7
+  await "another process holds the database's lock" 300 locked
 }
-hold 3
-"$G" enqueue --db w.db "${SMALL[@]}" --set s_max=1 --set seed=100 >wait.out 2>wait.log
-check_eq "a 3 s lock: the writer waits and succeeds" "$?" 0
+release() { printf 'COMMIT;\n' >&7; exec 7>&-; wait $holder; }
+hold
+"$G" enqueue --db w.db "${SMALL[@]}" --set s_max=1 --set seed=100 >wait.out 2>wait.log &
+e=$!
+await "a writer that meets the lock waits, and says so after 2 s" 600 \
+  grep -q "waiting for another process's lock" wait.log
+release
+wait $e
+check_eq "once the lock is let go, the writer succeeds" "$?" 0
 check_match "the long wait is logged" wait.log \
   "database w.db: waiting for another process's lock \([0-9.]+ s so far, at most 60 s\)"
-wait $holder
-hold 3
+hold
 GP_BUSY_TIMEOUT=1 "$G" enqueue --db w.db "${SMALL[@]}" --set s_max=1 --set seed=101 \
   >bound.out 2>bound.log
-check_eq "GP_BUSY_TIMEOUT=1 and a 3 s lock: exit 3" "$?" 3
+check_eq "GP_BUSY_TIMEOUT=1 and the lock held: exit 3" "$?" 3
+release
 check_match "the message says it gave up" bound.log \
   "database w.db: still locked by another process after 1\.[0-9] s; giving up \(GP_BUSY_TIMEOUT=1\)"
-wait $holder
 check_eq "the bounded writer changed nothing" "$(q w.db "SELECT count(*) FROM jobs WHERE seed = 101")" 0
 finish
