@@ -15,7 +15,10 @@
 # started (no run directory).  The one exception: query and show read a
 # read-only file in a writable directory (exit 0, nothing written).
 # As root, permissions do not bind: the read-only cases then run grainpress
-# as the user nobody (setpriv); the test fails, never skips, if it cannot.
+# as the user nobody (setpriv), with a copy of the binary and those two
+# databases in a temporary folder of their own that nobody can reach (the
+# build tree may sit under a folder others cannot enter, such as a 0700
+# home or mktemp -d); the test fails, never skips, if it cannot.
 source "$(dirname "$0")/lib.sh" "$1" "$2" runner_db_damaged
 JOB=("${SMALL[@]}" --set s_max=1)
 "$G" enqueue --db good.db "${JOB[@]}" --set seed=1,2,3 >/dev/null 2>enq.log
@@ -35,35 +38,55 @@ printf 'name,value\nD,2\nthis is a CSV file, not a database\n' >cases/notsql.db
 sqlite3 cases/foreign.db "CREATE TABLE measurements (t REAL, v REAL); INSERT INTO measurements VALUES (1, 2)"
 cp good.db cases/newer.db
 q cases/newer.db "PRAGMA user_version = 99"
-mkdir -p rofile rodir
-cp good.db rofile/r.db
-cp good.db rodir/r.db
-chmod 0444 rofile/r.db
-chmod 0555 rodir
-
 AS=()
+RO=. # where the read-only cases' databases are, and GR the binary that reads them
+GR=$G
 if [ "$(id -u)" = 0 ]; then
   if command -v setpriv >/dev/null; then
     AS=(setpriv --reuid=65534 --regid=65534 --clear-groups)
-    chown 65534 rofile # nobody may write the directory, not the file
-    say "note: running as root: the read-only cases run as uid 65534 (setpriv)"
+    # A folder uid 65534 can reach: under TMPDIR if it can, else under /tmp.
+    for t in "${TMPDIR:-/tmp}" /tmp; do
+      RO=$(mktemp -d "$t/grainpress-db_damaged.XXXXXX") || continue
+      chmod 0755 "$RO"
+      "${AS[@]}" test -x "$RO" && break
+      rmdir "$RO"
+      RO=
+    done
+    if [ -n "$RO" ]; then
+      on_exit "chmod -R u+w '$RO'; rm -rf '$RO'"
+      GR=$RO/grainpress
+      cp "$G" "$GR" && chmod 0755 "$GR"
+      say "note: running as root: the read-only cases run as uid 65534 (setpriv), in $RO"
+    else
+      say "FAIL running as root: no temporary folder that uid 65534 can reach (TMPDIR, /tmp)"
+      FAILS=$((FAILS + 1))
+      RO=.
+    fi
   else
     say "FAIL running as root without setpriv: the read-only cases cannot be checked"
     FAILS=$((FAILS + 1))
   fi
 fi
+mkdir -p "$RO/rofile" "$RO/rodir"
+cp good.db "$RO/rofile/r.db"
+cp good.db "$RO/rodir/r.db"
+chmod 0444 "$RO/rofile/r.db"
+chmod 0555 "$RO/rodir"
+[ ${#AS[@]} -gt 0 ] && chown 65534 "$RO/rofile" # nobody may write the directory, not the file
 
 one() { # NAME DB CODES PREFIX... -- ARGS...: run one command against DB
+  # (the read-only cases, whose PREFIX is AS, as that user, from RO)
   local name=$1 db=$2 codes=$3
   shift 3
   local pre=()
   while [ "$1" != -- ]; do pre+=("$1"); shift; done
   shift
-  local before after rc
-  before=$(sha256sum <"$db")
-  "${pre[@]}" "$G" "$1" --db "$db" "${@:2}" >"$name.out" 2>"$name.err"
+  local before after rc g=$G dir=.
+  case $db in ro*) g=$GR dir=$RO ;; esac
+  before=$(sha256sum <"$dir/$db")
+  (cd "$dir" && "${pre[@]}" "$g" "$1" --db "$db" "${@:2}") >"$name.out" 2>"$name.err"
   rc=$?
-  after=$(sha256sum <"$db")
+  after=$(sha256sum <"$dir/$db")
   check "$name: exit status $rc is one of $codes" test "${codes/$rc/}" != "$codes"
     if [ "$rc" != 0 ]; then
     check_match "$name: the message names the file" "$name.err" "database ([^ ]*/)?${db//./\\.}"
@@ -93,6 +116,7 @@ for db in cases/trunc.db cases/garbage.db cases/notsql.db cases/foreign.db cases
   one "$name query" "$db" "$rcodes" "${pre[@]}" -- query "SELECT count(*), sum(s) FROM sample_data"
   one "$name show" "$db" "$rcodes" "${pre[@]}" -- show 1
   dir=${db%.db}.runs
+  case $db in ro*) dir=$RO/$dir ;; esac
   check "$name: no job started (no $dir)" test ! -e "$dir"
 done
 check_match "garbage: the worker names the damage" "garbage work.err" "damaged \(PRAGMA quick_check"
@@ -100,5 +124,5 @@ check_match "newer: the message says so" "newer work.err" "schema version 99 is 
 check_match "foreign: the message says so" "foreign enqueue.err" "an SQLite database of another program"
 check_match "rofile: the message says read-only" "rofile work.err" "read-only"
 check_match "rodir: the message says read-only" "rodir work.err" "read-only|not writable"
-chmod 0755 rodir
+chmod 0755 "$RO/rodir"
 finish
