@@ -33,6 +33,17 @@ if(GP_BASH AND GP_SQLITE3)
     set_tests_properties(runner_${name} PROPERTIES LABELS runner TIMEOUT 600
                          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   endforeach()
+  # The tests with cases run as another user (setpriv, as root), again from
+  # under a folder only root may enter (in_0700.sh), as a clone in root's
+  # home or in mktemp -d is: what that user needs must not depend on the
+  # clone's parents.  SKIPPED when not root.
+  foreach(name db_damaged)
+    add_test(NAME runner_${name}_0700
+             COMMAND ${GP_BASH} ${CMAKE_CURRENT_LIST_DIR}/in_0700.sh ${name}
+                     $<TARGET_FILE:grainpress> ${CMAKE_SOURCE_DIR})
+    set_tests_properties(runner_${name}_0700 PROPERTIES LABELS runner TIMEOUT 600
+                         SKIP_RETURN_CODE 77 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  endforeach()
   # The build-time revision stamp (cmake/git_revision.cmake) and the binary's use of it.
   add_test(NAME runner_git_revision
            COMMAND ${GP_BASH} ${CMAKE_CURRENT_LIST_DIR}/git_revision.sh
