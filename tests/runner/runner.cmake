@@ -33,11 +33,18 @@ if(GP_BASH AND GP_SQLITE3)
     set_tests_properties(runner_${name} PROPERTIES LABELS runner TIMEOUT 600
                          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   endforeach()
-  # The tests with cases run as another user (setpriv, as root), again from
+  # Every test with cases run as another user (setpriv, as root) again from
   # under a folder only root may enter (in_0700.sh), as a clone in root's
   # home or in mktemp -d is: what that user needs must not depend on the
-  # clone's parents.  SKIPPED when not root.
-  foreach(name db_damaged)
+  # clone's parents.  Found by the word setpriv in the script, so a new
+  # such test gets its twin.  SKIPPED when not root.
+  file(GLOB gp_shell_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/*.sh)
+  foreach(script ${gp_shell_tests})
+    get_filename_component(name ${script} NAME_WE)
+    file(STRINGS ${script} as_other REGEX "setpriv --reuid")
+    if(NOT as_other OR NOT TEST runner_${name})
+      continue()
+    endif()
     add_test(NAME runner_${name}_0700
              COMMAND ${GP_BASH} ${CMAKE_CURRENT_LIST_DIR}/in_0700.sh ${name}
                      $<TARGET_FILE:grainpress> ${CMAKE_SOURCE_DIR})
