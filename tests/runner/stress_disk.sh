@@ -8,8 +8,8 @@
 #           no longer fits; B puts the database on a 2 MB tmpfs (its run
 #           directory linked out to the normal disk) and fills that tmpfs
 #           with a file once the job runs with a checkpoint on disk and
-#           sample rows written (B's job is the LONG one of lib.sh, so it
-#           is always mid-run then).
+#           sample rows written (there B's job is the LONG one of lib.sh,
+#           so it is always mid-run then).
 #   inject  (no mount): A uses GP_FAULT=ckpt-nospace:4 (the 4th checkpoint
 #           save fails with ENOSPC before it writes); B uses GP_FAULT=db-full:2
 #           (after the 2nd checkpoint the database may not grow by another
@@ -22,12 +22,15 @@
 # or in B, if even the release cannot be written, running with a lease that
 # runs out), not done, not failed; PRAGMA integrity_check is ok; no
 # checkpoint.h5.tmp is left.  After space is freed, a worker resumes the job
-# from its previous checkpoint; in A it finishes it with samples, profiles
-# and summary bitwise equal to the uninterrupted run; in B the test stops it
-# (SIGTERM) once it has gone past the step where the disk filled, and its
-# sample rows equal an uninterrupted run's.  (A's fault comes at the third
-# or fourth checkpoint, a few hundred steps in however fast the machine:
-# chunks start at 50 steps, at most double, and each one is checkpointed.)
+# from its previous checkpoint and finishes it with samples, profiles and
+# summary bitwise equal to the uninterrupted run -- except the LONG job of B
+# in tmpfs mode, which the test stops (SIGTERM) once it has gone past the
+# step where the disk filled, and whose sample rows must equal an
+# uninterrupted run's.  The other faults come at a step, not at a time: A's
+# at the third or fourth checkpoint, a few hundred steps in on any machine
+# (chunks start at 50 steps, at most double, and each one is checkpointed),
+# B's injected one at the first page the database needs after its second
+# checkpoint (at the latest the job's final rows).
 # The test never passes without filling a disk one way or the other.
 source "$(dirname "$0")/lib.sh" "$1" "$2" runner_stress_disk
 JOB=("${SMALL[@]}" --set s_max=4)
@@ -132,7 +135,7 @@ if [ $MODE = tmpfs ]; then
   wait $w
   rc=$?
 else
-  "$G" enqueue --db B/fs/b.db "${LONG[@]}" >/dev/null 2>&1
+  "$G" enqueue --db B/fs/b.db "${JOB[@]}" >/dev/null 2>&1
   ln -s "$PWD/B/runs" B/fs/b.runs
   GP_FAULT=db-full:2 "$G" work --db B/fs/b.db --until-empty --lease 1.5 --checkpoint-every 0 \
     2>B.log
@@ -143,7 +146,11 @@ check_match "B: the message names the database and says there is no space" B.log
   "grainpress: database [^ ]*B/fs/b\.db: [^:]+: database or disk is full \(no space left on the device\)"
 rm -f B/fs/filler
 after_full B B/fs/b.db B/runs/job-1 B.log
-resume_long B B/fs/b.db
-ref_long ref_long.db "$(last_row B/fs/b.db 1)"
-check "B: sample rows equal the uninterrupted run's" same_samples B/fs/b.db 1 ref_long.db 1
+if [ $MODE = tmpfs ]; then
+  resume_long B B/fs/b.db
+  ref_long ref_long.db "$(last_row B/fs/b.db 1)"
+  check "B: sample rows equal the uninterrupted run's" same_samples B/fs/b.db 1 ref_long.db 1
+else
+  resume B B/fs/b.db
+fi
 finish
