@@ -57,6 +57,9 @@ stop_case() { # NAME SIGNAL
   resume_past "$name" "$db" 1 1
   check_match "$name: it resumed from the signal's checkpoint" "$name.b.log" \
     "job 1: resuming from checkpoint.h5 at step ${step:-none}\$"
+  check_eq "$name: the resume is an event with its step" \
+    "$(q "$db" "SELECT detail FROM events WHERE job_id = 1 AND event = 'resumed'")" \
+    "step ${step:-none}"
   check "$name: no duplicate or missing sample rows" samples_complete "$db" 1
   cd ..
 }
