@@ -71,4 +71,7 @@ int gp_usage_error(const char *cmd, const char *fmt, const char *arg);
  * the command: 1 and *code set (GP_EXIT_OK after --help); else 0. */
 int gp_args_done(int r, int *code);
 
+/* The database a command uses without --db. */
+#define DEFAULT_DB "grainpress.db"
+
 #endif

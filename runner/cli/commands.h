@@ -1,5 +1,6 @@
 /* cli/commands.h: the subcommands of `grainpress` (main.c dispatches): the job
- * commands (commands.c) and the inspection commands (inspect.c).  Each
+ * commands (commands.c), the inspection commands (inspect.h) and report
+ * (report.c).  Each
  * takes argv with argv[0] = the subcommand name, parses it with args.c,
  * prints its own errors to stderr and returns the process exit status
  * (args.h, docs/cli.md "Exit codes"); none of them exits. */
@@ -9,10 +10,8 @@
 #include <stdint.h>
 
 #include "cli/args.h"
+#include "cli/inspect.h"
 #include "grainpress/error.h"
-
-/* The database a command uses without --db. */
-#define DEFAULT_DB "grainpress.db"
 
 /* commands.c */
 int gp_cmd_enqueue(int argc, char **argv);
@@ -23,21 +22,6 @@ int gp_cmd_run(int argc, char **argv);
 /* enqueue jobs/demo.ini, run 2 workers until empty, print the summary table,
  * draw the report of its sweep (report.h) */
 int gp_cmd_demo(int argc, char **argv);
-
-/* inspect.c */
-int gp_cmd_status(int argc, char **argv);
-int gp_cmd_show(int argc, char **argv);
-int gp_cmd_cancel(int argc, char **argv);
-int gp_cmd_retry(int argc, char **argv);
-int gp_cmd_query(int argc, char **argv);
-/* recompute the summaries of done jobs from their stored rows */
-int gp_cmd_summarize(int argc, char **argv);
-/* Run the read-only statement sql on the database db and print its rows to
- * stdout (CSV with a header when csv, else an aligned table). */
-gp_rc gp_run_query(const char *db, const char *sql, int csv, gp_error *err);
-/* Print job id of db (its record, parameters, summary, and its events when
- * with_events); returns the exit status. */
-int gp_show_job(const char *db, int64_t id, int with_events);
 
 /* cli/report.c: `grainpress report`, argv[0] = "report".  Returns the
  * exit status: 0 written (figures that lack data are listed as not drawn),

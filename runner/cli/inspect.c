@@ -4,7 +4,7 @@
  * and the demo share.  Options through args.c; the
  * database only through queue.h's small functions. */
 #define _XOPEN_SOURCE 700
-#include "cli/commands.h"
+#include "cli/inspect.h"
 
 #include <errno.h>
 #include <stdio.h>

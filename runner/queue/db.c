@@ -5,7 +5,7 @@
  * here: the jobs' transitions (queue.c), sample, profile and summary rows
  * (store.c). */
 #define _XOPEN_SOURCE 700
-#include "queue/queue.h"
+#include "queue/db.h"
 
 #include <errno.h>
 #include <limits.h>

@@ -1,6 +1,6 @@
 /* queue/db_impl.h: the inside of the queue's handle, shared by the two
  * files of the queue (db.c opens it, queue.c moves the jobs).  Not for
- * the rest of the runner: gp_queue is opaque (queue.h). */
+ * the rest of the runner: gp_queue is opaque (db.h). */
 #ifndef GP_QUEUE_DB_IMPL_H
 #define GP_QUEUE_DB_IMPL_H
 
@@ -9,7 +9,6 @@
 #include <sqlite3.h>
 
 #include "grainpress/error.h"
-#include "queue/queue.h"
 #include "queue/sqlguard.h"
 
 struct gp_queue {

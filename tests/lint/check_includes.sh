@@ -53,9 +53,9 @@ case $allow in /*) ;; *) allow=$PWD/$allow ;; esac
 # that names it, else to the row whose folder is the longest prefix of its
 # folder.  engine/include/grainpress is the engine's public API, which every
 # room may include; base is the allocator and the error messages behind
-# grainpress/alloc.h and error.h, which every room calls.  The runner is one
-# room while it is flat (runner/); the rooms below that row take its files
-# as they move into their folders (cli on top, queue at the bottom).
+# grainpress/alloc.h and error.h, which every room calls.  The runner's
+# rooms: cli on top; report, cluster and jobs below it (cluster may use
+# jobs); queue; util (files, exit codes) at the bottom.
 ROOMS='
 api      engine/include/grainpress
 io       engine/src/io                          run observe model api base
@@ -63,12 +63,12 @@ run      engine/src                             observe model api base
 observe  engine/src/observe                     model api base
 model    engine/src/model                       api base
 base     engine/src/alloc.c,engine/src/error.c  api
-runner   runner                                 api
-cli      runner/cli                             report cluster jobs queue api
-report   runner/report                          queue api
-cluster  runner/cluster                         jobs queue api
-jobs     runner/jobs                            queue api
-queue    runner/queue                           api
+cli      runner/cli                             report cluster jobs queue util api
+report   runner/report                          queue util api
+cluster  runner/cluster                         jobs queue util api
+jobs     runner/jobs                            queue util api
+queue    runner/queue                           util api
+util     runner/util                            api
 '
 # Where #include "x" looks after the including file's own folder, in order
 # (the -I folders of engine/CMakeLists.txt and runner/CMakeLists.txt).

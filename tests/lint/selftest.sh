@@ -57,7 +57,7 @@ EOF
 check "bad: an include in a comment or a string is not one" \
   test "$(grep -c 'nothere\|io/save' "$out/bad.out")" = 0
 check "bad: the room rule says what the room may use" has "$out/bad.out" \
-  '    runner/report/fig.c:1 includes "cli/args.h": room report (runner/report) may not use room cli (runner/cli); it may use api queue'
+  '    runner/report/fig.c:1 includes "cli/args.h": room report (runner/report) may not use room cli (runner/cli); it may use api queue util'
 
 # Every violation allowed: exit 0.  One entry more: stale, exit 1.
 grep -E '^(arrow|cycle|unresolved) ' "$out/bad.out" >"$out/allow"
