@@ -129,6 +129,6 @@ awk -v steps="$steps" '
       if (m > best) best = m
     }
     if (best > 0) printf "speed-up 1 -> 2 threads against the faster pinned core: %.2f\n", g2 / best
-    printf "targets (issue 11): >= 3.00 vs LIGGGHTS on one core (%s), >= 1.85 from 1 to 2 threads (%s)\n",
+    printf "targets: >= 3.00 vs LIGGGHTS on one core (%s), >= 1.85 from 1 to 2 threads (%s)\n",
            (g1 / lig >= 3) ? "met" : "NOT met", (g2 / g1 >= 1.85) ? "met" : "NOT met"
   }' "$tmp/rates"

@@ -1,6 +1,6 @@
 /* scaling_ceiling: the 1 -> T thread speed-up that a perfectly split,
  * barrier-synchronised step loop gets on this machine, for comparing with
- * `grainpress bench --threads T` (docs/performance.md, issue 11).
+ * `grainpress bench --threads T` (docs/performance.md).
  *
  * Each step has PHASES phases; in each, every thread updates its equal
  * share of N doubles (REPS sweeps of an arithmetic update, no sharing)

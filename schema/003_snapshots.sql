@@ -1,4 +1,4 @@
--- grainpress database schema, version 3: particle snapshots (issue 4).
+-- grainpress database schema, version 3: particle snapshots.
 -- The parameter snapshot_s (piston displacements of the snapshots, "" for
 -- none; not part of the job hash, so existing jobs keep their hashes) and
 -- the path of the job's snapshot file, set by the worker when it starts

@@ -1,5 +1,5 @@
 -- grainpress database schema, version 4: the summary on the direct plug
--- length (issue 9).  The summary windows, the L(s) slope and the K_z fits
+-- length.  The summary windows, the L(s) slope and the K_z fits
 -- rest on L_direct (docs/physics.md "Plug length"); the straight-line
 -- front's L stays in sample_data (NULL before a plug exists).  New summary
 -- columns: the slope of the fitted L beside the direct one, the L(s) fit's

@@ -1,5 +1,5 @@
 /* cli/bench.c: `grainpress bench`, the benchmark of the force loop on the
- * standard problem (issue 2; docs/performance.md).
+ * standard problem (docs/performance.md).
  *
  * The problem: D = 5, W = 10, cell length X = 60, the densest hexagonal fill
  * (every lattice layer that fits, about 3,550 grains), I = 0.01 and
@@ -38,7 +38,7 @@
 #include "cli/args.h"
 #include "util/files.h"
 
-/* The standard problem (issue 2). */
+/* The standard problem. */
 #define BENCH_D 5.0
 #define BENCH_W 10.0
 #define BENCH_X 60.0

@@ -1,5 +1,5 @@
 /* long_checkpoint_cost.c: what a checkpoint of the paper's base case costs
- * (issue 4: "writes in well under a second").  Base case: D = 5, W = 20
+ * ("writes in well under a second").  Base case: D = 5, W = 20
  * (W D = 100), phi0 = 0.5, I = 0.01, the default fill (about 20,000
  * grains), settled under the whole gravity ramp to t = 0 (the state the
  * piston starts from: a bed with its real contact network); then, as an
@@ -72,7 +72,7 @@ static void measure(const char *what, const gp_run *r, const char *path) {
   printf("  file %.2f MB; save %.3f s (min %.3f, max %.3f), load %.3f s, verify %.3f s "
          "(medians of 5)\n",
          (double)st.st_size / 1e6, save, ts[0], ts[4], median5(tl), median5(tv));
-  CHECK(save < 1.0); /* the issue's bound */
+  CHECK(save < 1.0); /* the bound it must keep */
 }
 
 int main(int argc, char **argv) {

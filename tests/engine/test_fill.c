@@ -1,7 +1,7 @@
-/* The fill reaches the requested initial packing (issue 2): for phi0 from
+/* The fill reaches the requested initial packing: for phi0 from
  * 0.1 to the densest the lattice allows, fill, settle under the gravity ramp
  * (a short one, t_settle = 3) and measure nu over 5D <= x <= 10D with the
- * coarse graining at t = 0 (SPEC "Observables").  The fill aims at
+ * coarse graining at t = 0 (docs/physics.md "Observables").  The fill aims at
  * nu = phi0 nu_ref, so nu / nu_ref must come within 0.02 of phi0.  The
  * paper's phi0 = 0.66 at D = 1 is reached with a monolayer reference
  * nu_ref = 0.43 (docs/physics.md "Fill").  phi0 = 0.6 at D = 3 needs a

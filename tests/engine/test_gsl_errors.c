@@ -1,5 +1,5 @@
 /* test_gsl_errors.c: GSL errors become error codes and NaN with a message,
- * never an abort (issue 5: "GSL's default error handler aborts the process:
+ * never an abort ("GSL's default error handler aborts the process:
  * switch it off and turn GSL errors into job errors").
  *
  * Each case runs in a forked child that starts with GSL's default handler

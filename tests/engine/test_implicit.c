@@ -1,5 +1,5 @@
 /* The implicit_damping integrator (model/implicit.c, docs/physics.md
- * "Implicit damping", issue 11):
+ * "Implicit damping"):
  * - params: the name is checked, the bound drops the dashpot, the default
  *   dt is a share of it, explicit jobs keep their hashes;
  * - a straight chain of the lightest grains released from overlap at 3x

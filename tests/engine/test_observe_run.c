@@ -1,7 +1,7 @@
-/* A short real run through the observer (issue 3): fill, settle and push a
+/* A short real run through the observer: fill, settle and push a
  * D = 3 bed until the plug is a few diameters long, sampling every 0.5 of
  * piston travel.  The piston stress is positive and grows with the travel
- * once the plug has formed; phi0 measured as SPEC defines it (nu / nu_m over
+ * once the plug has formed; phi0 measured as docs/physics.md defines it (nu / nu_m over
  * 5D..10D at t = 0) comes within 0.02 of the request when the fill's nu_ref
  * is the plug's fraction; K_y and K_z in the plug are finite and positive. */
 #include <math.h>
@@ -23,7 +23,7 @@ int main(void) {
   p.nu_ref = 0.54;
   p.I = 0.2; /* fast, still below the fluidised regime's I ~ 1 */
   p.t_settle = 3;
-  p.s_max = 22; /* the fitted L passes 2D at s ~ 18 (the late start SPEC describes) */
+  p.s_max = 22; /* the fitted L passes 2D at s ~ 18 (the late start docs/physics.md "Front" describes) */
   p.sample_ds = 0.25; /* enough samples in the window 2D <= L */
   gp_error e;
   gp_run *r = NULL;

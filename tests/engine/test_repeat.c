@@ -49,7 +49,7 @@ int main(void) {
   CHECK(same(a, b));
   gp_sim *c = run(2, steps), *d = run(2, steps);
   CHECK(same(c, d));
-  /* the threads' counters share no cache line (false sharing, issue 11) */
+  /* the threads' counters share no cache line (false sharing) */
   CHECK(c->ntb == 2 && (uintptr_t)c->tb % GP_CACHE_LINE == 0 &&
         sizeof *c->tb % GP_CACHE_LINE == 0);
   gp_sim_destroy(a);

@@ -1,5 +1,5 @@
 /* test_summary_kz_methods.c: the K_z fits of the summary on synthetic runs
- * with a known K_z (issue 9, "The paper's methods").
+ * with a known K_z ("The paper's methods").
  *  1. Mid-interval pairing: the piston stress of a sample is the mean of the
  *     model over the interval since the previous sample (as the worker
  *     measures it) while the plug grows linearly.  Paired with L at the

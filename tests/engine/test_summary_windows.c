@@ -1,6 +1,6 @@
-/* test_summary_windows.c: gp_summary_compute picks exactly the samples the
- * SPEC names, on the direct plug length.  Synthetic samples with direct
- * plug lengths L set by hand around the window edges 2D and 10D (inside,
+/* test_summary_windows.c: gp_summary_compute picks exactly the samples that
+ * docs/physics.md "Summary windows" names, on the direct plug length.
+ * Synthetic samples with direct plug lengths L set by hand around the window edges 2D and 10D (inside,
  * on, just outside), a straight-line front that lags them by 2 (so a window
  * on the fitted L would pick other samples and other bins), some with
  * failed fits; profiles carry a distinct value of K_y, K_z, alpha, Z per

@@ -1,4 +1,4 @@
-# cost.sh: `grainpress cost` sizes jobs before they run (issue 9).
+# cost.sh: `grainpress cost` sizes jobs before they run.
 #   1. Its step count is the step the real run ends at, and particle-steps
 #      = N x steps; hours = particle-steps / rate / 3600.
 #   2. Bad input (a rate <= 0, a bad parameter, no jobs) exits 2 with the

@@ -1,4 +1,4 @@
-# report.sh: `grainpress report` end to end (issue 10), on tiny real jobs:
+# report.sh: `grainpress report` end to end, on tiny real jobs:
 # a sweep "tiny" of D = 2, 3 with snapshots (jobs 1, 2), a one-job sweep
 # "one" without snapshots (job 3), a queued job never run (job 4).
 #   1. The job report of job 2: every figure (fig1, fig3a..fig3i) is a PNG

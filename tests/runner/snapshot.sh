@@ -1,5 +1,5 @@
 # snapshot.sh: particle snapshots at chosen piston displacements
-# (snapshot_s, issue 4), end to end through the real worker.
+# (snapshot_s), end to end through the real worker.
 #   1. A tiny job with snapshot_s = "1, 2" leaves j.runs/job-1/snapshots.h5
 #      with exactly 2 frames, at the first steps where the piston has
 #      travelled 1 and 2, and a snapshots.xmf (valid XML) listing both; its

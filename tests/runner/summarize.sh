@@ -1,5 +1,5 @@
 # summarize.sh: `grainpress summarize` recomputes done jobs' summaries from
-# their stored rows (issue 9: new analysis methods applied to old runs).
+# their stored rows (new analysis methods applied to old runs).
 #   1. On a job this build ran, the recomputed samples, profiles and summary
 #      are bitwise those the worker wrote (compared in SQL).
 #   2. A tampered summary and tampered sample fronts are rewritten to the

@@ -142,7 +142,7 @@ static void check_report(int steps, int threads) {
   CHECK(strncmp(last_line(), "particle_steps_per_s: ", 22) == 0);
   double n = num_of("particles");
   /* densest hexagonal fill of 60 x 10 x 5: 5 layers of 10 rows of about
-   * 60 sites (3,000; the issue's estimate was "about 3,550") */
+   * 60 sites (3,000; an estimate was "about 3,550") */
   CHECK(n >= 2800 && n <= 4200);
   CHECK_NEAR(num_of("steps"), steps, 0);
   CHECK_NEAR(num_of("threads"), threads, 0);

@@ -1,6 +1,6 @@
 /* grainpress/observe.h: from a running simulation to the paper's numbers.
  * 1-D coarse graining along x (piston frame), the front fit of each
- * sample, and the run summary (SPEC.md "Coarse graining", "Observables").
+ * sample, and the run summary (docs/physics.md "Coarse graining", "Observables").
  * Pure computation: no files, no database. */
 #ifndef GRAINPRESS_OBSERVE_H
 #define GRAINPRESS_OBSERVE_H
@@ -72,7 +72,7 @@ typedef struct gp_cg_input {
  * W, D, width, dx or length, or a contact index out of range. */
 gp_rc gp_cg_compute_arrays(const gp_cg_input *in, gp_profile *out, gp_error *err);
 
-/* The front fit of one sample (SPEC "Front"). */
+/* The front fit of one sample (docs/physics.md "Front"). */
 typedef struct gp_front {
   int ok;          /* 1 when the fit had >= 3 points, a positive slope, a
                       plug exists (L_direct > 0) and L >= 0; L and
@@ -114,7 +114,7 @@ typedef struct gp_sample {
   gp_front front;      /* from gp_observer_analyse / gp_observer_provisional */
 } gp_sample;
 
-/* The run summary (SPEC "Observables", issue 3).  n_* say how many samples
+/* The run summary (docs/physics.md "Observables").  n_* say how many samples
  * each value rests on; NaN where a value could not be computed. */
 typedef struct gp_summary {
   double nu_m; int nu_m_fallback; /* 1 when the plug never spanned 5D..10D */
@@ -214,7 +214,7 @@ double gp_model_sigma_p(const gp_params *p, double nu_m, double phi0, double tan
 /* The summary of n samples whose fronts were fitted with nu_m and phi0
  * (the second half of gp_observer_analyse; pr[i] is sample i's profile).
  * The plug length L of every window is the direct one, front.L_direct
- * (docs/physics.md "Plug length"): windows (SPEC "Summary averages") over
+ * (docs/physics.md "Plug length"): windows (docs/physics.md "Summary windows") over
  * samples with 2D <= L <= 10D, theta of those with a fitted front; K,
  * alpha, Z of each averaged over L/4 <= x <= 3L/4; sigma_T measured as
  * sigma_xx at x = L.  The K_z fits pair each sample's sigma_p (the mean

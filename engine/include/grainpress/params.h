@@ -3,7 +3,7 @@
  * parameter (job files, --set, checkpoint attributes, database columns)
  * iterates the one table below, so a parameter is added in one place.
  *
- * Units (SPEC.md): largest diameter 1, its mass 1, g = 1. */
+ * Units (docs/physics.md "Units"): largest diameter 1, its mass 1, g = 1. */
 #ifndef GRAINPRESS_PARAMS_H
 #define GRAINPRESS_PARAMS_H
 
@@ -41,7 +41,7 @@ typedef struct gp_params {
   double sample_ds; /* piston travel between samples */
   double cg_width;  /* coarse-graining Gaussian standard deviation */
   double cg_dx;     /* coarse-graining bin spacing */
-  /* contact law (SPEC.md table) */
+  /* contact law (docs/physics.md "Contact laws") */
   double k_n, gamma_n;
   double k_t, gamma_t, mu_t;
   double k_r, gamma_r, mu_r, mu_r_wall;

@@ -3,8 +3,8 @@
  * velocity Verlet.  It knows nothing of files, samples or databases: the
  * observers and the checkpoint writer read it through the accessors here.
  *
- * Geometry (SPEC.md): plates at z = 0 and z = D, periodic in y with width W,
- * piston (normal +x) at x = s(t) = u max(t, 0), far wall at x = X.
+ * Geometry (docs/physics.md "The system"): plates at z = 0 and z = D,
+ * periodic in y with width W, piston (normal +x) at x = s(t) = u max(t, 0), far wall at x = X.
  * Clock: the integer step counter; t = step * dt - t_settle. */
 #ifndef GRAINPRESS_SIM_H
 #define GRAINPRESS_SIM_H
@@ -39,7 +39,7 @@ typedef enum gp_contact_kind {
 } gp_contact_kind;
 
 /* One active contact of the last force evaluation.  For a pair, i is the
- * grain of lower id (SPEC's P), j the other, f the force on i (j feels -f),
+ * grain of lower id (the contact law's P), j the other, f the force on i (j feels -f),
  * branch = x_i - x_j (minimum image).  For a wall, j is unused, f the force
  * on grain i and branch = x_i - contact point. */
 typedef struct gp_contact {

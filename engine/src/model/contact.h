@@ -1,4 +1,4 @@
-/* model/contact.h: the contact law of SPEC.md ("Contact laws"), Luding (2008) as
+/* model/contact.h: the contact law of docs/physics.md ("Contact laws"), Luding (2008) as
  * MercuryDPM's LinearViscoelasticFrictionSpecies implements it: linear
  * normal spring-dashpot (not clamped), sliding spring with a first-order
  * rotation and a Coulomb cap, rolling spring with lever 2 R_eff and a cap.
@@ -188,7 +188,7 @@ GP_HOT_INLINE double gp_contact_force(const gp_law *law, const double n[3], doub
  * gp_contact_law operation for operation, with the cap's branch replaced by
  * a scale of 1 (x * 1.0 == x), so it gives the same bits; written as one
  * loop over the block so that the compiler vectorises it across pairs.  It
- * covers the SPEC.md defaults (k_t, k_r > 0, gamma_t = gamma_r = 0, see
+ * covers the defaults (k_t, k_r > 0, gamma_t = gamma_r = 0, see
  * gp_law_blockable); other laws take gp_contact_law pair by pair. */
 /* 64: the vector loops' scalar remainders (up to 7 lanes) weigh half as
  * much as in blocks of 32, 1.035x on one thread (docs/performance.md). */

@@ -1,9 +1,9 @@
-/* model/implicit.c: the implicit_damping integrator's solve (issue 11,
- * docs/physics.md "Implicit damping").
+/* model/implicit.c: the implicit_damping integrator's solve
+ * (docs/physics.md "Implicit damping").
  *
  * Velocity Verlet kicks every grain by dt f / m per step, f with the
  * normal dashpots -gamma_n (v_rel . n) n at the half-step velocity.  Its
- * dashpot bound (gamma_n dt / m_eff < 2) is what limits dt for the SPEC's
+ * dashpot bound (gamma_n dt / m_eff < 2) is what limits dt for the paper's
  * heavily over-damped contacts.  Here the dashpots see the velocity after
  * the kick instead (backward Euler on the damping, unconditionally stable):
  *

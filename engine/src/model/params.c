@@ -439,7 +439,8 @@ static gp_rc resolve_travel(const gp_params *p, gp_params *q, gp_error *err) {
   /* 11 D, not 10 D: the summary window 2D <= L <= 10D and the nu_m window
    * (the plug spanning 5D..10D) stay whole up to the last sample */
   if (q->L_stop == 0 && q->s_max == 0) q->L_stop = 11.0 * q->D;
-  double ratio = q->phi0 / (1.0 - q->phi0); /* L/s without slip (SPEC) */
+  /* L/s without slip (docs/physics.md "Observables") */
+  double ratio = q->phi0 / (1.0 - q->phi0);
   if (q->s_max == 0) {
     /* enough travel for the plug to reach L_stop: mass conservation with
      * 50% slack, plus the travel before the loose bed touches the top plate */

@@ -1,7 +1,7 @@
 /* model/sim.c: the simulation handle: creation, the velocity-Verlet step loop
  * with its health checks, and the accessors.
  *
- * One step (SPEC "Integration"): half kick with the last forces, drift,
+ * One step (docs/physics.md "Integration"): half kick with the last forces, drift,
  * step counter + 1, neighbour list update, forces at the new positions with
  * the half-step velocities (so dashpots and spring rates see v(n + 1/2)),
  * half kick.  The piston is kinematic: x = u max(t, 0) (model/state.c).

@@ -120,7 +120,7 @@ typedef struct gp_damp {
 /* Per-thread scratch of the force loop: one thread's lists and counters.
  * The array s->tb is cache-line aligned and each entry a whole number of
  * lines, so no thread's counters share a line with another's (a false
- * sharing that cost 2 threads 5%, docs/performance.md, issue 11). */
+ * sharing that cost 2 threads 5%, docs/performance.md). */
 typedef struct gp_tbuf {
   _Alignas(GP_CACHE_LINE) gp_contact *rec;
   size_t nrec, caprec;

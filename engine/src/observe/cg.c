@@ -1,4 +1,4 @@
-/* observe/cg.c: one-dimensional coarse graining along x (SPEC.md "Coarse graining";
+/* observe/cg.c: one-dimensional coarse graining along x (docs/physics.md "Coarse graining";
  * Goldhirsch 2010, Granular Matter 12:239; Weinhart et al. 2012, 2013).
  *
  * Fields on bins centred at x_k = (k + 1/2) dx from the piston face, each a
@@ -113,7 +113,7 @@ double gp_alpha_of(const double s6[6]) {
   return a;
 }
 
-/* Per-bin derived fields (SPEC "Observables"):
+/* Per-bin derived fields (docs/physics.md "Observables"):
  * K_y = s_yy / s_xx, K_z = (s_zz - rho g D / 2) / s_xx (rho = rho_p nu: the
  * weight of the column over the half gap), mu = |s_xz| / s_zz, alpha. */
 static void gp_profile_derive(gp_profile *pr, double D, double g) {

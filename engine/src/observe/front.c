@@ -1,4 +1,4 @@
-/* observe/front.c: the front of one sample (SPEC.md "Observables", paper eq. for
+/* observe/front.c: the front of one sample (docs/physics.md "Observables", paper eq. for
  * phi and L): phi = nu / nu_m, a straight line phi D = b - x tan(theta)
  * fitted (gsl_fit_linear) through the bins with phi0 + 0.1 <= phi <= 0.9,
  * the plug length L = (b - D) / tan(theta) where the line meets phi = 1,

@@ -2,7 +2,7 @@
  * gp_observer_sample reads the sim (scalars, contacts, coarse-grained
  * profile); gp_observer_provisional gives a cheap front of the latest sample
  * for progress lines and the stop criterion; gp_observer_analyse chooses
- * nu_m and phi0 as SPEC.md "Observables" defines them, refits every front
+ * nu_m and phi0 as docs/physics.md "Observables" defines them, refits every front
  * with them and builds the summary (summary.c).  Samples and profiles are
  * plain data so the checkpoint can save and restore them. */
 #include <math.h>
@@ -52,7 +52,7 @@ static void gp_observer_grow(gp_observer *o) {
 /* A plug-density estimate from one profile, with no other information:
  * nu0 = the largest nu away from the kernel-cut zones (3 w from piston and
  * far wall); with L_d the direct plug length for nu0:
- *   L_d >= 10 D: the mean of nu over [5D, 10D] (the SPEC's definition);
+ *   L_d >= 10 D: the mean of nu over [5D, 10D] (the paper's definition);
  *   else the mean of nu over [max(D, 3w), L_d - 3w] if that spans >= D;
  *   else nu0.
  * *spans is set to 1 in the first case. */
@@ -154,8 +154,9 @@ gp_rc gp_observer_sample(gp_observer *o, gp_sim *s, gp_error *err) {
   int64_t count = 0;
   gp_sim_piston_force_sum(s, &sum, &count);
   smp.sigma_p_now = gp_sim_piston_force(s) / area;
-  /* Mean over the sample interval (SPEC: sigma_n^p from the piston's
-   * contact forces), so one noisy step does not stand for the interval. */
+  /* Mean over the sample interval (docs/physics.md "Piston force": sigma_n^p
+   * from the piston's contact forces), so one noisy step does not stand for
+   * the interval. */
   smp.sigma_p = count > 0 ? sum / (double)count / area : smp.sigma_p_now;
   smp.max_overlap = gp_sim_max_overlap(s);
   int64_t nout = 0;
@@ -218,8 +219,8 @@ gp_rc gp_observer_analyse(gp_observer *o, gp_summary *out, gp_error *err) {
     gp_summary_compute(NULL, NULL, 0, p, NAN, 1, 0, NAN, 0, out);
     return GP_OK;
   }
-  /* nu_m (SPEC): mean of nu over [5D, 10D] at the times the plug spans that
-   * range, i.e. the direct plug length reaches 10D.  The set of such samples
+  /* nu_m (docs/physics.md "Observables"): mean of nu over [5D, 10D] at the
+   * times the plug spans that range, i.e. the direct plug length reaches 10D.  The set of such samples
    * depends on nu_m through phi = nu / nu_m, so iterate from the last
    * sample's estimate until the set stops changing (at most 8 rounds). */
   int spans = 0, fallback = 0, n_nu = 0;

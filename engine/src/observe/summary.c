@@ -1,4 +1,4 @@
-/* observe/summary.c: the run summary (SPEC.md "Observables", "Summary averages"):
+/* observe/summary.c: the run summary (docs/physics.md "Observables", "Summary windows"):
  * window averages of theta, K_y, K_z, sigma_T, alpha and Z, the slope of
  * L(s), the threshold stress predicted by limit equilibrium (paper eq.
  * "threshold") and K_z fitted to the piston stress with the paper's model
@@ -17,7 +17,7 @@
 #include "grainpress/alloc.h"
 #include "grainpress/observe.h"
 
-/* rho_p = 6 / pi: a grain of diameter d has mass d^3 (SPEC "Units"). */
+/* rho_p = 6 / pi: a grain of diameter d has mass d^3 (docs/physics.md "Units"). */
 #define GP_RHO_P (6.0 / M_PI)
 #define GP_G 1.0
 
@@ -238,7 +238,7 @@ static double gp_profile_interp(const gp_profile *pr, gp_field f, double x) {
  * "Plug length"; the straight-line L lags it on a concave front). */
 static double gp_plug_length(const gp_sample *s) { return s->front.L_direct; }
 
-/* In the SPEC's averaging window: 2D <= L <= 10D. */
+/* In the summary's averaging window: 2D <= L <= 10D. */
 static int gp_in_window(const gp_sample *s, double D) {
   double L = gp_plug_length(s);
   return L >= 2.0 * D && L <= 10.0 * D;
