@@ -123,9 +123,8 @@ static void reference_where(char *buf, size_t n) {
     int skip = 0;
     for (size_t k = 0; k < sizeof study / sizeof study[0]; k++) skip |= !strcmp(t[i].name, study[k]);
     if (skip || !strcmp(t[i].name, "health")) continue;
-    const char *dflt = gp_params_choice_default(t[i].name);
-    if (t[i].type == GP_PT_STRING && dflt)
-      len += (size_t)snprintf(buf + len, n - len, " AND j.%s = '%s'", t[i].name, dflt);
+    if (t[i].type == GP_PT_STRING) /* a choice at its default text, the row's unset_is */
+      len += (size_t)snprintf(buf + len, n - len, " AND j.%s = '%s'", t[i].name, t[i].unset_is);
     else if (t[i].type == GP_PT_DOUBLE && t[i].in_hash == GP_HASH_IF_SET) /* NULL: not set */
       len += (size_t)snprintf(buf + len, n - len, " AND j.%s IS NULL", t[i].name);
     else if (t[i].type == GP_PT_DOUBLE)

@@ -184,11 +184,6 @@ int gp_params_implicit(const gp_params *p);
 /* 1 when p->health is warn / p->wall_spin is locked (after gp_params_resolve). */
 int gp_params_health_warn(const gp_params *p);
 int gp_params_wall_spin_locked(const gp_params *p);
-/* The default text of a choice parameter (integrator, health, wall_spin),
- * or NULL when name is not one: a choice parameter at its default is left
- * out of the canonical form, so that jobs keep the hashes they had before
- * it existed. */
-const char *gp_params_choice_default(const char *name);
 /* Densest phi0 the fill reaches for this D, W, d_min and nu_ref: the lattice
  * of the smallest spacing, or a settled cross-section solid fraction of 0.55,
  * whichever is less. */

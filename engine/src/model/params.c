@@ -96,12 +96,6 @@ static const choice_param CHOICES[] = {
 };
 #define N_CHOICES (sizeof CHOICES / sizeof CHOICES[0])
 
-const char *gp_params_choice_default(const char *name) {
-  for (size_t k = 0; k < N_CHOICES; k++)
-    if (strcmp(CHOICES[k].name, name) == 0) return CHOICES[k].values[0];
-  return NULL;
-}
-
 /* Check the value of every choice parameter of q (after resolve_unset has
  * filled ""); the error names the parameter, the value and the allowed
  * values. */
