@@ -1,0 +1,80 @@
+-- timestep.sql: the time-step test of the paper-windows campaign
+-- (jobs/paper-windows-dt.ini, sweep pw-dt): each arm (integrator and dt)
+-- against the default-dt arm, on the same fills (one seed = one fill in
+-- every arm).  Per quantity and arm: the mean over the arm's done jobs, the
+-- standard error of that mean (std / sqrt(n)), and against the reference
+-- arm (explicit at the largest dt):
+--   diff     = mean(arm) - mean(reference);
+--   z        = diff / sqrt(se(arm)^2 + se(reference)^2), the two means' test;
+--   z_paired = the mean of the per-seed differences over their standard
+--              error, on the seeds done in both arms (the same fill
+--              integrated two ways: the sharper test).
+-- The rule (docs/validation.md "The time step is decided first"): an arm
+-- whose |z| passes 2 for a quantity moves that quantity.
+-- sigma_n^p is taken at the sample nearest s = 20, 30 and 40.
+--   sqlite3 -header -column DB < docs/validation/timestep.sql
+WITH job AS (
+  SELECT id, seed, integrator || ' dt ' || printf('%.4g', dt) AS arm, dt, integrator
+  FROM jobs
+  WHERE sweep = 'pw-dt' AND state = 'done'
+),
+ref AS (
+  SELECT arm FROM job WHERE integrator = 'explicit' ORDER BY dt DESC LIMIT 1
+),
+pts(s_at) AS (VALUES (20.0), (30.0), (40.0)),
+near AS (
+  SELECT d.job_id, pts.s_at, d.sigma_p,
+         row_number() OVER (PARTITION BY d.job_id, pts.s_at ORDER BY abs(d.s - pts.s_at)) AS k
+  FROM sample_data d JOIN job ON job.id = d.job_id CROSS JOIN pts
+),
+sig AS (
+  SELECT job_id AS id, s_at, sigma_p AS v FROM near WHERE k = 1
+),
+val AS (
+  SELECT job.arm, job.seed, q.name, q.v
+  FROM job JOIN (
+    SELECT job_id, 'Ky' AS name, Ky AS v FROM summaries
+    UNION ALL SELECT job_id, 'Kz', Kz FROM summaries
+    UNION ALL SELECT job_id, 'Kz_fit', Kz_fit FROM summaries
+    UNION ALL SELECT job_id, 'theta_deg', theta_deg FROM summaries
+    UNION ALL SELECT job_id, 'nu_m', nu_m FROM summaries
+    UNION ALL SELECT job_id, 'Ls_slope', Ls_slope FROM summaries
+    UNION ALL SELECT job_id, 'max_overlap', max_overlap FROM summaries) AS q
+    ON q.job_id = job.id
+  UNION ALL
+  SELECT job.arm, job.seed, 'sigma_p(s=' || printf('%g', sig.s_at) || ')', sig.v
+  FROM job JOIN sig ON sig.id = job.id
+),
+arm AS (
+  SELECT arm, name, count(v) AS n, avg(v) AS mean,
+         CASE WHEN count(v) > 1
+              THEN sqrt(max(sum(v * v) - sum(v) * sum(v) / count(v), 0) / (count(v) - 1))
+                   / sqrt(count(v)) END AS se
+  FROM val WHERE v IS NOT NULL GROUP BY arm, name
+),
+pair AS (
+  SELECT a.arm, a.name, count(*) AS n, avg(a.v - r.v) AS d,
+         CASE WHEN count(*) > 1
+              THEN sqrt(max(sum((a.v - r.v) * (a.v - r.v))
+                            - sum(a.v - r.v) * sum(a.v - r.v) / count(*), 0) / (count(*) - 1))
+                   / sqrt(count(*)) END AS se
+  FROM val a JOIN val r ON r.seed = a.seed AND r.name = a.name AND r.arm = (SELECT arm FROM ref)
+  WHERE a.v IS NOT NULL AND r.v IS NOT NULL
+  GROUP BY a.arm, a.name
+)
+SELECT arm.name AS quantity, arm.arm, arm.n,
+       printf('%.4g', arm.mean) AS mean, printf('%.2g', arm.se) AS se,
+       printf('%+.3g', arm.mean - r.mean) AS diff,
+       CASE WHEN arm.arm = r.arm THEN '(reference)'
+            WHEN arm.se IS NULL OR r.se IS NULL THEN ''
+            WHEN arm.se = 0 AND r.se = 0 THEN ''
+            ELSE printf('%+.2f', (arm.mean - r.mean) / sqrt(arm.se * arm.se + r.se * r.se))
+       END AS z,
+       CASE WHEN arm.arm = r.arm OR pair.se IS NULL THEN ''
+            WHEN pair.se = 0 THEN CASE WHEN pair.d = 0 THEN 'equal' ELSE 'every seed by '
+                                       || printf('%+.3g', pair.d) END
+            ELSE printf('%+.2f (n %d)', pair.d / pair.se, pair.n) END AS z_paired
+FROM arm
+JOIN arm r ON r.name = arm.name AND r.arm = (SELECT arm FROM ref)
+LEFT JOIN pair ON pair.arm = arm.arm AND pair.name = arm.name
+ORDER BY arm.name, arm.arm = r.arm DESC, arm.arm;
