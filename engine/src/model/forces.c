@@ -301,208 +301,290 @@ static int pair_gather8(const gp_sim *s, int nb, const uint32_t *bk, const uint3
 }
 #endif
 
+/* The arrays step 2 reads and writes, loaded from the simulation once a
+ * share (pair_forces): a store through touching (unsigned char) may alias
+ * any field of s, so a helper that read them from s would reload them
+ * after each such store. */
+typedef struct pair_arrays {
+  double W;
+  double (*restrict ef)[6];
+  const uint32_t (*restrict epos)[2];
+  const unsigned char *restrict seam; /* off the seams: straight into the grains' sums */
+  double (*restrict tf)[3], (*restrict tt)[3];
+  const double (*restrict x)[3], (*restrict v)[3], (*restrict w)[3];
+  const double *restrict r;
+  const uint32_t *restrict act, *restrict ai, *restrict aj;
+  unsigned char *restrict touching;
+  gp_hist *restrict hist;
+  int record, implicit;
+} pair_arrays;
+
+GP_HOT_INLINE pair_arrays pair_arrays_of(gp_sim *s) {
+  return (pair_arrays){.W = s->box[1],
+                       .ef = s->nl.ef,
+                       .epos = (const uint32_t (*)[2])s->nl.epos,
+                       .seam = seams(s),
+                       .tf = gp_sums_f(s),
+                       .tt = gp_sums_tq(s),
+                       .x = (const double (*)[3])s->x,
+                       .v = (const double (*)[3])s->v,
+                       .w = (const double (*)[3])s->w,
+                       .r = s->r,
+                       .act = s->nl.act,
+                       .ai = s->nl.ai,
+                       .aj = s->nl.aj,
+                       .touching = s->nl.touching,
+                       .hist = s->nl.hist,
+                       .record = s->record,
+                       .implicit = s->implicit};
+}
+
+/* Step 2, block path (a): the distance test of the pairs m.. (below hi)
+ * into block B until it holds GP_BLOCK touching pairs, the touching pairs'
+ * geometry kept at slots *nb..: branch-free, every pair is written to slot
+ * *nb, which only a touching pair keeps (about half the pairs touch, so a
+ * branch here is mispredicted half the time).  A pair that stopped
+ * touching gives its springs back (pair_opened).  Returns the next pair. */
+GP_HOT_INLINE size_t block_test(const pair_arrays *A, double rcap, size_t m, size_t hi, gp_pair_block *B,
+                                uint32_t *bk, uint32_t *bi, uint32_t *bj, int *nb_io) {
+  const double W = A->W;
+  double (*restrict ef)[6] = A->ef;
+  const uint32_t (*restrict epos)[2] = A->epos;
+  const double (*restrict x)[3] = A->x;
+  const double *restrict r = A->r;
+  const uint32_t *restrict act = A->act, *restrict ai = A->ai, *restrict aj = A->aj;
+  unsigned char *restrict touching = A->touching;
+  gp_hist *restrict hist = A->hist;
+  int nb = *nb_io;
+  for (; m < hi && nb < GP_BLOCK; m++) {
+    const uint32_t k = act[m], i = ai[m], j = aj[m];
+    double d[3];
+    const double r2 = gp_min_image(x[i], x[j], W, d);
+    const double ri = r[i] < rcap ? r[i] : rcap, rj = r[j] < rcap ? r[j] : rcap;
+    const double rs = ri + rj;
+    const int touch = r2 < rs * rs;
+    if (touching[k] && !touch) pair_opened(&hist[k], ef, epos[k]);
+    touching[k] = (unsigned char)touch;
+    B->dx[nb] = d[0];
+    B->dy[nb] = d[1];
+    B->dz[nb] = d[2];
+    B->ri[nb] = ri;
+    B->rj[nb] = rj;
+    bk[nb] = k;
+    bi[nb] = i;
+    bj[nb] = j;
+    nb += touch;
+  }
+  *nb_io = nb;
+  return m;
+}
+
+/* Step 2, block path (b): the velocities, spins and springs of the block's
+ * touching pairs e0..nb-1 (only theirs are read; pair_gather8 gathers the
+ * first ones where it runs). */
+GP_HOT_INLINE void block_gather(const pair_arrays *A, int e0, int nb, const uint32_t *bk,
+                                const uint32_t *bi, const uint32_t *bj, gp_pair_block *B) {
+  const double (*restrict v)[3] = A->v;
+  const double (*restrict w)[3] = A->w;
+  const gp_hist *restrict hist = A->hist;
+  for (int e = e0; e < nb; e++) {
+    const uint32_t i = bi[e], j = bj[e];
+    B->dvx[e] = v[i][0] - v[j][0];
+    B->dvy[e] = v[i][1] - v[j][1];
+    B->dvz[e] = v[i][2] - v[j][2];
+    B->wPx[e] = w[i][0];
+    B->wPy[e] = w[i][1];
+    B->wPz[e] = w[i][2];
+    B->wIx[e] = w[j][0];
+    B->wIy[e] = w[j][1];
+    B->wIz[e] = w[j][2];
+    const gp_hist *h = &hist[bk[e]];
+    B->htx[e] = h->t[0];
+    B->hty[e] = h->t[1];
+    B->htz[e] = h->t[2];
+    B->hrx[e] = h->r[0];
+    B->hry[e] = h->r[1];
+    B->hrz[e] = h->r[2];
+  }
+}
+
+/* Step 2, block path (c), in pair order: each pair's force and torques
+ * into the grains' sums (off the seams) or the pair's ends, its springs
+ * back, the largest overlap into *acc, the damping network and the
+ * records. */
+GP_HOT_INLINE void block_scatter(const pair_arrays *A, const gp_pair_block *B, int nb, const uint32_t *bk,
+                                 const uint32_t *bi, const uint32_t *bj, gp_tbuf *tb,
+                                 pair_result *acc) {
+  double (*restrict ef)[6] = A->ef;
+  const uint32_t (*restrict epos)[2] = A->epos;
+  const unsigned char *restrict seam = A->seam;
+  double (*restrict tf)[3] = A->tf, (*restrict tt)[3] = A->tt;
+  const double (*restrict x)[3] = A->x;
+  gp_hist *restrict hist = A->hist;
+  const int record = A->record, implicit = A->implicit;
+  for (int e = 0; e < nb; e++) {
+    const uint32_t i = bi[e], j = bj[e];
+    if (seam && !seam[i]) {
+      tf[i][0] += B->Fx[e];
+      tf[i][1] += B->Fy[e];
+      tf[i][2] += B->Fz[e];
+      tt[i][0] += B->tPx[e];
+      tt[i][1] += B->tPy[e];
+      tt[i][2] += B->tPz[e];
+    } else {
+      double *a = ef[epos[bk[e]][0]];
+      a[0] = B->Fx[e];
+      a[1] = B->Fy[e];
+      a[2] = B->Fz[e];
+      a[3] = B->tPx[e];
+      a[4] = B->tPy[e];
+      a[5] = B->tPz[e];
+    }
+    if (seam && !seam[j]) {
+      tf[j][0] -= B->Fx[e];
+      tf[j][1] -= B->Fy[e];
+      tf[j][2] -= B->Fz[e];
+      tt[j][0] += B->tIx[e];
+      tt[j][1] += B->tIy[e];
+      tt[j][2] += B->tIz[e];
+    } else {
+      double *b = ef[epos[bk[e]][1]];
+      b[0] = -B->Fx[e]; /* x + -F is x - F exactly */
+      b[1] = -B->Fy[e];
+      b[2] = -B->Fz[e];
+      b[3] = B->tIx[e];
+      b[4] = B->tIy[e];
+      b[5] = B->tIz[e];
+    }
+    gp_hist *h = &hist[bk[e]];
+    h->t[0] = B->htx[e];
+    h->t[1] = B->hty[e];
+    h->t[2] = B->htz[e];
+    h->r[0] = B->hrx[e];
+    h->r[1] = B->hry[e];
+    h->r[2] = B->hrz[e];
+    const double F[3] = {B->Fx[e], B->Fy[e], B->Fz[e]};
+    const double delta = B->delta[e], ov = B->ov[e];
+    if (ov > acc->max_ov) {
+      acc->max_ov = ov;
+      acc->ov_i = i;
+      acc->ov_j = j;
+    }
+    if (implicit) push_dpair(tb, i, j, B->nx[e], B->ny[e], B->nz[e]);
+    if (record) {
+      const double d[3] = {B->dx[e], B->dy[e], B->dz[e]};
+      const double c[3] = {x[i][0] - B->aP[e] * B->nx[e], x[i][1] - B->aP[e] * B->ny[e],
+                           x[i][2] - B->aP[e] * B->nz[e]};
+      push_record(tb, i, j, GP_CONTACT_PAIR, delta, F, d, c);
+    }
+  }
+  acc->ncontacts += (size_t)nb;
+}
+
+/* Step 2, the pair-by-pair path (a law the block kernel does not take):
+ * pairs lo..hi-1 through gp_contact_law, with the same sums, records and
+ * overlap as the block path. */
+GP_HOT_INLINE void pairs_one_by_one(const pair_arrays *A, const gp_law *law, double mu_r,
+                                    double dt, double rcap, size_t lo, size_t hi, gp_tbuf *tb, pair_result *acc) {
+  const double W = A->W;
+  double (*restrict ef)[6] = A->ef;
+  const uint32_t (*restrict epos)[2] = A->epos;
+  const unsigned char *restrict seam = A->seam;
+  double (*restrict tf)[3] = A->tf, (*restrict tt)[3] = A->tt;
+  const double (*restrict x)[3] = A->x;
+  const double *restrict r = A->r;
+  const int record = A->record, implicit = A->implicit;
+  const uint32_t *restrict act = A->act, *restrict ai = A->ai, *restrict aj = A->aj;
+  unsigned char *restrict touching = A->touching;
+  gp_hist *restrict hist = A->hist;
+  const double (*restrict v)[3] = A->v;
+  const double (*restrict w)[3] = A->w;
+  for (size_t m = lo; m < hi; m++) {
+    const uint32_t k = act[m], i = ai[m], j = aj[m];
+    double d[3];
+    const double r2 = gp_min_image(x[i], x[j], W, d);
+    /* min(r, rcap) as a compare, not a libm fmin call: radii are never NaN */
+    const double ri = r[i] < rcap ? r[i] : rcap, rj = r[j] < rcap ? r[j] : rcap, rs = ri + rj;
+    if (r2 >= rs * rs) {
+      if (touching[k]) {
+        touching[k] = 0;
+        pair_opened(&hist[k], ef, epos[k]);
+      }
+      continue;
+    }
+    const double dist = sqrt(r2), delta = rs - dist, inv = 1.0 / dist;
+    const double nv[3] = {d[0] * inv, d[1] * inv, d[2] * inv};
+    const double aP = ri - 0.5 * delta, aI = rj - 0.5 * delta;
+    const double reff = ri * rj / rs;
+    double F[3], tP[3], tI[3];
+    touching[k] = 1;
+    gp_contact_law(law, nv, delta, inv, aP, aI, v[i], w[i], v[j], w[j], reff, mu_r, dt,
+                   &hist[k], F, tP, tI);
+    double *ea = ef[epos[k][0]], *eb = ef[epos[k][1]];
+    for (int a = 0; a < 3; a++) {
+      if (seam && !seam[i]) {
+        tf[i][a] += F[a];
+        tt[i][a] += tP[a];
+      } else {
+        ea[a] = F[a];
+        ea[3 + a] = tP[a];
+      }
+      if (seam && !seam[j]) {
+        tf[j][a] -= F[a];
+        tt[j][a] += tI[a];
+      } else {
+        eb[a] = -F[a];
+        eb[3 + a] = tI[a];
+      }
+    }
+    const double ov = delta / (2.0 * (ri < rj ? ri : rj));
+    if (ov > acc->max_ov) {
+      acc->max_ov = ov;
+      acc->ov_i = i;
+      acc->ov_j = j;
+    }
+    acc->ncontacts++;
+    if (implicit) push_dpair(tb, i, j, nv[0], nv[1], nv[2]);
+    if (record) {
+      double c[3];
+      for (int a = 0; a < 3; a++) c[a] = x[i][a] - aP * nv[a];
+      push_record(tb, i, j, GP_CONTACT_PAIR, delta, F, d, c);
+    }
+  }
+}
+
 /* Step 2: active pairs lo..hi-1 (gp_nlist.act: a range of the thread's)
  * into the grains' sums or the pairs' slots, the largest overlap and the
  * contact count added to *o (the thread's ranges in list order).
- * A law the block kernel takes (gp_law_blockable) gathers the touching
- * pairs into a block, runs the law on the block and scatters in pair
- * order; any other law goes pair by pair through gp_contact_law. */
+ * A law the block kernel takes (gp_law_blockable) goes in blocks: test,
+ * gather, the law on the block, scatter in pair order; any other law pair
+ * by pair.  The running results are kept in a local (acc), not in *o: the
+ * force stores may alias *tb, and so *o. */
 GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t lo,
                                size_t hi, gp_tbuf *tb, pair_result *o) {
-  const double W = s->box[1], dt = s->dt, mu_r = s->p.mu_r;
-  double (*restrict ef)[6] = s->nl.ef;
-  const uint32_t (*restrict epos)[2] = (const uint32_t (*)[2])s->nl.epos;
-  /* off the seams: straight into the grains' sums, in the same order */
-  const unsigned char *restrict seam = seams(s);
-  double (*restrict tf)[3] = gp_sums_f(s), (*restrict tt)[3] = gp_sums_tq(s);
-  const double (*restrict x)[3] = (const double (*)[3])s->x;
-  const double *restrict r = s->r;
-  const int record = s->record, implicit = s->implicit;
-  const uint32_t *restrict act = s->nl.act, *restrict ai = s->nl.ai, *restrict aj = s->nl.aj;
-  unsigned char *restrict touching = s->nl.touching;
-  gp_hist *restrict hist = s->nl.hist;
-  const double (*restrict v)[3] = (const double (*)[3])s->v;
-  const double (*restrict w)[3] = (const double (*)[3])s->w;
-  /* the thread's running results (carried over its earlier ranges) in
-   * locals: the force stores below may alias *tb */
-  double max_ov = o->max_ov;
-  uint32_t ov_i = o->ov_i, ov_j = o->ov_j;
-  size_t ncontacts = o->ncontacts;
-  if (gp_law_blockable(law)) {
-    /* gather touching pairs into a block, run the law on the block, scatter in pair order */
-    gp_pair_block B;
-    uint32_t bk[GP_BLOCK], bi[GP_BLOCK], bj[GP_BLOCK];
-    const int test8 = gp_pair_test8 > 0;
-    size_t m = lo;
-    while (m < hi) {
-      int nb = 0;
-      if (test8) m = pair_test8(s, rcap, m, hi, &B, bk, bi, bj, &nb);
-      /* the distance test over the list, the touching pairs' geometry kept in the block:
-       * branch-free, every pair is written to slot nb, which only a touching pair keeps
-       * (about half the pairs touch, so a branch here is mispredicted half the time).
-       * With pair_test8, only the last pairs (fewer than 8) of the share. */
-      if (!test8 || m + 8 > hi)
-        for (; m < hi && nb < GP_BLOCK; m++) {
-          const uint32_t k = act[m], i = ai[m], j = aj[m];
-          double d[3];
-          const double r2 = gp_min_image(x[i], x[j], W, d);
-          const double ri = r[i] < rcap ? r[i] : rcap, rj = r[j] < rcap ? r[j] : rcap;
-          const double rs = ri + rj;
-          const int touch = r2 < rs * rs;
-          if (touching[k] && !touch) pair_opened(&hist[k], ef, epos[k]);
-          touching[k] = (unsigned char)touch;
-          B.dx[nb] = d[0];
-          B.dy[nb] = d[1];
-          B.dz[nb] = d[2];
-          B.ri[nb] = ri;
-          B.rj[nb] = rj;
-          bk[nb] = k;
-          bi[nb] = i;
-          bj[nb] = j;
-          nb += touch;
-        }
-      if (nb == 0) continue;
-      /* the touching pairs' velocities, spins and springs (only theirs are
-       * read): with gathers where pair_test8 runs, the last (fewer than 8)
-       * below */
-      for (int e = test8 ? pair_gather8(s, nb, bk, bi, bj, &B) : 0; e < nb; e++) {
-        const uint32_t i = bi[e], j = bj[e];
-        B.dvx[e] = v[i][0] - v[j][0];
-        B.dvy[e] = v[i][1] - v[j][1];
-        B.dvz[e] = v[i][2] - v[j][2];
-        B.wPx[e] = w[i][0];
-        B.wPy[e] = w[i][1];
-        B.wPz[e] = w[i][2];
-        B.wIx[e] = w[j][0];
-        B.wIy[e] = w[j][1];
-        B.wIz[e] = w[j][2];
-        const gp_hist *h = &hist[bk[e]];
-        B.htx[e] = h->t[0];
-        B.hty[e] = h->t[1];
-        B.htz[e] = h->t[2];
-        B.hrx[e] = h->r[0];
-        B.hry[e] = h->r[1];
-        B.hrz[e] = h->r[2];
-      }
-      gp_contact_block(law, mu_r, dt, nb, &B);
-      /* in pair order: the force into the grains' sums or the pair's ends, the
-       * springs back, the largest overlap, the damping network and records */
-      for (int e = 0; e < nb; e++) {
-        const uint32_t i = bi[e], j = bj[e];
-        if (seam && !seam[i]) {
-          tf[i][0] += B.Fx[e];
-          tf[i][1] += B.Fy[e];
-          tf[i][2] += B.Fz[e];
-          tt[i][0] += B.tPx[e];
-          tt[i][1] += B.tPy[e];
-          tt[i][2] += B.tPz[e];
-        } else {
-          double *a = ef[epos[bk[e]][0]];
-          a[0] = B.Fx[e];
-          a[1] = B.Fy[e];
-          a[2] = B.Fz[e];
-          a[3] = B.tPx[e];
-          a[4] = B.tPy[e];
-          a[5] = B.tPz[e];
-        }
-        if (seam && !seam[j]) {
-          tf[j][0] -= B.Fx[e];
-          tf[j][1] -= B.Fy[e];
-          tf[j][2] -= B.Fz[e];
-          tt[j][0] += B.tIx[e];
-          tt[j][1] += B.tIy[e];
-          tt[j][2] += B.tIz[e];
-        } else {
-          double *b = ef[epos[bk[e]][1]];
-          b[0] = -B.Fx[e]; /* x + -F is x - F exactly */
-          b[1] = -B.Fy[e];
-          b[2] = -B.Fz[e];
-          b[3] = B.tIx[e];
-          b[4] = B.tIy[e];
-          b[5] = B.tIz[e];
-        }
-        gp_hist *h = &hist[bk[e]];
-        h->t[0] = B.htx[e];
-        h->t[1] = B.hty[e];
-        h->t[2] = B.htz[e];
-        h->r[0] = B.hrx[e];
-        h->r[1] = B.hry[e];
-        h->r[2] = B.hrz[e];
-        const double F[3] = {B.Fx[e], B.Fy[e], B.Fz[e]};
-        const double delta = B.delta[e], ov = B.ov[e];
-        if (ov > max_ov) {
-          max_ov = ov;
-          ov_i = i;
-          ov_j = j;
-        }
-        if (implicit) push_dpair(tb, i, j, B.nx[e], B.ny[e], B.nz[e]);
-        if (record) {
-          const double d[3] = {B.dx[e], B.dy[e], B.dz[e]};
-          const double c[3] = {x[i][0] - B.aP[e] * B.nx[e], x[i][1] - B.aP[e] * B.ny[e],
-                               x[i][2] - B.aP[e] * B.nz[e]};
-          push_record(tb, i, j, GP_CONTACT_PAIR, delta, F, d, c);
-        }
-      }
-      ncontacts += (size_t)nb;
-    }
-  } else {
-    for (size_t m = lo; m < hi; m++) {
-      const uint32_t k = act[m], i = ai[m], j = aj[m];
-      double d[3];
-      const double r2 = gp_min_image(x[i], x[j], W, d);
-      /* min(r, rcap) as a compare, not a libm fmin call: radii are never NaN */
-      const double ri = r[i] < rcap ? r[i] : rcap, rj = r[j] < rcap ? r[j] : rcap, rs = ri + rj;
-      if (r2 >= rs * rs) {
-        if (touching[k]) {
-          touching[k] = 0;
-          pair_opened(&hist[k], ef, epos[k]);
-        }
-        continue;
-      }
-      const double dist = sqrt(r2), delta = rs - dist, inv = 1.0 / dist;
-      const double nv[3] = {d[0] * inv, d[1] * inv, d[2] * inv};
-      const double aP = ri - 0.5 * delta, aI = rj - 0.5 * delta;
-      const double reff = ri * rj / rs;
-      double F[3], tP[3], tI[3];
-      touching[k] = 1;
-      gp_contact_law(law, nv, delta, inv, aP, aI, v[i], w[i], v[j], w[j], reff, mu_r, dt,
-                     &hist[k], F, tP, tI);
-      double *ea = ef[epos[k][0]], *eb = ef[epos[k][1]];
-      for (int a = 0; a < 3; a++) {
-        if (seam && !seam[i]) {
-          tf[i][a] += F[a];
-          tt[i][a] += tP[a];
-        } else {
-          ea[a] = F[a];
-          ea[3 + a] = tP[a];
-        }
-        if (seam && !seam[j]) {
-          tf[j][a] -= F[a];
-          tt[j][a] += tI[a];
-        } else {
-          eb[a] = -F[a];
-          eb[3 + a] = tI[a];
-        }
-      }
-      const double ov = delta / (2.0 * (ri < rj ? ri : rj));
-      if (ov > max_ov) {
-        max_ov = ov;
-        ov_i = i;
-        ov_j = j;
-      }
-      ncontacts++;
-      if (implicit) push_dpair(tb, i, j, nv[0], nv[1], nv[2]);
-      if (record) {
-        double c[3];
-        for (int a = 0; a < 3; a++) c[a] = x[i][a] - aP * nv[a];
-        push_record(tb, i, j, GP_CONTACT_PAIR, delta, F, d, c);
-      }
-    }
+  const pair_arrays A = pair_arrays_of(s);
+  const double dt = s->dt, mu_r = s->p.mu_r;
+  pair_result acc = *o;
+  if (!gp_law_blockable(law)) {
+    pairs_one_by_one(&A, law, mu_r, dt, rcap, lo, hi, tb, &acc);
+    *o = acc;
+    return;
   }
-  o->max_ov = max_ov;
-  o->ov_i = ov_i;
-  o->ov_j = ov_j;
-  o->ncontacts = ncontacts;
+  gp_pair_block B;
+  uint32_t bk[GP_BLOCK], bi[GP_BLOCK], bj[GP_BLOCK];
+  const int test8 = gp_pair_test8 > 0;
+  size_t m = lo;
+  while (m < hi) {
+    int nb = 0;
+    if (test8) m = pair_test8(s, rcap, m, hi, &B, bk, bi, bj, &nb);
+    /* with pair_test8, only the last pairs (fewer than 8) of the share */
+    if (!test8 || m + 8 > hi) m = block_test(&A, rcap, m, hi, &B, bk, bi, bj, &nb);
+    if (nb == 0) continue;
+    block_gather(&A, test8 ? pair_gather8(s, nb, bk, bi, bj, &B) : 0, nb, bk, bi, bj, &B);
+    gp_contact_block(law, mu_r, dt, nb, &B);
+    block_scatter(&A, &B, nb, bk, bi, bj, tb, &acc);
+  }
+  *o = acc;
 }
 
 
