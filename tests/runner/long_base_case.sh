@@ -9,25 +9,13 @@
 #   K_y and K_z within 0.05.
 # A change of the physics or of the analysis that moves any of them fails.
 source "$(dirname "$0")/lib.sh" "$1" "$2" runner_long_base_case
+source "$(dirname "$0")/long_lib.sh"
 REF="$SRC/docs/validation/validation.db"
+NEW=b.db
 check "the committed validation database exists" [ -f "$REF" ]
-JOB=(--set D=5 --set W=5 --set phi0=0.5 --set I=0.01 --set s_max=30)
-"$G" enqueue --db b.db "${JOB[@]}" >/dev/null 2>&1
-"$G" work --db b.db --until-empty >work.log 2>&1
-check_eq "the base case ran" "$?" 0
-hash=$(q b.db "SELECT hash FROM jobs WHERE id = 1")
-ref=$(q "$REF" "SELECT id FROM jobs WHERE hash = '$hash' AND state = 'done'")
-check "the committed run of the same job (hash $hash)" [ -n "$ref" ]
-within() { # DESCRIPTION SQL_NEW SQL_REF KIND(rel|abs) TOL
-  local a b
-  a=$(q b.db "$2")
-  b=$(q "$REF" "$3")
-  check_eq "$1: $a against $b (${4} ${5})" \
-    "$(awk -v a="$a" -v b="$b" -v k="$4" -v t="$5" 'BEGIN {
-        if (a == "" || b == "") { print 0; exit }
-        d = a - b; if (d < 0) d = -d; if (k == "rel") d = d / (b < 0 ? -b : b);
-        print (d <= t) }')" 1
-}
+long_run "$NEW" --set D=5 --set W=5 --set phi0=0.5 --set I=0.01 --set s_max=30
+ref=$(long_ref "$NEW" "$REF")
+check "the committed run of the same job" [ -n "$ref" ]
 for s in 15 22.5 30; do
   sql="SELECT sigma_p FROM sample_data WHERE job_id = %s ORDER BY abs(s - $s) LIMIT 1"
   # shellcheck disable=SC2059

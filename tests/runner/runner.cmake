@@ -102,12 +102,15 @@ else()
   message(WARNING "bash or sqlite3 not found: the runner's end-to-end tests are skipped")
 endif()
 
-# The reduced base case against the committed validation run (an hour of
-# one core): on demand, `ctest -L long -R base_case`.
+# The base cases against the committed campaign runs (about an hour of one
+# core each): on demand, `ctest -L long` (-R base_case: the reduced
+# campaign's; -R paper_windows: the paper-windows campaign's).
 if(GP_BASH AND GP_SQLITE3)
-  add_test(NAME runner_long_base_case
-           COMMAND ${GP_BASH} ${CMAKE_CURRENT_LIST_DIR}/long_base_case.sh $<TARGET_FILE:grainpress>
-                   ${CMAKE_SOURCE_DIR})
-  set_tests_properties(runner_long_base_case PROPERTIES LABELS long TIMEOUT 14400
-                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  foreach(t base_case paper_windows)
+    add_test(NAME runner_long_${t}
+             COMMAND ${GP_BASH} ${CMAKE_CURRENT_LIST_DIR}/long_${t}.sh $<TARGET_FILE:grainpress>
+                     ${CMAKE_SOURCE_DIR})
+    set_tests_properties(runner_long_${t} PROPERTIES LABELS long TIMEOUT 14400
+                         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  endforeach()
 endif()
