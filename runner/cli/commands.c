@@ -512,7 +512,11 @@ static int demo_report(const char *db, const batch *b) {
   fprintf(stderr, "\ngrainpress demo: drawing the paper's figures: grainpress report --db %s "
           "--sweep %s --with-jobs --out %s\n", db, sweep, out);
   fflush(stdout);
-  int code = gp_report_sweep(db, sweep, out, 1);
+  gp_report_out res;
+  gp_error e;
+  gp_report_sweep(db, sweep, out, 1, &res, &e);
+  int code = gp_report_tell(&res); /* its errors are events of res */
+  gp_report_out_free(&res);
   if (code == GP_EXIT_OK || code == GP_EXIT_FAIL)
     fprintf(stderr, "grainpress demo: report in %s/index.html (open it in a browser)\n", out);
   return code;

@@ -1,6 +1,6 @@
 /* cli/commands.h: the subcommands of `grainpress` (main.c dispatches): the job
  * commands (commands.c), the inspection commands (inspect.h) and report
- * (report.c).  Each
+ * (report.h).  Each
  * takes argv with argv[0] = the subcommand name, parses it with args.c,
  * prints its own errors to stderr and returns the process exit status
  * (args.h, docs/cli.md "Exit codes"); none of them exits. */
@@ -11,6 +11,7 @@
 
 #include "cli/args.h"
 #include "cli/inspect.h"
+#include "cli/report.h"
 #include "grainpress/error.h"
 
 /* commands.c */
@@ -22,12 +23,5 @@ int gp_cmd_run(int argc, char **argv);
 /* enqueue jobs/demo.ini, run 2 workers until empty, print the summary table,
  * draw the report of its sweep (report.h) */
 int gp_cmd_demo(int argc, char **argv);
-
-/* cli/report.c: `grainpress report`, argv[0] = "report".  Returns the
- * exit status: 0 written (figures that lack data are listed as not drawn),
- * 1 gnuplot could not draw a figure, 2 bad usage or nothing to report
- * (unknown or empty job or sweep: nothing written), 3 database error,
- * 4 the report folder cannot be written. */
-int gp_cmd_report(int argc, char **argv);
 
 #endif

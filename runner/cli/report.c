@@ -1,17 +1,54 @@
 /* cli/report.c: the `grainpress report` command: its options, help and
- * usage errors, and the call of the report library below (report/: a
- * job's, a sweep's or the paper's table). */
+ * usage errors, the call of the report library below (report/: a job's, a
+ * sweep's or the paper's table), and the telling of what a report did
+ * (its outcome: stderr, the index.html path on stdout, the exit status). */
 #define _XOPEN_SOURCE 700
+#include "cli/report.h"
+
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
 
 #include "cli/args.h"
-#include "cli/commands.h"
 #include "queue/queue.h"
 #include "report/paper.h"
 #include "report/report.h"
+
+/* ---- what a report did -------------------------------------------------------- */
+
+static int worse(int code, int c) { return c > code ? c : code; }
+
+int gp_report_tell(const gp_report_out *o) {
+  int code = GP_EXIT_OK;
+  for (size_t i = 0; i < o->nev; i++) {
+    const gp_rev *v = &o->ev[i];
+    switch (v->kind) {
+    case GP_REV_NOTE: fprintf(stderr, "grainpress report: %s\n", v->text); break;
+    case GP_REV_MISSING:
+      fprintf(stderr, "grainpress report: %s (%s) not drawn: %s\n", v->fig, v->title, v->text);
+      break;
+    case GP_REV_GNUPLOT:
+      fprintf(stderr, "grainpress report: %s not drawn: %s\n", v->fig, v->text);
+      break;
+    case GP_REV_ERROR:
+      fprintf(stderr, "grainpress report: %s\n", v->text);
+      code = worse(code, gp_exit_code(v->rc));
+      break;
+    case GP_REV_PART: code = worse(code, gp_report_tell(v->part)); break;
+    }
+  }
+  if (o->failed) code = worse(code, GP_EXIT_FAIL);
+  if (!o->dir) return code;
+  if (o->indexed && o->kind != GP_REPORT_WALLS) printf("%s/index.html\n", o->dir);
+  if (o->kind == GP_REPORT_JOB)
+    fprintf(stderr, "grainpress report: job %lld: %zu of %zu figure(s) drawn in %s\n",
+            (long long)o->job, o->drawn, o->nfig, o->dir);
+  else
+    fprintf(stderr, "grainpress report: sweep %s: %s%zu of %zu figure(s) drawn in %s\n", o->sweep,
+            o->kind == GP_REPORT_WALLS ? "walls' page: " : "", o->drawn, o->nfig, o->dir);
+  return code;
+}
 
 /* ---- the command ------------------------------------------------------------ */
 
@@ -89,6 +126,11 @@ int gp_cmd_report(int argc, char **argv) {
     fprintf(stderr, "grainpress report: database %s: %s; nothing written\n", db, strerror(errno));
     return GP_EXIT_DB;
   }
-  if (sweep) return gp_report_sweep(db, sweep, out, with_jobs);
-  return gp_report_job(db, (int64_t)id, out);
+  gp_report_out res;
+  gp_error e;
+  if (sweep) gp_report_sweep(db, sweep, out, with_jobs, &res, &e);
+  else gp_report_job(db, (int64_t)id, out, &res, &e);
+  code = gp_report_tell(&res); /* its errors are events of res */
+  gp_report_out_free(&res);
+  return code;
 }

@@ -21,7 +21,6 @@
 #include "report/figs.h"
 #include "report/page.h"
 #include "report/report.h"
-#include "util/exit.h"
 
 /* Figure 1: up to six frames of job j's snapshot file. */
 static void fig1(gp_rep *r, const rjob *j, const char *source) {
@@ -519,41 +518,37 @@ end:
 }
 
 /* The job report (report --job). */
-int gp_report_job(const char *db, int64_t id, const char *out) {
+gp_rc gp_report_job(const char *db, int64_t id, const char *out, gp_report_out *res,
+                    gp_error *err) {
   gp_queue *q = NULL;
   gp_error e;
   gp_rep rep;
   rjob j;
-  int found = 0, code = GP_EXIT_OK, began = 0;
+  int found = 0;
+  gp_rc rc = GP_OK;
   memset(&rep, 0, sizeof rep);
   memset(&j, 0, sizeof j);
-  if (gp_queue_open(db, 1, &q, &e) != GP_OK) {
-    fprintf(stderr, "grainpress report: %s\n", e.msg);
-    return gp_exit_code(e.rc);
-  }
-  if (gp_rjob_load(q, id, &j, &found, &e) != GP_OK) {
-    fprintf(stderr, "grainpress report: %s\n", e.msg);
-    code = gp_exit_code(e.rc);
+  gp_report_out_init(res, GP_REPORT_JOB, id, NULL);
+  if (gp_queue_open(db, 1, &q, &e) != GP_OK || gp_rjob_load(q, id, &j, &found, &e) != GP_OK) {
+    rc = gp_report_out_error(res, &e, err);
     goto end;
   }
   if (!found) {
-    fprintf(stderr, "grainpress report: job %lld: no such job in %s; nothing written\n",
-            (long long)id, db);
-    code = GP_EXIT_USAGE;
+    gp_error_set(&e, GP_ERR_INVALID, "job %lld: no such job in %s; nothing written",
+                 (long long)id, db);
+    rc = gp_report_out_error(res, &e, err);
     goto end;
   }
   if (!j.ns) {
-    fprintf(stderr, "grainpress report: job %lld is %s and has no samples yet: nothing to "
-            "report; nothing written\n", (long long)id, j.job.state);
-    code = GP_EXIT_USAGE;
+    gp_error_set(&e, GP_ERR_INVALID, "job %lld is %s and has no samples yet: nothing to report; "
+                 "nothing written", (long long)id, j.job.state);
+    rc = gp_report_out_error(res, &e, err);
     goto end;
   }
-  if (gp_report_begin(&rep, out, &e) != GP_OK) {
-    fprintf(stderr, "grainpress report: %s\n", e.msg);
-    code = GP_EXIT_IO;
+  if (gp_report_begin(&rep, out, res, &e) != GP_OK) {
+    rc = gp_report_out_error(res, &e, err);
     goto end;
   }
-  began = 1;
   if (j.state[0])
     gp_report_note(&rep, "job %lld is %s: drawn from the %zu samples so far (s = %.3g of %g); "
                    "run the report again later for more", (long long)id, j.job.state, j.ns,
@@ -561,10 +556,7 @@ int gp_report_job(const char *db, int64_t id, const char *out) {
   char source[4200];
   snprintf(source, sizeof source, "job %lld of %.4000s", (long long)id, db);
   sqlite3 *d = gp_queue_db(q);
-  if (job_figures(&rep, d, &j, source, &e) != GP_OK) {
-    fprintf(stderr, "grainpress report: %s\n", e.msg);
-    code = gp_exit_code(e.rc);
-  }
+  if (job_figures(&rep, d, &j, source, &e) != GP_OK) rc = gp_report_out_error(res, &e, err);
   gp_report_table(&rep, d, "Job", "SELECT id, state, sweep, D, W, X, phi0, I, seed, dt, "
                   "t_settle, s_max, L_stop, sample_ds, cg_width, cg_dx, d_min, nu_ref, k_n, "
                   "gamma_n, k_t, mu_t, coalesce(mu_t_wall, mu_t) AS mu_t_wall, "
@@ -572,23 +564,13 @@ int gp_report_job(const char *db, int64_t id, const char *out) {
                   "integrator, snapshot_s, snapshots, progress_s, (SELECT count(*) FROM "
                   "sample_data WHERE job_id = ?1) AS samples FROM jobs WHERE id = ?1", id, NULL, 1);
   gp_report_table(&rep, d, "Summary", "SELECT * FROM summary WHERE job_id = ?1", id, NULL, 1);
-  if (gp_report_draw(&rep) && code == GP_EXIT_OK) code = GP_EXIT_FAIL;
+  gp_report_draw(&rep);
   char title[600];
   snprintf(title, sizeof title, "grainpress report: %s%s", j.label, j.state);
-  if (gp_report_index(&rep, title, &e) != GP_OK) {
-    fprintf(stderr, "grainpress report: %s\n", e.msg);
-    code = GP_EXIT_IO;
-  }
+  if (gp_report_index(&rep, title, &e) != GP_OK) rc = gp_report_out_error(res, &e, err);
 end:
-  if (began) {
-    size_t nd = 0;
-    for (size_t i = 0; i < rep.nfig; i++) nd += rep.fig[i].drawn;
-    if (code != GP_EXIT_IO) printf("%s/index.html\n", out);
-    fprintf(stderr, "grainpress report: job %lld: %zu of %zu figure(s) drawn in %s\n",
-            (long long)id, nd, rep.nfig, out);
-  }
   gp_rjob_free(&j);
   gp_report_free(&rep);
   gp_queue_close(q);
-  return code;
+  return rc;
 }

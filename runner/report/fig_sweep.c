@@ -20,7 +20,6 @@
 #include "report/figs.h"
 #include "report/page.h"
 #include "report/report.h"
-#include "util/exit.h"
 #include "report/walls.h"
 
 /* ---- sweeps: Figures 5, 6, 7 and 4 ---------------------------------------- */
@@ -323,16 +322,20 @@ static void sweep_tables(gp_rep *rep, sqlite3 *d, const char *sweep) {
                   "job_id", 0, sweep, 0);
 }
 
-/* With --with-jobs: each done job's report in out/job-ID/ and a link to
- * it; returns code raised to the worst of their exit statuses. */
-static int sweep_job_reports(gp_rep *rep, const char *db, const char *out, const rpoint *pt,
-                             size_t np, int code) {
+/* With --with-jobs: each done job's report in out/job-ID/, a part of
+ * res, and a link to it.  Returns the last of their errors (in err), or rc
+ * when none failed. */
+static gp_rc sweep_job_reports(gp_rep *rep, const char *db, const char *out, const rpoint *pt,
+                               size_t np, gp_report_out *res, gp_rc rc, gp_error *err) {
   fputs("<div>\n<h2>Job reports</h2>\n<ul>\n", rep->html);
   for (size_t i = 0; i < np; i++) {
     char sub[2300], idx[2400];
     snprintf(sub, sizeof sub, "%s/job-%lld", out, (long long)pt[i].id);
-    int c = gp_report_job(db, pt[i].id, sub);
-    if (c > code) code = c;
+    gp_error e;
+    if (gp_report_job(db, pt[i].id, sub, gp_report_out_part(res), &e) != GP_OK) {
+      rc = e.rc;
+      if (err) *err = e;
+    }
     snprintf(idx, sizeof idx, "%s/index.html", sub);
     struct stat sb;
     if (stat(idx, &sb) == 0)
@@ -340,24 +343,26 @@ static int sweep_job_reports(gp_rep *rep, const char *db, const char *out, const
               "</li>\n", (long long)pt[i].id, (long long)pt[i].id);
   }
   fputs("</ul>\n</div>\n", rep->html);
-  return code;
+  return rc;
 }
 
 /* The sweep report (report --sweep). */
-int gp_report_sweep(const char *db, const char *sweep, const char *out, int with_jobs) {
+gp_rc gp_report_sweep(const char *db, const char *sweep, const char *out, int with_jobs,
+                      gp_report_out *res, gp_error *err) {
   gp_queue *q = NULL;
   gp_error e;
   gp_rep rep;
-  int code = GP_EXIT_OK, began = 0;
+  gp_rc rc = GP_OK;
   rpoint *pt = NULL;
   rjob *jobs = NULL;
   int64_t *ids = NULL;
   size_t nj = 0, np = 0;
   sqlite3_stmt *st = NULL;
   memset(&rep, 0, sizeof rep);
+  gp_report_out_init(res, GP_REPORT_SWEEP, 0, sweep);
   if (gp_queue_open(db, 1, &q, &e) != GP_OK) {
-    fprintf(stderr, "grainpress report: %s\n", e.msg);
-    return gp_exit_code(e.rc);
+    rc = gp_report_out_error(res, &e, err);
+    goto end;
   }
   sqlite3 *d = gp_queue_db(q);
   if (sqlite3_prepare_v2(d, "SELECT id FROM jobs WHERE sweep = ?1 ORDER BY id", -1, &st, NULL) !=
@@ -371,10 +376,10 @@ int gp_report_sweep(const char *db, const char *sweep, const char *out, int with
   sqlite3_finalize(st);
   st = NULL;
   if (!nj) {
-    fprintf(stderr, "grainpress report: sweep '%s': no such sweep in %s (no job has that sweep "
-            "label; see grainpress query \"SELECT DISTINCT sweep FROM jobs\"); nothing written\n",
-            sweep, db);
-    code = GP_EXIT_USAGE;
+    gp_error_set(&e, GP_ERR_INVALID, "sweep '%s': no such sweep in %s (no job has that sweep "
+                 "label; see grainpress query \"SELECT DISTINCT sweep FROM jobs\"); nothing "
+                 "written", sweep, db);
+    rc = gp_report_out_error(res, &e, err);
     goto end;
   }
   if (sqlite3_prepare_v2(d, "SELECT job_id, D, phi0, I, phi0_measured, " SWEEP_COLS
@@ -395,56 +400,44 @@ int gp_report_sweep(const char *db, const char *sweep, const char *out, int with
   sqlite3_finalize(st);
   st = NULL;
   if (!np) {
-    fprintf(stderr, "grainpress report: sweep '%s': none of its %zu job(s) is done yet: nothing "
-            "to report (grainpress status); nothing written\n", sweep, nj);
-    code = GP_EXIT_USAGE;
+    gp_error_set(&e, GP_ERR_INVALID, "sweep '%s': none of its %zu job(s) is done yet: nothing "
+                 "to report (grainpress status); nothing written", sweep, nj);
+    rc = gp_report_out_error(res, &e, err);
     goto end;
   }
   jobs = gp_calloc(nj, sizeof *jobs, "sweep jobs");
   for (size_t i = 0; i < nj; i++) {
     int found;
     if (gp_rjob_load(q, ids[i], &jobs[i], &found, &e) != GP_OK) {
-      fprintf(stderr, "grainpress report: %s\n", e.msg);
-      code = gp_exit_code(e.rc);
+      rc = gp_report_out_error(res, &e, err);
       goto end;
     }
   }
-  if (gp_report_begin(&rep, out, &e) != GP_OK) {
-    fprintf(stderr, "grainpress report: %s\n", e.msg);
-    code = GP_EXIT_IO;
+  if (gp_report_begin(&rep, out, res, &e) != GP_OK) {
+    rc = gp_report_out_error(res, &e, err);
     goto end;
   }
-  began = 1;
   char source[4200];
   snprintf(source, sizeof source, "sweep %.100s of %.4000s", sweep, db);
   sweep_descriptors(&rep, d, sweep, pt, np, nj, source);
   fig4(&rep, jobs, nj, sweep, source);
   sweep_tables(&rep, d, sweep);
   /* the walls' page, when the sweep's jobs set their friction */
-  int wc = gp_report_walls(d, sweep, out, source, rep.html);
-  if (wc > code) code = wc;
-  if (with_jobs) code = sweep_job_reports(&rep, db, out, pt, np, code);
-  if (gp_report_draw(&rep)) code = code > GP_EXIT_FAIL ? code : GP_EXIT_FAIL;
+  if (gp_report_walls(d, sweep, out, source, rep.html, res, &e) != GP_OK) {
+    rc = e.rc;
+    if (err) *err = e;
+  }
+  if (with_jobs) rc = sweep_job_reports(&rep, db, out, pt, np, res, rc, err);
+  gp_report_draw(&rep);
   char title[300];
   snprintf(title, sizeof title, "grainpress report: sweep %s (%zu of %zu jobs done)", sweep, np,
            nj);
-  if (gp_report_index(&rep, title, &e) != GP_OK) {
-    fprintf(stderr, "grainpress report: %s\n", e.msg);
-    code = GP_EXIT_IO;
-  }
+  if (gp_report_index(&rep, title, &e) != GP_OK) rc = gp_report_out_error(res, &e, err);
   goto end;
 dberr:
-  code = (gp_rdb_error(d, &e, "report"), fprintf(stderr, "grainpress report: %s\n", e.msg),
-          GP_EXIT_DB);
+  gp_rdb_error(d, &e, "report");
+  rc = gp_report_out_error(res, &e, err);
 end:
-  if (began) {
-    size_t nd = 0;
-    for (size_t i = 0; i < rep.nfig; i++) nd += rep.fig[i].drawn;
-    if (code != GP_EXIT_IO)
-      printf("%s/index.html\n", out);
-    fprintf(stderr, "grainpress report: sweep %s: %zu of %zu figure(s) drawn in %s\n", sweep, nd,
-            rep.nfig, out);
-  }
   sqlite3_finalize(st);
   if (jobs)
     for (size_t i = 0; i < nj; i++) gp_rjob_free(&jobs[i]);
@@ -453,5 +446,5 @@ end:
   gp_free(ids);
   gp_report_free(&rep);
   gp_queue_close(q);
-  return code;
+  return rc;
 }

@@ -30,9 +30,10 @@ static int exists(const char *path) {
   return stat(path, &sb) == 0 && S_ISREG(sb.st_mode) && sb.st_size > 0;
 }
 
-gp_rc gp_report_begin(gp_rep *r, const char *out, gp_error *err) {
+gp_rc gp_report_begin(gp_rep *r, const char *out, gp_report_out *res, gp_error *err) {
   memset(r, 0, sizeof *r);
   snprintf(r->out, sizeof r->out, "%s", out);
+  r->res = res;
   const char *g = getenv("GRAINPRESS_GNUPLOT");
   r->gnuplot = g && *g ? g : "gnuplot";
   gp_error e;
@@ -40,6 +41,7 @@ gp_rc gp_report_begin(gp_rep *r, const char *out, gp_error *err) {
     return gp_error_set(err, GP_ERR_IO, "report folder %s: cannot create it: %s", out, e.msg);
   r->html = open_memstream(&r->tables, &r->tables_len);
   if (!r->html) return gp_error_set(err, GP_ERR_IO, "report: open_memstream: %s", strerror(errno));
+  res->dir = gp_strdup(out, "report folder");
   return GP_OK;
 }
 
@@ -49,10 +51,6 @@ void gp_report_free(gp_rep *r) {
   r->html = NULL;
   free(r->tables); /* from open_memstream */
   r->tables = NULL;
-  for (size_t i = 0; i < r->nnotes; i++) gp_free(r->notes[i]);
-  gp_free(r->notes);
-  r->notes = NULL;
-  r->nnotes = 0;
 }
 
 gp_rfig *gp_report_fig(gp_rep *r, const char *name, int w, int h, const char *fmt, ...) {
@@ -85,7 +83,7 @@ void gp_rfig_missing(gp_rep *r, gp_rfig *f, const char *fmt, ...) {
   va_end(ap);
   f->ready = f->drawn = 0;
   rfig_remove(r, f, 0);
-  fprintf(stderr, "grainpress report: %s (%s) not drawn: %s\n", f->name, f->title, f->why);
+  gp_report_out_add(r->res, GP_REV_MISSING, f->name, f->title, f->why);
 }
 
 void gp_report_note(gp_rep *r, const char *fmt, ...) {
@@ -94,9 +92,7 @@ void gp_report_note(gp_rep *r, const char *fmt, ...) {
   va_start(ap, fmt);
   vsnprintf(buf, sizeof buf, fmt, ap);
   va_end(ap);
-  r->notes = gp_realloc(r->notes, (r->nnotes + 1) * sizeof *r->notes, "report notes");
-  r->notes[r->nnotes++] = gp_strdup(buf, "report note");
-  fprintf(stderr, "grainpress report: %s\n", buf);
+  gp_report_out_add(r->res, GP_REV_NOTE, NULL, NULL, buf);
 }
 
 FILE *gp_rfig_dat(gp_rep *r, gp_rfig *f) {
@@ -266,13 +262,17 @@ int gp_report_draw(gp_rep *r) {
       unlink(svg);
       snprintf(f->why, sizeof f->why, "gnuplot failed on %s.gp (exit %d): %s", nm, st,
                msg[0] ? msg : "no message");
-      fprintf(stderr, "grainpress report: %s not drawn: %s\n", f->name, f->why);
+      gp_report_out_add(r->res, GP_REV_GNUPLOT, f->name, NULL, f->why);
       failed++;
       continue;
     }
     f->drawn = 1;
   }
   unlink(log);
+  r->res->nfig = r->nfig;
+  r->res->drawn = 0;
+  for (size_t i = 0; i < r->nfig; i++) r->res->drawn += r->fig[i].drawn;
+  r->res->failed = (size_t)failed;
   return failed;
 }
 
@@ -343,15 +343,15 @@ gp_rc gp_report_index(gp_rep *r, const char *title, gp_error *err) {
         "</style>\n</head>\n<body>\n<h1>", h);
   gp_html_put(h, title);
   fputs("</h1>\n", h);
-  if (r->nnotes) {
-    fputs("<ul class=\"notes\">\n", h);
-    for (size_t i = 0; i < r->nnotes; i++) {
-      fputs("<li>", h);
-      gp_html_put(h, r->notes[i]);
-      fputs("</li>\n", h);
-    }
-    fputs("</ul>\n", h);
+  int nnotes = 0;
+  for (size_t i = 0; i < r->res->nev; i++) {
+    const gp_rev *v = &r->res->ev[i];
+    if (v->kind != GP_REV_NOTE) continue;
+    fputs(nnotes++ ? "<li>" : "<ul class=\"notes\">\n<li>", h);
+    gp_html_put(h, v->text);
+    fputs("</li>\n", h);
   }
+  if (nnotes) fputs("</ul>\n", h);
   fputs("<h2>Figures</h2>\n<div class=\"figs\">\n", h);
   for (size_t i = 0; i < r->nfig; i++) {
     const gp_rfig *f = &r->fig[i];
@@ -401,5 +401,6 @@ gp_rc gp_report_index(gp_rep *r, const char *title, gp_error *err) {
     return gp_error_set(err, GP_ERR_IO, "cannot rename %s to %s: %s", tmp, path,
                         strerror(errno));
   }
+  r->res->indexed = 1;
   return GP_OK;
 }

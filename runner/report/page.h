@@ -1,9 +1,11 @@
 /* report/page.h: the files of one report (grainpress report: fig_job.c,
  * fig_sweep.c, walls.c): each figure as NAME.dat (the numbers it shows), NAME.gp (the gnuplot
  * script that reads NAME.dat and writes NAME.png and NAME.svg), the two
- * pictures, and index.html showing them with the tables.  This module
- * knows files, gnuplot and HTML; what a figure shows is fig_job.c's,
- * fig_sweep.c's and walls.c's. */
+ * pictures, and index.html showing them with the tables.  What happens on
+ * the way (notes, figures not drawn) goes into the report's outcome
+ * (outcome.h), never to the terminal.  This module knows files, gnuplot
+ * and HTML; what a figure shows is fig_job.c's, fig_sweep.c's and
+ * walls.c's. */
 #ifndef GP_RUNNER_REPORT_FIG_H
 #define GP_RUNNER_REPORT_FIG_H
 
@@ -13,6 +15,7 @@
 #include <stdio.h>
 
 #include "grainpress/error.h"
+#include "report/outcome.h"
 
 #define GP_RFIG_MAX 24
 
@@ -34,27 +37,28 @@ typedef struct gp_rep {
   const char *gnuplot;  /* the program, $GRAINPRESS_GNUPLOT or "gnuplot" */
   gp_rfig fig[GP_RFIG_MAX];
   size_t nfig;
-  char **notes;         /* messages for index.html and stderr (owned) */
-  size_t nnotes;
+  gp_report_out *res;   /* what the report did: its notes (index.html shows
+                           them), figures not drawn, counts (the caller's) */
   char *tables;         /* HTML of the parameter and summary tables (owned) */
   size_t tables_len;
   FILE *html;           /* memstream onto tables */
 } gp_rep;
 
-/* Create out (mkdir -p) and start a report there.  GP_ERR_IO naming the
- * folder when it cannot be created. */
-gp_rc gp_report_begin(gp_rep *r, const char *out, gp_error *err);
+/* Create out (mkdir -p) and start a report there, recording into res
+ * (res->dir = out once the folder exists).  GP_ERR_IO naming the folder
+ * when it cannot be created. */
+gp_rc gp_report_begin(gp_rep *r, const char *out, gp_report_out *res, gp_error *err);
 /* Free what the report holds (the files stay).  NULL is a no-op. */
 void gp_report_free(gp_rep *r);
 
 /* A new figure (name: the file stem; the caption printf-style). */
 gp_rfig *gp_report_fig(gp_rep *r, const char *name, int w, int h, const char *fmt, ...)
     __attribute__((format(printf, 5, 6)));
-/* Mark f as not drawn, with the reason (printed to stderr, shown in
+/* Mark f as not drawn, with the reason (an event of the outcome, shown in
  * index.html); its files from an earlier report are removed. */
 void gp_rfig_missing(gp_rep *r, gp_rfig *f, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
-/* A message for stderr and index.html. */
+/* A note: an event of the outcome, shown in index.html. */
 void gp_report_note(gp_rep *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 /* Open NAME.dat for writing (NULL with the figure marked missing). */
@@ -87,14 +91,16 @@ void gp_report_table(gp_rep *r, sqlite3 *d, const char *heading, const char *sql
                      const char *text, int vertical);
 
 /* Run gnuplot NAME.gp in the folder for each ready figure.  A figure whose
- * script fails is marked missing with gnuplot's message; when gnuplot
- * cannot be run at all, every ready figure is, and the note says how to
- * draw them later.  Returns the number of figures that failed. */
+ * script fails is marked missing with gnuplot's message (a GNUPLOT event);
+ * when gnuplot cannot be run at all, every ready figure is, and the note
+ * says how to draw them later.  Sets the outcome's counts of figures
+ * drawn, in all and failed; returns the number that failed. */
 int gp_report_draw(gp_rep *r);
 
 /* Write index.html (atomically): title, the tables, each drawn figure with
  * its caption and links to its SVG, script and data, the missing ones with
- * their reason, the notes.  References only files that exist. */
+ * their reason, the notes.  References only files that exist.  Sets the
+ * outcome's indexed when written. */
 gp_rc gp_report_index(gp_rep *r, const char *title, gp_error *err);
 
 #endif

@@ -121,7 +121,7 @@ static gp_rc load_points(sqlite3 *d, const char *sweep, wpt **out, size_t *n, si
   *out = NULL;
   *n = *own = 0;
   /* a failed statement: the caller reports sqlite3_errmsg */
-  if (sqlite3_prepare_v2(d, WALL_SQL, -1, &st, NULL) != SQLITE_OK) return GP_ERR_IO;
+  if (sqlite3_prepare_v2(d, WALL_SQL, -1, &st, NULL) != SQLITE_OK) return GP_ERR_DB;
   sqlite3_bind_text(st, 1, sweep, -1, SQLITE_TRANSIENT);
   int rc;
   while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
@@ -136,7 +136,7 @@ static gp_rc load_points(sqlite3 *d, const char *sweep, wpt **out, size_t *n, si
     *own += sqlite3_column_int(st, 2 + C_MPIS - C_MUW + 1);
   }
   sqlite3_finalize(st);
-  if (rc != SQLITE_DONE) return GP_ERR_IO;
+  if (rc != SQLITE_DONE) return GP_ERR_DB;
   size_t best = 0;
   *base_D = NAN;
   for (size_t i = 0; i < *n; i++) { /* the most common D */
@@ -412,53 +412,50 @@ static void walls_page(gp_rep *r, sqlite3 *d, const char *sweep, const char *sou
                   WALL_JOBS "ORDER BY m.mu_t_wall, m.mu_t_piston, m.D, m.job_id", 0, sweep, 0);
 }
 
-int gp_report_walls(sqlite3 *d, const char *sweep, const char *out, const char *source,
-                    FILE *html) {
+gp_rc gp_report_walls(sqlite3 *d, const char *sweep, const char *out, const char *source,
+                      FILE *html, gp_report_out *res, gp_error *err) {
   sqlite3_stmt *st = NULL;
-  int set = 0, code = GP_EXIT_OK;
+  int set = 0;
+  gp_rc rc = GP_OK;
   if (sqlite3_prepare_v2(d, "SELECT count(*) FROM jobs WHERE sweep = ?1 AND (mu_t_wall IS NOT "
                          "NULL OR mu_t_piston IS NOT NULL)", -1, &st, NULL) == SQLITE_OK) {
     sqlite3_bind_text(st, 1, sweep, -1, SQLITE_TRANSIENT);
     if (sqlite3_step(st) == SQLITE_ROW) set = sqlite3_column_int(st, 0);
   }
   sqlite3_finalize(st);
-  if (!set) return GP_EXIT_OK;
+  if (!set) return GP_OK;
+  gp_report_out *page = gp_report_out_part(res);
+  gp_report_out_init(page, GP_REPORT_WALLS, 0, sweep);
   wpt *pt = NULL;
   size_t n, own;
   double base_D;
+  gp_error e;
+  gp_rep r;
+  memset(&r, 0, sizeof r);
   if (load_points(d, sweep, &pt, &n, &own, &base_D) != GP_OK) {
-    fprintf(stderr, "grainpress report: walls' page: database: %s\n", sqlite3_errmsg(d));
-    gp_free(pt);
-    return GP_EXIT_DB;
+    gp_error_set(&e, GP_ERR_DB, "walls' page: database: %s", sqlite3_errmsg(d));
+    rc = gp_report_out_error(page, &e, err);
+    goto end;
   }
   char dir[2100];
   snprintf(dir, sizeof dir, "%s/walls", out);
-  gp_rep r;
-  gp_error e;
-  if (gp_report_begin(&r, dir, &e) != GP_OK) {
-    fprintf(stderr, "grainpress report: %s\n", e.msg);
-    gp_free(pt);
-    gp_report_free(&r);
-    return GP_EXIT_IO;
+  if (gp_report_begin(&r, dir, page, &e) != GP_OK) {
+    rc = gp_report_out_error(page, &e, err);
+    goto end;
   }
   walls_page(&r, d, sweep, source, pt, n, own, base_D);
-  if (gp_report_draw(&r)) code = GP_EXIT_FAIL;
+  gp_report_draw(&r);
   char title[300];
   snprintf(title, sizeof title, "grainpress report: sweep %s, smoother walls (%zu jobs of the "
            "sweep, %zu of the rough reference)", sweep, own, n - own);
-  if (gp_report_index(&r, title, &e) != GP_OK) {
-    fprintf(stderr, "grainpress report: %s\n", e.msg);
-    code = GP_EXIT_IO;
-  } else {
+  if (gp_report_index(&r, title, &e) != GP_OK)
+    rc = gp_report_out_error(page, &e, err);
+  else
     fputs("<div>\n<h2>Smoother walls</h2>\n<p><a href=\"walls/index.html\">The walls' page"
           "</a>: e-fold length, K_y and K_z, accumulation, sigma_T and the mobilised friction "
           "against the walls' sliding friction.</p>\n</div>\n", html);
-  }
-  size_t nd = 0;
-  for (size_t i = 0; i < r.nfig; i++) nd += r.fig[i].drawn;
-  fprintf(stderr, "grainpress report: sweep %s: walls' page: %zu of %zu figure(s) drawn in %s\n",
-          sweep, nd, r.nfig, dir);
+end:
   gp_report_free(&r);
   gp_free(pt);
-  return code;
+  return rc;
 }

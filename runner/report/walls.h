@@ -12,13 +12,18 @@
 #include <sqlite3.h>
 #include <stdio.h>
 
+#include "grainpress/error.h"
+#include "report/outcome.h"
+
 /* The page of sweep into out/walls when a job of the sweep sets mu_t_wall
  * or mu_t_piston, with a link to it written into html (the sweep page's
- * tables); nothing when none does.  source names the database for the
- * scripts.  Returns an exit status: 0 (also: no page), 1 gnuplot failed on
- * a figure, 3 a database error, 4 the folder cannot be written; the
- * messages go to stderr. */
-int gp_report_walls(sqlite3 *d, const char *sweep, const char *out, const char *source,
-                    FILE *html);
+ * tables); nothing when none does.  The page is a part of res (a
+ * GP_REPORT_WALLS outcome: its figures not drawn, its counts).  source
+ * names the database for the scripts.  Returns GP_OK (also: no page), else
+ * the error in err, also an event of the page's outcome: GP_ERR_DB a
+ * database error, GP_ERR_IO the folder or its index.html cannot be
+ * written. */
+gp_rc gp_report_walls(sqlite3 *d, const char *sweep, const char *out, const char *source,
+                      FILE *html, gp_report_out *res, gp_error *err);
 
 #endif
