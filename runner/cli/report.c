@@ -7,6 +7,7 @@
 
 #include <errno.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
@@ -113,7 +114,11 @@ int gp_cmd_report(int argc, char **argv) {
       return gp_report(&e);
     }
     gp_error e;
-    if (gp_report_paper(db, out && *out ? out : NULL, min_plug, &e) != GP_OK) return gp_report(&e);
+    char *table;
+    if (gp_report_paper(db, out && *out ? out : NULL, min_plug, &table, &e) != GP_OK)
+      return gp_report(&e);
+    fputs(table, stdout);
+    free(table); /* from open_memstream */
     return GP_EXIT_OK;
   }
   if (has_job == !!sweep)

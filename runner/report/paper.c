@@ -357,10 +357,12 @@ static char *table_html(const char *md, const char *db, size_t *len) {
   return h;
 }
 
-gp_rc gp_report_paper(const char *db, const char *out, double min_plug, gp_error *err) {
+gp_rc gp_report_paper(const char *db, const char *out, double min_plug, char **table,
+                      gp_error *err) {
   gp_queue *q = NULL;
   gp_error e;
   char *md = NULL, *html = NULL;
+  *table = NULL;
   size_t len = 0, hlen = 0;
   gp_rc rc = gp_queue_open(db, 1, &q, &e);
   if (rc == GP_OK) rc = paper_table(gp_queue_db(q), min_plug, &md, &len, &e);
@@ -374,7 +376,10 @@ gp_rc gp_report_paper(const char *db, const char *out, double min_plug, gp_error
       rc = gp_error_set(&e, GP_ERR_IO, "paper table: cannot format the page");
     if (rc == GP_OK) rc = write_atomic(out, "paper.html", html, hlen, &e);
   }
-  if (rc == GP_OK) fwrite(md, 1, len, stdout);
+  if (rc == GP_OK) {
+    *table = md;
+    md = NULL;
+  }
   free(md);
   free(html);
   if (rc != GP_OK) *err = e;
