@@ -9,8 +9,13 @@
 
 #include "queue/queue.h"
 
+void gp_notice(void *ctx, const char *msg) {
+  (void)ctx;
+  fprintf(stderr, "grainpress: %s\n", msg);
+}
+
 int gp_report(const gp_error *e) {
-  fprintf(stderr, "grainpress: %s\n", e->msg);
+  gp_notice(NULL, e->msg);
   return gp_exit_code(e->rc);
 }
 

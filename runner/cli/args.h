@@ -20,6 +20,9 @@
 
 /* Print "grainpress: MSG" to stderr; returns gp_exit_code(e->rc). */
 int gp_report(const gp_error *e);
+/* Print "grainpress: MSG" to stderr: the writer of the library's notices
+ * (queue/db.h gp_queue_set_notice, set by main.c); ctx is not used. */
+void gp_notice(void *ctx, const char *msg);
 
 typedef enum gp_opt_kind {
   GP_OPT_FLAG, /* no value: *(int *)out = set_to */

@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "gp_revision.h" /* GP_GIT_REVISION, written at build time */
 #include "grainpress/error.h"
+#include "queue/db.h"
 
 static const char HELP[] =
     "usage: grainpress COMMAND [--db PATH] [options]   (grainpress COMMAND --help)\n"
@@ -52,6 +53,7 @@ static const cmd CMDS[] = {
 
 int main(int argc, char **argv) {
   gp_gsl_quiet(); /* GSL errors become return codes, never abort() */
+  gp_queue_set_notice(gp_notice, NULL); /* the queue's lock-wait notices */
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") ||
       !strcmp(argv[1], "help")) {
     fputs(HELP, argc < 2 ? stderr : stdout);

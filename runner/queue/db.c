@@ -10,6 +10,7 @@
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -260,10 +261,29 @@ end:
   return rc;
 }
 
+static gp_queue_notice_fn notice_fn;
+static void *notice_ctx;
+
+void gp_queue_set_notice(gp_queue_notice_fn fn, void *ctx) {
+  notice_fn = fn;
+  notice_ctx = ctx;
+}
+
+static void notice(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+static void notice(const char *fmt, ...) {
+  if (!notice_fn) return;
+  char msg[4400];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  notice_fn(notice_ctx, msg);
+}
+
 /* Busy handler: another process holds the lock.  Retry with a growing
  * nap (1 ms doubling to 50 ms, jittered so that eight workers do not retry
  * in step), give up after busy_limit seconds (GP_BUSY_TIMEOUT, default 60;
- * the statement then fails with SQLITE_BUSY), and say so on stderr when a
+ * the statement then fails with SQLITE_BUSY), and say so (a notice) when a
  * wait passes 2 s, so a long wait is seen, not mistaken for a hang. */
 static int on_busy(void *ctx, int count) {
   gp_queue *q = ctx;
@@ -274,13 +294,13 @@ static int on_busy(void *ctx, int count) {
   }
   double waited = now - q->busy_since;
   if (waited >= q->busy_limit) {
-    fprintf(stderr, "grainpress: database %s: still locked by another process after %.1f s; "
-            "giving up (GP_BUSY_TIMEOUT=%g)\n", q->path, waited, q->busy_limit);
+    notice("database %s: still locked by another process after %.1f s; giving up "
+           "(GP_BUSY_TIMEOUT=%g)", q->path, waited, q->busy_limit);
     return 0;
   }
   if (waited >= 2 && !q->busy_logged) {
-    fprintf(stderr, "grainpress: database %s: waiting for another process's lock (%.1f s so "
-            "far, at most %g s)\n", q->path, waited, q->busy_limit);
+    notice("database %s: waiting for another process's lock (%.1f s so far, at most %g s)",
+           q->path, waited, q->busy_limit);
     q->busy_logged = 1;
   }
   int shift = count < 6 ? count : 6;

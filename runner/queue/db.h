@@ -23,6 +23,16 @@ typedef struct gp_queue gp_queue;
  * written, GP_ERR_CORRUPT when it is not a grainpress database or is newer
  * than this program or damaged (gp_queue_check); none of these is changed. */
 gp_rc gp_queue_open(const char *path, int readonly, gp_queue **out, gp_error *err);
+/* Where the queue's notices go: the busy handler's word when a wait for
+ * another process's lock passes 2 s and when it gives up (GP_BUSY_TIMEOUT),
+ * one line without a newline ("database PATH: waiting for another
+ * process's lock (2.0 s so far, at most 60 s)").  Process-wide, as SQLite's
+ * SQLITE_CONFIG_LOG is: a wait can come in any open or statement of any
+ * part of the runner.  cli/ sets a writer to stderr once at start-up;
+ * unset (or fn NULL) the notices are dropped. */
+typedef void (*gp_queue_notice_fn)(void *ctx, const char *msg);
+void gp_queue_set_notice(gp_queue_notice_fn fn, void *ctx);
+
 /* PRAGMA quick_check: GP_ERR_CORRUPT naming the file and the first
  * problem when the database is damaged.  Reads the whole file; every open
  * for writing runs it before the first write, so that nothing is written to
