@@ -54,6 +54,14 @@ static void cmd_args_free(cmd_args *a) {
 
 #define PRIORITY_RANGE "[-1000000, 1000000]" /* GP_PRIORITY_MIN, GP_PRIORITY_MAX */
 
+/* The worker's messages (worker.h say) on stderr; ctx: the worker's
+ * options.  With their live progress line on, each line first clears it. */
+static void worker_say(void *ctx, int progress_line, const char *text) {
+  const gp_worker_opts *o = ctx;
+  const char *clear = progress_line || o->progress ? "\r\033[K" : "";
+  fprintf(stderr, "%s%s%s", clear, text, progress_line ? "" : "\n");
+}
+
 /* Defaults (database db, njobs workers), then argv[1..] of cmd with the
  * options in `what`.  1 when the command ends here with *code (0 after
  * --help, else a usage error's, printed). */
@@ -64,6 +72,8 @@ static int cmd_args_get(const char *cmd, const char *help, unsigned what, int ar
   a->sets = gp_calloc((size_t)argc + 1, sizeof *a->sets, "sets");
   a->files = gp_calloc((size_t)argc + 1, sizeof *a->files, "files");
   gp_worker_opts_default(&a->o);
+  a->o.say = worker_say;
+  a->o.say_ctx = &a->o; /* a outlives every worker run of the command */
   a->njobs = njobs;
   a->rate = NAN;
   long long threads = a->o.threads, max_jobs = 0, priority = 0;

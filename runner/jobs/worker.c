@@ -100,7 +100,9 @@ static void log_line(const gp_worker_opts *o, const char *worker, const char *fm
   char ts[32];
   localtime_r(&t, &tm);
   strftime(ts, sizeof ts, "%Y-%m-%d %H:%M:%S", &tm);
-  fprintf(stderr, "%s%s [%s] %s\n", o->progress ? "\r\033[K" : "", ts, worker, msg);
+  char line[4800];
+  snprintf(line, sizeof line, "%s [%s] %s", ts, worker, msg);
+  if (o->say) o->say(o->say_ctx, 0, line);
 }
 
 #ifdef GP_FAULT_INJECTION
@@ -533,9 +535,11 @@ static void job_progress_line(job_ctx *c, double t1) {
   if (isfinite(c->cb.last_L)) snprintf(Ls, sizeof Ls, "%.2f", c->cb.last_L);
   if (isfinite(c->cb.last_L_direct)) snprintf(Lds, sizeof Lds, "%.2f", c->cb.last_L_direct);
   if (isfinite(sp)) snprintf(sps, sizeof sps, "%.4g", sp);
-  fprintf(stderr, "\r\033[Kjob %lld  s %.2f / %.2f  L %s  L_direct %s  sigma_n^p %s  %.3g "
-          "particle-steps/s  ETA %s", (long long)c->job->id, gp_sim_piston_x(sim),
-          c->job->p.s_max, Ls, Lds, sps, c->rate, eta);
+  char line[512];
+  snprintf(line, sizeof line, "job %lld  s %.2f / %.2f  L %s  L_direct %s  sigma_n^p %s  %.3g "
+           "particle-steps/s  ETA %s", (long long)c->job->id, gp_sim_piston_x(sim),
+           c->job->p.s_max, Ls, Lds, sps, c->rate, eta);
+  if (c->o->say) c->o->say(c->o->say_ctx, 1, line);
   c->t_line = t1;
 }
 

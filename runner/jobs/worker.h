@@ -21,6 +21,13 @@ typedef struct gp_worker_opts {
   int64_t only_id;         /* > 0: claim this job only (grainpress run) */
   int progress;            /* 1: a live progress line (terminal), 0: plain log lines */
   double poll_s;           /* wait between claims when the queue is empty (1) */
+  /* Where the worker's messages go (cli/ writes them to stderr; NULL: they
+   * are dropped): each log line, "YYYY-MM-DD HH:MM:SS [WORKER ID] MESSAGE"
+   * without a newline, with progress_line 0; with progress set, also the
+   * live progress line, which replaces the one before, with progress_line 1.
+   * ctx is say_ctx. */
+  void (*say)(void *ctx, int progress_line, const char *text);
+  void *say_ctx;
 } gp_worker_opts;
 
 void gp_worker_opts_default(gp_worker_opts *o);
