@@ -170,26 +170,40 @@ end:
 }
 
 gp_rc gp_slurm_submit(const char *path, char *id, size_t n, gp_error *err) {
-  int out[2];
+  int out[2], ex[2];
   char buf[4096];
   size_t got = 0;
   if (pipe(out) != 0) return gp_error_set(err, GP_ERR_IO, "sbatch: pipe: %s", strerror(errno));
+  /* ex: the child's errno when sbatch cannot be run; closed by a
+   * successful exec (close-on-exec), so the parent reads nothing then */
+  if (pipe(ex) != 0 || fcntl(ex[1], F_SETFD, FD_CLOEXEC) != 0) {
+    int e = errno;
+    close(out[0]);
+    close(out[1]);
+    return gp_error_set(err, GP_ERR_IO, "sbatch: pipe: %s", strerror(e));
+  }
   fflush(NULL);
   pid_t pid = fork();
   if (pid < 0) {
+    int e = errno;
     close(out[0]);
     close(out[1]);
-    return gp_error_set(err, GP_ERR_IO, "sbatch: fork: %s", strerror(errno));
+    close(ex[0]);
+    close(ex[1]);
+    return gp_error_set(err, GP_ERR_IO, "sbatch: fork: %s", strerror(e));
   }
   if (pid == 0) {
     dup2(out[1], STDOUT_FILENO);
     close(out[0]);
     close(out[1]);
+    close(ex[0]);
     execlp("sbatch", "sbatch", "--parsable", path, (char *)NULL);
-    fprintf(stderr, "cannot run sbatch: %s (is this a Slurm login node? is sbatch on PATH?)\n",
-            strerror(errno));
+    int e = errno;
+    ssize_t w = write(ex[1], &e, sizeof e);
+    (void)w; /* the parent sees exit status 127 without it */
     _exit(127);
   }
+  close(ex[1]);
   close(out[1]);
   for (;;) {
     ssize_t r = read(out[0], buf + got, sizeof buf - 1 - got);
@@ -200,9 +214,17 @@ gp_rc gp_slurm_submit(const char *path, char *id, size_t n, gp_error *err) {
   }
   close(out[0]);
   buf[got] = 0;
+  int exec_errno = 0;
+  ssize_t r;
+  while ((r = read(ex[0], &exec_errno, sizeof exec_errno)) < 0 && errno == EINTR) {
+  }
+  close(ex[0]);
   int status = 0;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
+  if (r == (ssize_t)sizeof exec_errno)
+    return gp_error_set(err, GP_ERR_IO, "cannot run sbatch: %s (is this a Slurm login node? is "
+                        "sbatch on PATH?)", strerror(exec_errno));
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     return gp_error_set(err, GP_ERR_IO, "sbatch %s failed (exit status %d; its message above)",
                         path, WIFEXITED(status) ? WEXITSTATUS(status) : -1);
