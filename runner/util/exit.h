@@ -1,7 +1,9 @@
 /* util/exit.h: the exit codes of every grainpress command (docs/cli.md
- * "Exit codes") and the exit code of an error code.  cli/ reports an
- * error and exits with it (cli/args.h gp_report); the report library
- * (report/) still returns them, as the status of the report it drew. */
+ * "Exit codes") and the exit code of an error code.  Only cli/ uses them:
+ * it reports an error and exits with its code (cli/args.h gp_report), and
+ * a report's from what the report did (cli/report.h gp_report_tell).  The
+ * library below returns a gp_rc with its message and prints nothing
+ * (tests/lint/check_prints.sh). */
 #ifndef GP_UTIL_EXIT_H
 #define GP_UTIL_EXIT_H
 

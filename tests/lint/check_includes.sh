@@ -80,9 +80,11 @@ cd "$root"
 files=$(find engine runner -type f -name '*.[ch]' | LC_ALL=C sort)
 [ -n "$files" ] || { echo "$0: no .c or .h files below $root/engine or runner" >&2; exit 2; }
 
+# The program: strip() (comments and literals out) from strip.awk, which
+# check_prints.sh reads too, then this.
 # shellcheck disable=SC2086 # the file list is split on purpose (no blanks in names)
 LC_ALL=C awk -v rooms_txt="$ROOMS" -v roots_txt="$INCLUDE_ROOTS" -v generated_txt="$GENERATED" \
-    -v allow_file="$allow" -v show="$graph" -v sq="'" '
+    -v allow_file="$allow" -v show="$graph" -v sq="'" "$(cat "$here/strip.awk")"'
 function die(msg) { print "check_includes: " msg > "/dev/stderr"; bad_input = 1; exit 2 }
 
 # ---- small helpers (POSIX awk: no sort, no arrays of arrays) ----
@@ -195,28 +197,6 @@ END {
   cycles_of("module", nm_nodes, m_node)
   cycles_of("room", nr_nodes, r_node)
   report()
-}
-
-# Comments and string/char literals out ("" and 0 stand in for literals).
-function strip(s,   out, i, c, n, q) {
-  out = ""; n = length(s); i = 1
-  while (i <= n) {
-    if (incomment) {
-      q = index(substr(s, i), "*/")
-      if (!q) return out
-      i += q + 1; incomment = 0; out = out " "; continue
-    }
-    c = substr(s, i, 1)
-    if (c == "/" && substr(s, i + 1, 1) == "*") { incomment = 1; i += 2; continue }
-    if (c == "/" && substr(s, i + 1, 1) == "/") break
-    if (c == "\"" || c == sq) {
-      q = c; i++
-      while (i <= n && substr(s, i, 1) != q) i += (substr(s, i, 1) == "\\") ? 2 : 1
-      i++; out = out (q == "\"" ? "\"\"" : "0"); continue
-    }
-    out = out c; i++
-  }
-  return out
 }
 
 # Braces: text at depth 0 builds declarations and definitions; names inside

@@ -18,16 +18,9 @@ set -u
 here=$(cd "$(dirname "$0")" && pwd)
 C="$here/check_includes.sh"
 F="$here/fixtures"
+name=lint_selftest
 out=${1:?usage: selftest.sh SCRATCH_DIR}
-mkdir -p "$out" || exit 1
-fails=0
-ok() { printf 'ok   %s\n' "$1"; }
-no() { printf 'FAIL %s\n' "$1"; fails=$((fails + 1)); }
-check() { # DESCRIPTION CMD...
-  d=$1; shift
-  if "$@"; then ok "$d"; else no "$d"; fi
-}
-has() { grep -qxF -- "$2" "$1"; } # FILE LINE: LINE is a whole line of FILE
+. "$here/selftest_lib.sh"
 
 sh "$C" -a /dev/null "$F/good" >"$out/good.out" 2>&1
 rc=$?
@@ -78,8 +71,4 @@ sh "$C" -g nonsense "$F/good" >"$out/usage.out" 2>&1
 rc=$?
 check "a bad option: exit 2 (got $rc)" test $rc = 2
 
-if [ $fails -ne 0 ]; then
-  printf 'lint_selftest: %d check(s) failed (outputs in %s)\n' $fails "$out"
-  exit 1
-fi
-printf 'lint_selftest: all checks passed\n'
+finish
