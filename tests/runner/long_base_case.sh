@@ -16,13 +16,6 @@ check "the committed validation database exists" [ -f "$REF" ]
 long_run "$NEW" --set D=5 --set W=5 --set phi0=0.5 --set I=0.01 --set s_max=30
 ref=$(long_ref "$NEW" "$REF")
 check "the committed run of the same job" [ -n "$ref" ]
-for s in 15 22.5 30; do
-  sql="SELECT sigma_p FROM sample_data WHERE job_id = %s ORDER BY abs(s - $s) LIMIT 1"
-  # shellcheck disable=SC2059
-  within "sigma_n^p at s = $s" "$(printf "$sql" 1)" "$(printf "$sql" "$ref")" rel 0.10
-done
-for c in Ls_slope:0.1 nu_m:0.01 Ky:0.05 Kz:0.05; do
-  within "${c%%:*}" "SELECT ${c%%:*} FROM summaries WHERE job_id = 1" \
-    "SELECT ${c%%:*} FROM summaries WHERE job_id = $ref" abs "${c#*:}"
-done
+within_sigma_p "$ref" 0.10 15 22.5 30
+within_columns "$ref" Ls_slope:0.1 nu_m:0.01 Ky:0.05 Kz:0.05
 finish

@@ -8,6 +8,13 @@
 #                                SQL_NEW on $NEW (the fresh database) and
 #                                SQL_REF on $REF differ by at most TOL
 #                                (relative or absolute): one check
+#   within_columns REF_ID NAME:TOL...
+#                                each summary column NAME of $NEW's job 1 and
+#                                of $REF's job REF_ID within TOL (absolute)
+#   within_sigma_p REF_ID TOL S...
+#                                sigma_n^p at the sample nearest each travel S,
+#                                $NEW's job 1 against $REF's REF_ID, within
+#                                TOL (relative)
 #   within_seeds DESCRIPTION SQL_NEW SQL_SEEDS K FLOOR
 #                                SQL_NEW's value lies within mean +- max(K std,
 #                                FLOOR) of the values SQL_SEEDS gives on $REF
@@ -45,4 +52,21 @@ within_seeds() {
         m /= NF; sd = sqrt((m2 - NF * m * m) / (NF - 1)); if (sd < 0) sd = 0
         band = k * sd; if (band < f) band = f
         d = a - m; if (d < 0) d = -d; print (d <= band) }')" 1
+}
+within_columns() {
+  local ref=$1 c
+  shift
+  for c in "$@"; do
+    within "${c%%:*}" "SELECT ${c%%:*} FROM summaries WHERE job_id = 1" \
+      "SELECT ${c%%:*} FROM summaries WHERE job_id = $ref" abs "${c#*:}"
+  done
+}
+within_sigma_p() {
+  local ref=$1 tol=$2 s sql
+  shift 2
+  for s in "$@"; do
+    sql="SELECT sigma_p FROM sample_data WHERE job_id = %s ORDER BY abs(s - $s) LIMIT 1"
+    # shellcheck disable=SC2059
+    within "sigma_n^p at s = $s" "$(printf "$sql" 1)" "$(printf "$sql" "$ref")" rel "$tol"
+  done
 }

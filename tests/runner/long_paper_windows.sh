@@ -18,15 +18,8 @@ check "the committed campaign database exists" [ -f "$REF" ]
 long_run "$NEW" --set D=5 --set W=5 --set phi0=0.5 --set I=0.01 --set L_stop=30 --set seed=1
 ref=$(long_ref "$NEW" "$REF")
 check "the committed run of the same job" [ -n "$ref" ]
-for s in 15 25 35; do
-  sql="SELECT sigma_p FROM sample_data WHERE job_id = %s ORDER BY abs(s - $s) LIMIT 1"
-  # shellcheck disable=SC2059
-  within "sigma_n^p at s = $s" "$(printf "$sql" 1)" "$(printf "$sql" "$ref")" rel 0.10
-done
-for c in Ls_slope:0.05 Ky:0.05 Kz:0.05 theta_deg:1.5 nu_m:0.005; do
-  within "${c%%:*}" "SELECT ${c%%:*} FROM summaries WHERE job_id = 1" \
-    "SELECT ${c%%:*} FROM summaries WHERE job_id = $ref" abs "${c#*:}"
-done
+within_sigma_p "$ref" 0.10 15 25 35
+within_columns "$ref" Ls_slope:0.05 Ky:0.05 Kz:0.05 theta_deg:1.5 nu_m:0.005
 arm="SELECT m.%s FROM summaries m JOIN jobs j ON j.id = m.job_id
      WHERE j.sweep = 'pw-dt' AND j.integrator = 'explicit' AND j.state = 'done'
        AND j.dt = (SELECT dt FROM jobs WHERE id = $ref) ORDER BY j.seed"
