@@ -12,6 +12,7 @@
 
 #include "gp_test.h"
 #include "testsim.h"
+#include "pairs_avx512.h"
 
 static gp_sim *make(int threads, int all) {
   gp_sim *s = ts_compaction_sim(threads);

@@ -16,6 +16,7 @@
 #include "model/contact.h"
 #include "model/forces.h"
 #include "model/implicit.h"
+#include "model/pairs_avx512.h"
 #include "model/state.h"
 
 static void law_of(const gp_params *p, gp_law *l) {
@@ -166,141 +167,6 @@ static inline const unsigned char *seams(const gp_sim *s) {
              : NULL;
 }
 
-/* A pair that opened: no history, and its ends sum as zero. */
-GP_HOT_INLINE void pair_opened(gp_hist *h, double (*ef)[6], const uint32_t epos[2]) {
-  memset(h, 0, sizeof *h);
-  memset(ef[epos[0]], 0, sizeof ef[0]);
-  memset(ef[epos[1]], 0, sizeof ef[0]);
-}
-
-/* The distance test of the block path, 8 active pairs at a time, on
- * AVX-512 machines: gathers, a mask, and the touching pairs compressed
- * into the block.  The same IEEE operations in the same order as the
- * scalar test in pair_forces, so the same bits (test_prune compares the
- * two).  Tests pairs m.. while 8 remain before hi and the block has 8 free
- * slots; returns the next m, *nb the block's count. */
-#if defined(__GNUC__) && defined(__x86_64__)
-#include <immintrin.h>
-
-__attribute__((target("avx512f,avx512vl,avx512dq"))) static size_t pair_test8(
-    const gp_sim *s, double rcap, size_t m, size_t hi, gp_pair_block *B, uint32_t *bk,
-    uint32_t *bi, uint32_t *bj, int *nbp) {
-  const double W = s->box[1];
-  const double *xb = &s->x[0][0];
-  const uint32_t *act = s->nl.act, *ai = s->nl.ai, *aj = s->nl.aj;
-  unsigned char *touching = s->nl.touching;
-  const __m512d vW = _mm512_set1_pd(W), vhalf = _mm512_set1_pd(0.5 * W),
-                vmhalf = _mm512_set1_pd(-(0.5 * W)), vcap = _mm512_set1_pd(rcap);
-  int nb = *nbp;
-  for (; m + 8 <= hi && nb <= GP_BLOCK - 8; m += 8) {
-    const __m256i vk = _mm256_loadu_si256((const __m256i *)(act + m));
-    const __m256i vi = _mm256_loadu_si256((const __m256i *)(ai + m));
-    const __m256i vj = _mm256_loadu_si256((const __m256i *)(aj + m));
-    const __m256i vi3 = _mm256_add_epi32(_mm256_add_epi32(vi, vi), vi);
-    const __m256i vj3 = _mm256_add_epi32(_mm256_add_epi32(vj, vj), vj);
-    const __m512d dx = _mm512_sub_pd(_mm512_i32gather_pd(vi3, xb, 8),
-                                     _mm512_i32gather_pd(vj3, xb, 8));
-    __m512d dy = _mm512_sub_pd(_mm512_i32gather_pd(vi3, xb + 1, 8),
-                               _mm512_i32gather_pd(vj3, xb + 1, 8));
-    const __m512d dz = _mm512_sub_pd(_mm512_i32gather_pd(vi3, xb + 2, 8),
-                                     _mm512_i32gather_pd(vj3, xb + 2, 8));
-    /* dy > W/2 ? dy - W : (dy < -W/2 ? dy + W : dy), both masks of the first dy */
-    const __mmask8 up = _mm512_cmp_pd_mask(dy, vhalf, _CMP_GT_OQ);
-    const __mmask8 dn = _mm512_cmp_pd_mask(dy, vmhalf, _CMP_LT_OQ);
-    dy = _mm512_mask_sub_pd(dy, up, dy, vW);
-    dy = _mm512_mask_add_pd(dy, dn, dy, vW);
-    const __m512d r2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
-                                     _mm512_mul_pd(dz, dz));
-    /* min_pd(a, b) is a < b ? a : b, as the scalar test */
-    const __m512d ri = _mm512_min_pd(_mm512_i32gather_pd(vi, s->r, 8), vcap);
-    const __m512d rj = _mm512_min_pd(_mm512_i32gather_pd(vj, s->r, 8), vcap);
-    const __m512d rs = _mm512_add_pd(ri, rj);
-    const __mmask8 touch = _mm512_cmp_pd_mask(r2, _mm512_mul_pd(rs, rs), _CMP_LT_OQ);
-    unsigned old = 0;
-    for (int l = 0; l < 8; l++) old |= (unsigned)touching[act[m + (size_t)l]] << l;
-    /* the lanes whose contact opened or closed (rare) */
-    for (unsigned ch = old ^ (unsigned)touch; ch; ch &= ch - 1) {
-      const size_t k = act[m + (size_t)__builtin_ctz(ch)];
-      if (touching[k]) pair_opened(&s->nl.hist[k], s->nl.ef, s->nl.epos[k]);
-      touching[k] ^= 1;
-    }
-    _mm512_storeu_pd(B->dx + nb, _mm512_maskz_compress_pd(touch, dx));
-    _mm512_storeu_pd(B->dy + nb, _mm512_maskz_compress_pd(touch, dy));
-    _mm512_storeu_pd(B->dz + nb, _mm512_maskz_compress_pd(touch, dz));
-    _mm512_storeu_pd(B->ri + nb, _mm512_maskz_compress_pd(touch, ri));
-    _mm512_storeu_pd(B->rj + nb, _mm512_maskz_compress_pd(touch, rj));
-    _mm256_storeu_si256((__m256i *)(bk + nb), _mm256_maskz_compress_epi32(touch, vk));
-    _mm256_storeu_si256((__m256i *)(bi + nb), _mm256_maskz_compress_epi32(touch, vi));
-    _mm256_storeu_si256((__m256i *)(bj + nb), _mm256_maskz_compress_epi32(touch, vj));
-    nb += __builtin_popcount(touch);
-  }
-  *nbp = nb;
-  return m;
-}
-
-/* The block's velocities, spins and springs of its touching pairs 0..nb-1,
- * 8 at a time with gathers (64-bit indices, so any list size): the scalar
- * loop in pair_forces loads the same numbers and does the same
- * subtraction.  Returns how many it did (a multiple of 8). */
-__attribute__((target("avx512f,avx512vl,avx512dq"))) static int pair_gather8(
-    const gp_sim *s, int nb, const uint32_t *bk, const uint32_t *bi, const uint32_t *bj,
-    gp_pair_block *B) {
-  const double *vb = &s->v[0][0], *wb = &s->w[0][0], *hb = &s->nl.hist[0].t[0];
-  _Static_assert(sizeof(gp_hist) == 6 * sizeof(double), "a spring pair is 6 doubles");
-  int e = 0;
-  for (; e + 8 <= nb; e += 8) {
-    const __m512i i1 = _mm512_cvtepu32_epi64(_mm256_loadu_si256((const __m256i *)(bi + e)));
-    const __m512i j1 = _mm512_cvtepu32_epi64(_mm256_loadu_si256((const __m256i *)(bj + e)));
-    const __m512i k1 = _mm512_cvtepu32_epi64(_mm256_loadu_si256((const __m256i *)(bk + e)));
-    const __m512i i3 = _mm512_add_epi64(_mm512_slli_epi64(i1, 1), i1);
-    const __m512i j3 = _mm512_add_epi64(_mm512_slli_epi64(j1, 1), j1);
-    const __m512i k6 = _mm512_slli_epi64(_mm512_add_epi64(_mm512_slli_epi64(k1, 1), k1), 1);
-    _mm512_storeu_pd(B->dvx + e, _mm512_sub_pd(_mm512_i64gather_pd(i3, vb, 8),
-                                               _mm512_i64gather_pd(j3, vb, 8)));
-    _mm512_storeu_pd(B->dvy + e, _mm512_sub_pd(_mm512_i64gather_pd(i3, vb + 1, 8),
-                                               _mm512_i64gather_pd(j3, vb + 1, 8)));
-    _mm512_storeu_pd(B->dvz + e, _mm512_sub_pd(_mm512_i64gather_pd(i3, vb + 2, 8),
-                                               _mm512_i64gather_pd(j3, vb + 2, 8)));
-    _mm512_storeu_pd(B->wPx + e, _mm512_i64gather_pd(i3, wb, 8));
-    _mm512_storeu_pd(B->wPy + e, _mm512_i64gather_pd(i3, wb + 1, 8));
-    _mm512_storeu_pd(B->wPz + e, _mm512_i64gather_pd(i3, wb + 2, 8));
-    _mm512_storeu_pd(B->wIx + e, _mm512_i64gather_pd(j3, wb, 8));
-    _mm512_storeu_pd(B->wIy + e, _mm512_i64gather_pd(j3, wb + 1, 8));
-    _mm512_storeu_pd(B->wIz + e, _mm512_i64gather_pd(j3, wb + 2, 8));
-    _mm512_storeu_pd(B->htx + e, _mm512_i64gather_pd(k6, hb, 8));
-    _mm512_storeu_pd(B->hty + e, _mm512_i64gather_pd(k6, hb + 1, 8));
-    _mm512_storeu_pd(B->htz + e, _mm512_i64gather_pd(k6, hb + 2, 8));
-    _mm512_storeu_pd(B->hrx + e, _mm512_i64gather_pd(k6, hb + 3, 8));
-    _mm512_storeu_pd(B->hry + e, _mm512_i64gather_pd(k6, hb + 4, 8));
-    _mm512_storeu_pd(B->hrz + e, _mm512_i64gather_pd(k6, hb + 5, 8));
-  }
-  return e;
-}
-
-int gp_pair_test8 = -1;
-
-void gp_pair_test8_init(void) {
-  if (gp_pair_test8 < 0) {
-    __builtin_cpu_init();
-    gp_pair_test8 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-                    __builtin_cpu_supports("avx512dq");
-  }
-}
-#else
-int gp_pair_test8 = 0;
-void gp_pair_test8_init(void) {}
-static size_t pair_test8(const gp_sim *s, double rcap, size_t m, size_t hi, gp_pair_block *B,
-                         uint32_t *bk, uint32_t *bi, uint32_t *bj, int *nbp) {
-  (void)s, (void)rcap, (void)hi, (void)B, (void)bk, (void)bi, (void)bj, (void)nbp;
-  return m; /* never called: gp_pair_test8 is 0 */
-}
-static int pair_gather8(const gp_sim *s, int nb, const uint32_t *bk, const uint32_t *bi,
-                        const uint32_t *bj, gp_pair_block *B) {
-  (void)s, (void)nb, (void)bk, (void)bi, (void)bj, (void)B;
-  return 0; /* never called: gp_pair_test8 is 0 */
-}
-#endif
-
 /* The arrays step 2 reads and writes, loaded from the simulation once a
  * share (pair_forces): a store through touching (unsigned char) may alias
  * any field of s, so a helper that read them from s would reload them
@@ -345,8 +211,9 @@ GP_HOT_INLINE pair_arrays pair_arrays_of(gp_sim *s) {
  * *nb, which only a touching pair keeps (about half the pairs touch, so a
  * branch here is mispredicted half the time).  A pair that stopped
  * touching gives its springs back (pair_opened).  Returns the next pair. */
-GP_HOT_INLINE size_t block_test(const pair_arrays *A, double rcap, size_t m, size_t hi, gp_pair_block *B,
-                                uint32_t *bk, uint32_t *bi, uint32_t *bj, int *nb_io) {
+GP_HOT_INLINE size_t block_test(const pair_arrays *A, double rcap, size_t m, size_t hi,
+                                gp_pair_block *B, uint32_t *bk, uint32_t *bi, uint32_t *bj,
+                                int *nb_io) {
   const double W = A->W;
   double (*restrict ef)[6] = A->ef;
   const uint32_t (*restrict epos)[2] = A->epos;
@@ -380,8 +247,8 @@ GP_HOT_INLINE size_t block_test(const pair_arrays *A, double rcap, size_t m, siz
 }
 
 /* Step 2, block path (b): the velocities, spins and springs of the block's
- * touching pairs e0..nb-1 (only theirs are read; pair_gather8 gathers the
- * first ones where it runs). */
+ * touching pairs e0..nb-1 (only theirs are read; gp_pair_gather8 gathers
+ * the first ones where it runs). */
 GP_HOT_INLINE void block_gather(const pair_arrays *A, int e0, int nb, const uint32_t *bk,
                                 const uint32_t *bi, const uint32_t *bj, gp_pair_block *B) {
   const double (*restrict v)[3] = A->v;
@@ -412,9 +279,9 @@ GP_HOT_INLINE void block_gather(const pair_arrays *A, int e0, int nb, const uint
  * into the grains' sums (off the seams) or the pair's ends, its springs
  * back, the largest overlap into *acc, the damping network and the
  * records. */
-GP_HOT_INLINE void block_scatter(const pair_arrays *A, const gp_pair_block *B, int nb, const uint32_t *bk,
-                                 const uint32_t *bi, const uint32_t *bj, gp_tbuf *tb,
-                                 pair_result *acc) {
+GP_HOT_INLINE void block_scatter(const pair_arrays *A, const gp_pair_block *B, int nb,
+                                 const uint32_t *bk, const uint32_t *bi, const uint32_t *bj,
+                                 gp_tbuf *tb, pair_result *acc) {
   double (*restrict ef)[6] = A->ef;
   const uint32_t (*restrict epos)[2] = A->epos;
   const unsigned char *restrict seam = A->seam;
@@ -485,7 +352,8 @@ GP_HOT_INLINE void block_scatter(const pair_arrays *A, const gp_pair_block *B, i
  * pairs lo..hi-1 through gp_contact_law, with the same sums, records and
  * overlap as the block path. */
 GP_HOT_INLINE void pairs_one_by_one(const pair_arrays *A, const gp_law *law, double mu_r,
-                                    double dt, double rcap, size_t lo, size_t hi, gp_tbuf *tb, pair_result *acc) {
+                                    double dt, double rcap, size_t lo, size_t hi, gp_tbuf *tb,
+                                    pair_result *acc) {
   const double W = A->W;
   double (*restrict ef)[6] = A->ef;
   const uint32_t (*restrict epos)[2] = A->epos;
@@ -576,11 +444,11 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
   size_t m = lo;
   while (m < hi) {
     int nb = 0;
-    if (test8) m = pair_test8(s, rcap, m, hi, &B, bk, bi, bj, &nb);
-    /* with pair_test8, only the last pairs (fewer than 8) of the share */
+    if (test8) m = gp_pair_test8_run(s, rcap, m, hi, &B, bk, bi, bj, &nb);
+    /* with gp_pair_test8_run, only the last pairs (fewer than 8) of the share */
     if (!test8 || m + 8 > hi) m = block_test(&A, rcap, m, hi, &B, bk, bi, bj, &nb);
     if (nb == 0) continue;
-    block_gather(&A, test8 ? pair_gather8(s, nb, bk, bi, bj, &B) : 0, nb, bk, bi, bj, &B);
+    block_gather(&A, test8 ? gp_pair_gather8(s, nb, bk, bi, bj, &B) : 0, nb, bk, bi, bj, &B);
     gp_contact_block(law, mu_r, dt, nb, &B);
     block_scatter(&A, &B, nb, bk, bi, bj, tb, &acc);
   }

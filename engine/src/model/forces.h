@@ -11,13 +11,6 @@
 
 #include "model/state.h"
 
-/* Whether the force loop's distance test and its gather of the touching
- * pairs' velocities and springs take 8 pairs at a time with AVX-512
- * (forces.c: pair_test8, pair_gather8): -1 until gp_pair_test8_init asks
- * the CPU (called by gp_sim_prepare_threads), then 1 or 0.  Tests set it
- * to 0 to compare the two paths' bits. */
-extern int gp_pair_test8;
-void gp_pair_test8_init(void);
 /* Forces and torques at the current state, updating histories, called by
  * every thread inside an enclosing parallel region of s->threads threads,
  * at step `step` (the piston, gravity and growth phase are taken at it;

@@ -19,6 +19,7 @@
 #include "model/implicit.h"
 #include "model/lattice.h"
 #include "model/neighbors.h"
+#include "model/pairs_avx512.h"
 #include "model/sim_impl.h"
 #include "model/state.h"
 
