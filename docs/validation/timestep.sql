@@ -11,7 +11,8 @@
 --              integrated two ways: the sharper test).
 -- The rule (docs/validation.md "The time step is decided first"): an arm
 -- whose |z| passes 2 for a quantity moves that quantity.
--- sigma_n^p is taken at the sample nearest s = 20, 30 and 40.
+-- sigma_n^p is taken at the sample nearest s = 15, 25 and 35 (within 0.5;
+-- every arm's plug reaches 6 D by s = 36).
 --   sqlite3 -header -column DB < docs/validation/timestep.sql
 WITH job AS (
   SELECT id, seed, integrator || ' dt ' || printf('%.4g', dt) AS arm, dt, integrator
@@ -21,11 +22,12 @@ WITH job AS (
 ref AS (
   SELECT arm FROM job WHERE integrator = 'explicit' ORDER BY dt DESC LIMIT 1
 ),
-pts(s_at) AS (VALUES (20.0), (30.0), (40.0)),
+pts(s_at) AS (VALUES (15.0), (25.0), (35.0)),
 near AS (
   SELECT d.job_id, pts.s_at, d.sigma_p,
          row_number() OVER (PARTITION BY d.job_id, pts.s_at ORDER BY abs(d.s - pts.s_at)) AS k
   FROM sample_data d JOIN job ON job.id = d.job_id CROSS JOIN pts
+  WHERE abs(d.s - pts.s_at) <= 0.5
 ),
 sig AS (
   SELECT job_id AS id, s_at, sigma_p AS v FROM near WHERE k = 1
