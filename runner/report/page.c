@@ -176,8 +176,10 @@ void gp_gnuplot_text(char *dst, size_t n, const char *src) {
   dst[k] = 0;
 }
 
-void gp_html_put(FILE *f, const char *s) {
-  for (; *s; s++) {
+void gp_html_put(FILE *f, const char *s) { gp_html_putn(f, s, strlen(s)); }
+
+void gp_html_putn(FILE *f, const char *s, size_t n) {
+  for (const char *e = s + n; s < e; s++) {
     switch (*s) {
     case '&': fputs("&amp;", f); break;
     case '<': fputs("&lt;", f); break;
@@ -391,16 +393,8 @@ gp_rc gp_report_index(gp_rep *r, const char *title, gp_error *err) {
   fputs("<p>Written by <code>grainpress report</code>. Each figure's numbers are in NAME.dat, "
         "its gnuplot script in NAME.gp (<code>gnuplot NAME.gp</code> in this folder redraws "
         "NAME.png and NAME.svg).</p>\n</body>\n</html>\n", h);
-  int bad = ferror(h);
-  if (fclose(h) != 0 || bad) {
-    unlink(tmp);
-    return gp_error_set(err, GP_ERR_IO, "cannot write %s", tmp);
-  }
-  if (rename(tmp, path) != 0) {
-    unlink(tmp);
-    return gp_error_set(err, GP_ERR_IO, "cannot rename %s to %s: %s", tmp, path,
-                        strerror(errno));
-  }
+  gp_rc rc = gp_file_commit(h, tmp, path, err);
+  if (rc != GP_OK) return rc;
   r->res->indexed = 1;
   return GP_OK;
 }

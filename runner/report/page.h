@@ -80,8 +80,9 @@ void gp_dat_num(FILE *f, double v);
  * enhanced-text specials (^ _ { } @ & ~) escaped, so a sweep name prints
  * as it is. */
 void gp_gnuplot_text(char *dst, size_t n, const char *src);
-/* src with &, <, >, " escaped for HTML. */
+/* src with &, <, >, " escaped for HTML; putn: its first n bytes. */
 void gp_html_put(FILE *f, const char *src);
+void gp_html_putn(FILE *f, const char *src, size_t n);
 
 /* The rows of sql (?1 bound to id, or to text when text != NULL) as an
  * HTML table with a heading, into the report's tables; vertical: one row

@@ -22,6 +22,7 @@
 #include "grainpress/alloc.h"
 #include "grainpress/params.h"
 #include "queue/queue.h"
+#include "report/page.h"
 
 /* How a row is judged. */
 typedef enum {
@@ -291,18 +292,8 @@ static gp_rc write_atomic(const char *dir, const char *name, const char *text, s
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   FILE *f = fopen(tmp, "w");
   if (!f) return gp_error_set(err, GP_ERR_IO, "cannot create %s: %s", tmp, strerror(errno));
-  int bad = fwrite(text, 1, len, f) != len;
-  bad |= fflush(f) != 0 || fsync(fileno(f)) != 0;
-  if (fclose(f) != 0 || bad) {
-    unlink(tmp);
-    return gp_error_set(err, GP_ERR_IO, "cannot write %s", tmp);
-  }
-  if (rename(tmp, path) != 0) {
-    unlink(tmp);
-    return gp_error_set(err, GP_ERR_IO, "cannot rename %s to %s: %s", tmp, path,
-                        strerror(errno));
-  }
-  return GP_OK;
+  fwrite(text, 1, len, f); /* a short write sets the error flag gp_file_commit checks */
+  return gp_file_commit(f, tmp, path, err);
 }
 
 /* The markdown table as an HTML page. */
@@ -329,12 +320,7 @@ static char *table_html(const char *md, const char *db, size_t *len) {
         const char *a = c, *b = bar;
         while (a < b && *a == ' ') a++;
         while (b > a && b[-1] == ' ') b--;
-        for (const char *p = a; p < b; p++) {
-          if (*p == '<') fputs("&lt;", f);
-          else if (*p == '>') fputs("&gt;", f);
-          else if (*p == '&') fputs("&amp;", f);
-          else fputc(*p, f);
-        }
+        gp_html_putn(f, a, (size_t)(b - a));
         fprintf(f, row ? "</td>" : "</th>");
         c = bar + 1;
       }
@@ -344,10 +330,9 @@ static char *table_html(const char *md, const char *db, size_t *len) {
     line = end + 1;
   }
   fprintf(f, "</table>\n<p>");
-  for (const char *p = line; *p; p++) {
-    if (*p == '<') fputs("&lt;", f);
-    else if (*p == '&') fputs("&amp;", f);
-    else if (*p != '\n') fputc(*p, f);
+  for (const char *p = line, *nl; *p; p = *nl ? nl + 1 : nl) { /* its lines, joined */
+    nl = p + strcspn(p, "\n");
+    gp_html_putn(f, p, (size_t)(nl - p));
   }
   fprintf(f, "</p>\n<p>Written by <code>grainpress report --paper</code>.</p>\n</body>\n</html>\n");
   if (fclose(f) != 0) {

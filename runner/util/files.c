@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 static int mkdir_p(const char *dir) {
   char buf[4096];
@@ -33,4 +34,18 @@ static int mkdir_p(const char *dir) {
 gp_rc gp_mkdir_p(const char *dir, gp_error *err) {
   if (mkdir_p(dir) == 0) return GP_OK;
   return gp_error_set(err, GP_ERR_IO, "%s", strerror(errno));
+}
+
+gp_rc gp_file_commit(FILE *f, const char *tmp, const char *path, gp_error *err) {
+  int bad = ferror(f) || fflush(f) != 0 || fsync(fileno(f)) != 0;
+  if (fclose(f) != 0 || bad) {
+    unlink(tmp);
+    return gp_error_set(err, GP_ERR_IO, "cannot write %s", tmp);
+  }
+  if (rename(tmp, path) != 0) {
+    int e = errno;
+    unlink(tmp);
+    return gp_error_set(err, GP_ERR_IO, "cannot rename %s to %s: %s", tmp, path, strerror(e));
+  }
+  return GP_OK;
 }
