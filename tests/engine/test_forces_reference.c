@@ -11,28 +11,10 @@
 #include "testsim.h"
 
 static void compare(gp_sim *s, const char *what) {
-  size_t n = s->n;
-  double (*fa)[3] = calloc(n, sizeof *fa), (*ta)[3] = calloc(n, sizeof *ta);
-  double (*fb)[3] = calloc(n, sizeof *fb), (*tb)[3] = calloc(n, sizeof *tb);
-  gp_sim_forces_fast(s, fa, ta);
-  gp_sim_forces_reference(s, fb, tb);
-  double fmx = 0, tmx = 0, df = 0, dtq = 0;
-  for (size_t i = 0; i < n; i++)
-    for (int a = 0; a < 3; a++) {
-      fmx = fmax(fmx, fabs(fb[i][a]));
-      tmx = fmax(tmx, fabs(tb[i][a]));
-      df = fmax(df, fabs(fa[i][a] - fb[i][a]));
-      dtq = fmax(dtq, fabs(ta[i][a] - tb[i][a]));
-    }
-  if (df > 1e-9 * fmx || dtq > 1e-9 * tmx)
-    fprintf(stderr, "%s: force diff %g of %g, torque diff %g of %g\n", what, df, fmx, dtq, tmx);
-  CHECK(fmx > 0 && tmx > 0);
-  CHECK(df <= 1e-9 * fmx);
-  CHECK(dtq <= 1e-9 * tmx);
-  free(fa);
-  free(ta);
-  free(fb);
-  free(tb);
+  const ts_force_diff d = ts_fast_vs_reference(s, what);
+  CHECK(d.fmx > 0 && d.tmx > 0);
+  CHECK(d.df <= 1e-9 * d.fmx);
+  CHECK(d.dtq <= 1e-9 * d.tmx);
 }
 
 int main(void) {

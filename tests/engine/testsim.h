@@ -3,6 +3,8 @@
 #ifndef GP_TESTSIM_H
 #define GP_TESTSIM_H
 
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -98,6 +100,36 @@ static inline int ts_same_state(const gp_sim *a, const gp_sim *b) {
          !memcmp(a->wall, b->wall, n * sizeof *a->wall) && np == b->nl.npairs &&
          !memcmp(a->nl.hist, b->nl.hist, np * sizeof *a->nl.hist) &&
          !memcmp(a->nl.touching, b->nl.touching, np);
+}
+
+/* The fast force loop against the O(N^2) reference at s's state: the
+ * largest reference force and torque component and the largest
+ * differences (printed, named what, when above 1e-9 of the largest). */
+typedef struct ts_force_diff {
+  double fmx, tmx, df, dtq;
+} ts_force_diff;
+static inline ts_force_diff ts_fast_vs_reference(gp_sim *s, const char *what) {
+  size_t n = s->n;
+  double (*fa)[3] = calloc(n, sizeof *fa), (*ta)[3] = calloc(n, sizeof *ta);
+  double (*fb)[3] = calloc(n, sizeof *fb), (*tb)[3] = calloc(n, sizeof *tb);
+  gp_sim_forces_fast(s, fa, ta);
+  gp_sim_forces_reference(s, fb, tb);
+  ts_force_diff d = {0, 0, 0, 0};
+  for (size_t i = 0; i < n; i++)
+    for (int a = 0; a < 3; a++) {
+      d.fmx = fmax(d.fmx, fabs(fb[i][a]));
+      d.tmx = fmax(d.tmx, fabs(tb[i][a]));
+      d.df = fmax(d.df, fabs(fa[i][a] - fb[i][a]));
+      d.dtq = fmax(d.dtq, fabs(ta[i][a] - tb[i][a]));
+    }
+  if (d.df > 1e-9 * d.fmx || d.dtq > 1e-9 * d.tmx)
+    fprintf(stderr, "%s: force diff %g of %g, torque diff %g of %g\n", what, d.df, d.fmx, d.dtq,
+            d.tmx);
+  free(fa);
+  free(ta);
+  free(fb);
+  free(tb);
+  return d;
 }
 
 #endif
