@@ -32,19 +32,28 @@ doc=$(realpath "${1:-$root/docs/validation.md}")
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
+# The migrated copy of each database the commands name, made once.
+declare -A copies=()
+copy_of() { # PATH (from the root): sets $copy
+  if [ -z "${copies[$1]:-}" ]; then
+    copies[$1]=$tmp/copy${#copies[@]}.db
+    cp "$root/$1" "${copies[$1]}"
+    "$G" status --db "${copies[$1]}" >/dev/null
+  fi
+  copy=${copies[$1]}
+}
+
 # run COMMAND: print its output (the block's new content)
 run() {
-  local cmd=$1 w a n=0
+  local cmd=$1 a copy
   local -a words args
   read -ra words <<<"$cmd"
   case ${words[0]} in
   grainpress)
     for a in "${words[@]:1}"; do
       if [[ $a == *.db ]]; then
-        n=$((n + 1))
-        cp "$root/$a" "$tmp/copy$n.db"
-        "$G" status --db "$tmp/copy$n.db" >/dev/null
-        a=$tmp/copy$n.db
+        copy_of "$a"
+        a=$copy
       fi
       args+=("$a")
     done
