@@ -455,7 +455,6 @@ GP_HOT_INLINE void pair_forces(gp_sim *s, const gp_law *law, double rcap, size_t
   *o = acc;
 }
 
-
 /* The wall contacts of the chunk's grains, through gp_wall_block_law in
  * blocks: added to f, t (the chunk's forces and torques: s->f itself or a
  * chunk-local copy, grains_pass) in grain order, each grain's in the

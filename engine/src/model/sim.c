@@ -83,7 +83,6 @@ void gp_sim_prepare_threads(gp_sim *s) {
   s->tb = gp_calloc_lines((size_t)s->ntb, sizeof *s->tb, "thread buffers");
 }
 
-
 void gp_forces_compute(gp_sim *s) {
   gp_sim_prepare_threads(s);
   gp_sums_zero(s); /* as the step loop's drift leaves them */
