@@ -1,9 +1,12 @@
--- timestep.sql: the time-step test of the paper-windows campaign
--- (jobs/paper-windows-dt.ini, sweep pw-dt): each arm (integrator and dt)
--- against the default-dt arm, on the same fills (one seed = one fill in
--- every arm).  Per quantity and arm: the mean over the arm's done jobs, the
+-- arms.sql: the same three fills integrated every way the paper-windows
+-- campaign tries (jobs/paper-windows-dt.ini, and the wall-spin probe of
+-- jobs/paper-windows.ini): the base case at W = 5 to a plug of 6 D, one
+-- seed = one fill in every arm.  An arm is the integrator and dt, with
+-- mu_r_wall and wall_spin where they are not the model's (1, free): the
+-- time-step test and K_y test 2 (the wall's rotation constraint) in one
+-- table.  Per quantity and arm: the mean over the arm's done jobs, the
 -- standard error of that mean (std / sqrt(n)), and against the reference
--- arm (explicit at the largest dt):
+-- arm (explicit at the largest dt, the walls as the model has them):
 --   diff     = mean(arm) - mean(reference);
 --   z        = diff / sqrt(se(arm)^2 + se(reference)^2), the two means' test;
 --   z_paired = the mean of the per-seed differences over their standard
@@ -13,14 +16,18 @@
 -- whose |z| passes 2 for a quantity moves that quantity.
 -- sigma_n^p is taken at the sample nearest s = 15, 25 and 35 (within 0.5;
 -- every arm's plug reaches 6 D by s = 36).
---   sqlite3 -header -column DB < docs/validation/timestep.sql
+--   sqlite3 -header -column DB < docs/validation/arms.sql
 WITH job AS (
-  SELECT id, seed, integrator || ' dt ' || printf('%.4g', dt) AS arm, dt, integrator
+  SELECT id, seed,
+         integrator || ' dt ' || printf('%.4g', dt)
+           || CASE WHEN mu_r_wall != 1 THEN ' mu_r_wall ' || printf('%g', mu_r_wall) ELSE '' END
+           || CASE WHEN wall_spin != 'free' THEN ' wall_spin ' || wall_spin ELSE '' END AS arm,
+         dt, integrator, mu_r_wall = 1 AND wall_spin = 'free' AS model_walls
   FROM jobs
-  WHERE sweep = 'pw-dt' AND state = 'done'
+  WHERE sweep IN ('pw-dt', 'pw-murwall') AND state = 'done'
 ),
 ref AS (
-  SELECT arm FROM job WHERE integrator = 'explicit' ORDER BY dt DESC LIMIT 1
+  SELECT arm FROM job WHERE integrator = 'explicit' AND model_walls ORDER BY dt DESC LIMIT 1
 ),
 pts(s_at) AS (VALUES (15.0), (25.0), (35.0)),
 near AS (
