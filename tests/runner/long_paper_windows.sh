@@ -22,6 +22,7 @@ within_sigma_p "$ref" 0.10 15 25 35
 within_columns "$ref" Ls_slope:0.05 Ky:0.05 Kz:0.05 theta_deg:1.5 nu_m:0.005
 arm="SELECT m.%s FROM summaries m JOIN jobs j ON j.id = m.job_id
      WHERE j.sweep = 'pw-dt' AND j.integrator = 'explicit' AND j.state = 'done'
+       AND j.wall_spin = 'free' AND j.mu_r_wall = 1
        AND j.dt = (SELECT dt FROM jobs WHERE id = $ref) ORDER BY j.seed"
 for c in Ky Kz Ls_slope; do
   # shellcheck disable=SC2059
