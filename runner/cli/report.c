@@ -56,7 +56,8 @@ int gp_report_tell(const gp_report_out *o) {
 static const char REPORT_HELP[] =
     "usage: grainpress report [--db PATH] --job ID --out DIR\n"
     "       grainpress report [--db PATH] --sweep NAME [--with-jobs] --out DIR\n"
-    "       grainpress report [--db PATH] --paper [--min-plug F] [--out DIR]\n"
+    "       grainpress report [--db PATH] --paper [--min-plug F] [--integrator NAME]\n"
+    "                [--out DIR]\n"
     "Draw the paper's figures from the database (opened read-only) and the jobs'\n"
     "snapshot files, with gnuplot, into DIR (created when missing):\n"
     "  --job ID      Figure 3, panels A-I (fig3a..fig3i: phi(x), L(s), Z, piston\n"
@@ -72,6 +73,9 @@ static const char REPORT_HELP[] =
     "                DIR/paper.md, DIR/paper.html with --out)\n"
     "  --min-plug F  with --paper: only jobs whose plug reached F D (default 10, the\n"
     "                paper's window; 0 takes every job)\n"
+    "  --integrator NAME  with --paper: the reference model's integrator, explicit\n"
+    "                or implicit_damping (default explicit), each at its own\n"
+    "                default dt\n"
     "Each figure is NAME.png and NAME.svg with the gnuplot script NAME.gp and the\n"
     "data NAME.dat it reads (edit NAME.gp, run gnuplot NAME.gp in DIR to restyle);\n"
     "DIR/index.html shows them with the parameters and the summary table.  A job\n"
@@ -86,6 +90,7 @@ static const char REPORT_HELP[] =
 int gp_cmd_report(int argc, char **argv) {
   const char *db = DEFAULT_DB, *sweep = NULL, *out = NULL;
   long long id = 0;
+  const char *integrator = NULL;
   int with_jobs = 0, has_job = 0, paper = 0, has_min_plug = 0, code;
   double min_plug = 10;
   const gp_opt opts[] = {
@@ -97,7 +102,8 @@ int gp_cmd_report(int argc, char **argv) {
       {.name = "--with-jobs", .kind = GP_OPT_FLAG, .out = &with_jobs, .set_to = 1},
       {.name = "--paper", .kind = GP_OPT_FLAG, .out = &paper, .set_to = 1},
       {.name = "--min-plug", .kind = GP_OPT_REAL, .out = &min_plug, .lo = 0, .hi = 1e5,
-       .rule = "must be a plug length in units of D, in [0, 1e5]", .count = &has_min_plug}};
+       .rule = "must be a plug length in units of D, in [0, 1e5]", .count = &has_min_plug},
+      {.name = "--integrator", .kind = GP_OPT_TEXT, .out = &integrator}};
   gp_cmdline cl = {.cmd = "report", .help = REPORT_HELP, .opts = opts,
                    .nopts = sizeof opts / sizeof opts[0]};
   if (gp_args_done(gp_args_parse(&cl, argc, argv), &code)) return code;
@@ -105,6 +111,8 @@ int gp_cmd_report(int argc, char **argv) {
     return gp_usage_error("report", "%s", "--paper goes without --job, --sweep and --with-jobs");
   if (has_min_plug && !paper)
     return gp_usage_error("report", "%s", "--min-plug goes with --paper");
+  if (integrator && !paper)
+    return gp_usage_error("report", "%s", "--integrator goes with --paper");
   if (paper) {
     struct stat pb;
     if (stat(db, &pb) != 0) {
@@ -115,7 +123,8 @@ int gp_cmd_report(int argc, char **argv) {
     }
     gp_error e;
     char *table;
-    if (gp_report_paper(db, out && *out ? out : NULL, min_plug, &table, &e) != GP_OK)
+    if (gp_report_paper(db, out && *out ? out : NULL, min_plug, integrator, &table, &e) !=
+        GP_OK)
       return gp_report(&e);
     fputs(table, stdout);
     free(table); /* from open_memstream */

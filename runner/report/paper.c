@@ -109,13 +109,13 @@ typedef struct row_stats {
 
 /* The reference model's selection: every hashed number that is not a
  * study variable at its default, the choices at their defaults (health may
- * warn: it changes no force), the dt the default resolves to. */
-static void reference_where(char *buf, size_t n) {
+ * warn: it changes no force) but the integrator, which is d's (the
+ * caller's choice), and the dt that integrator's default resolves to. */
+static void reference_where(const gp_params *ref, char *buf, size_t n) {
   static const char *const study[] = {"D", "W", "X", "phi0", "I", "seed", "dt", "t_settle",
                                       "L_stop", "s_max", "sample_ds", "nu_ref", "overlap_max"};
-  gp_params d;
+  gp_params d = *ref;
   gp_error e;
-  gp_params_defaults(&d);
   size_t len = 0, nt;
   const gp_param_info *t = gp_params_table(&nt);
   len += (size_t)snprintf(buf + len, n - len, "1");
@@ -124,7 +124,9 @@ static void reference_where(char *buf, size_t n) {
     int skip = 0;
     for (size_t k = 0; k < sizeof study / sizeof study[0]; k++) skip |= !strcmp(t[i].name, study[k]);
     if (skip || !strcmp(t[i].name, "health")) continue;
-    if (t[i].type == GP_PT_STRING) /* a choice at its default text, the row's unset_is */
+    if (!strcmp(t[i].name, "integrator"))
+      len += (size_t)snprintf(buf + len, n - len, " AND j.integrator = '%s'", d.integrator);
+    else if (t[i].type == GP_PT_STRING) /* a choice at its default text, the row's unset_is */
       len += (size_t)snprintf(buf + len, n - len, " AND j.%s = '%s'", t[i].name, t[i].unset_is);
     else if (t[i].type == GP_PT_DOUBLE && t[i].in_hash == GP_HASH_IF_SET) /* NULL: not set */
       len += (size_t)snprintf(buf + len, n - len, " AND j.%s IS NULL", t[i].name);
@@ -256,9 +258,10 @@ static void row_put(FILE *f, const paper_row *row, const row_stats *st) {
 
 /* The whole table as markdown into a memory buffer (*buf, *len, freed by
  * the caller). */
-static gp_rc paper_table(sqlite3 *db, double min_plug, char **buf, size_t *len, gp_error *err) {
+static gp_rc paper_table(sqlite3 *db, double min_plug, const gp_params *numerics, char **buf,
+                         size_t *len, gp_error *err) {
   char ref[2048];
-  reference_where(ref, sizeof ref);
+  reference_where(numerics, ref, sizeof ref);
   FILE *f = open_memstream(buf, len);
   if (!f) return gp_error_set(err, GP_ERR_IO, "paper table: %s", strerror(errno));
   fprintf(f, "| quantity | paper | this database: mean +- std across jobs (n) | within-run "
@@ -273,13 +276,13 @@ static gp_rc paper_table(sqlite3 *db, double min_plug, char **buf, size_t *len, 
     else row_put(f, &ROWS[i], &st);
   }
   fprintf(f, "\nJobs of the reference model (every contact and coarse-graining parameter at its "
-             "default, explicit integration at the default dt, free wall spin) whose plug reached "
+             "default, %s integration at its default dt, free wall spin) whose plug reached "
              "L_direct >= %g D. Across jobs: the spread of the jobs' values (seeds where the "
              "parameters repeat); within-run: the mean of their own scatter over the samples of "
              "the window. * marks rows where the two differ by more than a factor 2. Agree: "
              "|mean - paper| <= 2 sqrt(paper's +-^2 + std err^2); a trend by its fitted slope "
              "against 2 standard errors.\n",
-          min_plug);
+          numerics->integrator, min_plug);
   if (fclose(f) != 0 && rc == GP_OK) rc = gp_error_set(err, GP_ERR_IO, "paper table: write");
   return rc;
 }
@@ -342,15 +345,26 @@ static char *table_html(const char *md, const char *db, size_t *len) {
   return h;
 }
 
-gp_rc gp_report_paper(const char *db, const char *out, double min_plug, char **table,
-                      gp_error *err) {
+gp_rc gp_report_paper(const char *db, const char *out, double min_plug, const char *integrator,
+                      char **table, gp_error *err) {
   gp_queue *q = NULL;
   gp_error e;
   char *md = NULL, *html = NULL;
   *table = NULL;
   size_t len = 0, hlen = 0;
-  gp_rc rc = gp_queue_open(db, 1, &q, &e);
-  if (rc == GP_OK) rc = paper_table(gp_queue_db(q), min_plug, &md, &len, &e);
+  gp_params numerics, check;
+  gp_params_defaults(&numerics);
+  const gp_param_info *ii = gp_params_find("integrator"); /* unset: its unset_is */
+  gp_rc rc = gp_params_set(&numerics, "integrator", integrator ? integrator : ii->unset_is, &e);
+  check = numerics; /* the name is checked where every job's is, in resolve */
+  if (rc == GP_OK) rc = gp_params_resolve(&check, &e);
+  if (rc != GP_OK) {
+    gp_error_prefix(&e, "report --paper --integrator: ");
+    *err = e;
+    return rc;
+  }
+  rc = gp_queue_open(db, 1, &q, &e);
+  if (rc == GP_OK) rc = paper_table(gp_queue_db(q), min_plug, &numerics, &md, &len, &e);
   gp_queue_close(q);
   if (rc == GP_OK && out) {
     gp_error me;

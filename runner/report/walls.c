@@ -13,8 +13,8 @@
  *           (mu_w = mu);
  *   walls5  the mobilised friction of the plates and of the piston.
  * Points: the sweep's done jobs and, as the rough reference, the done jobs
- * of any sweep in the same cell (D, W, phi0, I, mu_t, dt of a job of the
- * sweep) with both walls unset, the explicit integrator and L_stop >= 10 D
+ * of any sweep in the same cell and numerics (D, W, phi0, I, mu_t, dt and
+ * integrator of a job of the sweep) with both walls unset and L_stop >= 10 D
  * (or none).
  * Their class gives the symbol: plates = piston, smooth plates (rough
  * piston), smooth piston (rough plates), another D. */
@@ -49,10 +49,9 @@ static const char *const COLS[NCOL] = {
 /* The points' jobs (?1 the sweep): its own, and the rough reference. */
 #define WALL_JOBS                                                                                \
   "FROM summary m JOIN jobs k ON k.id = m.job_id WHERE m.sweep = ?1 OR (m.mu_t_wall = m.mu_t "  \
-  "AND m.mu_t_piston = m.mu_t AND m.integrator = 'explicit' AND (k.L_stop = 0 OR k.L_stop >= " \
-  "10 * k.D) AND "                                                                              \
+  "AND m.mu_t_piston = m.mu_t AND (k.L_stop = 0 OR k.L_stop >= 10 * k.D) AND "                \
   "EXISTS (SELECT 1 FROM jobs j WHERE j.sweep = ?1 AND j.D = k.D AND j.W = k.W AND j.phi0 = "  \
-  "k.phi0 AND j.I = k.I AND j.mu_t = k.mu_t AND j.dt = k.dt)) "
+  "k.phi0 AND j.I = k.I AND j.mu_t = k.mu_t AND j.dt = k.dt AND j.integrator = k.integrator)) "
 /* job_id, mu_t, then C_MUW, C_MUP, C_D .. C_MPIS */
 #define WALL_SQL                                                                                 \
   "SELECT m.job_id, m.mu_t, m.mu_t_wall, m.mu_t_piston, m.D, m.nu_m, m.phi0_measured, "          \

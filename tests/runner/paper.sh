@@ -10,11 +10,13 @@ B=(--set D=5 --set W=5 --set phi0=0.5 --set I=0.01)
 "$G" enqueue --db p.db "${B[@]}" --set seed=1,2,3,4 >/dev/null 2>enq.log
 "$G" enqueue --db p.db "${B[@]}" --set seed=1 --set mu_r_wall=2e-3 >/dev/null 2>>enq.log
 "$G" enqueue --db p.db --set D=2 --set W=12.5 --set phi0=0.5 --set I=0.01 >/dev/null 2>>enq.log
-check_eq "six jobs" "$(q p.db "SELECT count(*) FROM jobs")" 6
+"$G" enqueue --db p.db "${B[@]}" --set seed=1 --set integrator=implicit_damping >/dev/null 2>>enq.log
+check_eq "seven jobs" "$(q p.db "SELECT count(*) FROM jobs")" 7
 ids() { q p.db "SELECT id FROM jobs WHERE $1 ORDER BY id" | tr '\n' ' '; }
-read -r j1 j2 j3 j4 <<<"$(ids "D = 5 AND mu_r_wall = 1")"
+read -r j1 j2 j3 j4 <<<"$(ids "D = 5 AND mu_r_wall = 1 AND integrator = 'explicit'")"
 probe=$(ids "mu_r_wall < 1")
 d2=$(ids "D = 2")
+impl=$(ids "integrator = 'implicit_damping'")
 summ() { # ID Ky Ky_std Kz nu_m theta L_direct_max
   sqlite3 p.db "UPDATE jobs SET state = 'done' WHERE id = $1;
     INSERT INTO summaries (job_id, Ky, Ky_std, Kz, Kz_std, nu_m, theta_deg, L_direct_max,
@@ -27,6 +29,7 @@ summ "$j3" 0.8 0.05 0.70 0.59 8 55
 summ "$j4" 3.0 0.05 3.00 0.90 40 30 # plug to 6 D: outside the 10 D window
 summ "$probe" 5.0 0.05 5.00 0.99 50 55
 summ "$d2" 0.7 0.05 0.60 0.50 4 25
+summ "$impl" 0.9 0.05 0.40 0.56 5 55
 
 "$G" report --paper --db p.db --out rep >t.md 2>t.err
 check_eq "exit 0" "$?" 0
@@ -51,8 +54,20 @@ ky "K_y, D >= 2" t0.md >ky0.line
 check_match "--min-plug 0 takes the short plug too (n 5), still not the probe" ky0.line \
   "\| 1\.16 \+- 1 \(5\) \|"
 
+"$G" report --paper --db p.db --integrator implicit_damping >ti.md 2>/dev/null
+check_eq "--integrator implicit_damping: exit 0" "$?" 0
+ky "K_y, D >= 2" ti.md >kyi.line
+check_match "it takes the implicit_damping job alone (n 1)" kyi.line "\| 0\.9 \(1\) \|"
+check_match "and says so below the table" ti.md "implicit_damping integration at its default dt"
+
 digest() { cat p.db p.db-wal 2>/dev/null | sha256sum; }
 before=$(digest)
+"$G" report --paper --db p.db --integrator verlet >/dev/null 2>i.err
+check_eq "--integrator verlet: exit 2" "$?" 2
+check_match "the error names the value and the choices" i.err "'verlet': must be explicit or implicit_damping"
+"$G" report --db p.db --sweep x --integrator explicit --out y >/dev/null 2>ip.err
+check_eq "--integrator without --paper: exit 2" "$?" 2
+check_match "the usage error names the rule" ip.err "--integrator goes with --paper"
 "$G" report --paper --job 1 --db p.db >/dev/null 2>u.err
 check_eq "--paper with --job: exit 2" "$?" 2
 check_match "the usage error names the rule" u.err "--paper goes without --job"

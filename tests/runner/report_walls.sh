@@ -13,6 +13,8 @@
 #      equals the prediction with mu_w where the plates are rough.
 #   3. A sweep that sets no wall friction gets no walls' page and no link.
 #   4. The database is not changed (opened read-only).
+# An implicit_damping sweep of the same cell takes the implicit rough job
+# as its reference and the explicit sweep does not (2).
 source "$(dirname "$0")/lib.sh" "$1" "$2" runner_report_walls
 source "$(dirname "$0")/report_lib.sh"
 
@@ -26,9 +28,15 @@ T=(--set W=3 --set phi0=0.5 --set I=0.3 --set t_settle=1 --set s_max=12)
 "$G" enqueue --db w.db --set D=2 "${T[@]}" --set sweep=rough >/dev/null 2>&1
 "$G" enqueue --db w.db --set D=2 --set W=3 --set phi0=0.5 --set I=0.25 --set t_settle=1 \
   --set s_max=12 --set sweep=rough >/dev/null 2>&1
+# the same cell integrated by implicit_damping: a smooth sweep and its rough
+# reference (jobs 7 and 8), which are not the explicit sweep's, nor it theirs
+"$G" enqueue --db w.db --set D=2 "${T[@]}" --set mu_t_wall=0.1 --set mu_t_piston=0.1 \
+  --set integrator=implicit_damping --set sweep=smooth-i >/dev/null 2>&1
+"$G" enqueue --db w.db --set D=2 "${T[@]}" --set integrator=implicit_damping --set sweep=rough \
+  >/dev/null 2>&1
 "$G" work --db w.db --jobs 2 --until-empty 2>work.log
-check_eq "jobs 1-6 done" "$(q w.db "SELECT group_concat(state) FROM jobs")" \
-  "done,done,done,done,done,done"
+check_eq "jobs 1-8 done" "$(q w.db "SELECT group_concat(state) FROM jobs")" \
+  "done,done,done,done,done,done,done,done"
 sum_db() { cat w.db w.db-wal 2>/dev/null | md5sum; }
 before=$(sum_db)
 
@@ -59,6 +67,10 @@ check "walls5.dat: walls, mobilised friction, K_z, sigma_T of jobs 1-5 (the refe
   same_numbers w_file.txt w_db.txt
 check_eq "classes: plates = piston, smooth plates, smooth piston, other D, reference" \
   "$(block rep/walls/walls5.dat 0 | sort -n | awk '{ printf "%s ", $2 }')" "0 1 2 3 0 "
+"$G" report --db w.db --sweep smooth-i --out rep-i >/dev/null 2>rep-i.err
+check_eq "report --sweep smooth-i: exit 0" "$?" 0
+check_eq "the implicit sweep's reference is the implicit rough job of its cell, not the explicit one" \
+  "$(block rep-i/walls/walls5.dat 0 | awk '{ print $1 }' | sort -n | tr '\n' ' ')" "7 8 "
 block rep/walls/walls4.dat 0 | awk '$3 == 0.4 { print $21 } ' >p_pred.txt
 block rep/walls/walls4.dat 0 | awk '$3 == 0.4 { print $30 } ' >p_paper.txt
 check "rough plates: the paper's sigma_T is the prediction with mu_w" same_numbers p_pred.txt p_paper.txt
