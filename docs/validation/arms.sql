@@ -6,12 +6,14 @@
 -- time-step test and K_y test 2 (the wall's rotation constraint) in one
 -- table.  Per quantity and arm: the mean over the arm's done jobs, the
 -- standard error of that mean (std / sqrt(n)), and against the reference
--- arm (explicit at the largest dt, the walls as the model has them):
+-- arm (explicit at its largest dt, the walls as the model has them):
 --   diff     = mean(arm) - mean(reference);
 --   z        = diff / sqrt(se(arm)^2 + se(reference)^2), the two means' test;
 --   z_paired = the mean of the per-seed differences over their standard
 --              error, on the seeds done in both arms (the same fill
 --              integrated two ways: the sharper test).
+-- The reference's integrator is @ref_integrator where set (explicit when
+-- not): docs/validation/arms_implicit.sql sets it to implicit_damping.
 -- The rule (docs/validation.md "The time step is decided first"): an arm
 -- whose |z| passes 2 for a quantity moves that quantity.
 -- sigma_n^p is taken at the sample nearest s = 15, 25 and 35 (within 0.5;
@@ -27,7 +29,8 @@ WITH job AS (
   WHERE sweep IN ('pw-dt', 'pw-murwall') AND state = 'done'
 ),
 ref AS (
-  SELECT arm FROM job WHERE integrator = 'explicit' AND model_walls ORDER BY dt DESC LIMIT 1
+  SELECT arm FROM job WHERE integrator = coalesce(@ref_integrator, 'explicit') AND model_walls
+  ORDER BY dt DESC LIMIT 1
 ),
 pts(s_at) AS (VALUES (15.0), (25.0), (35.0)),
 near AS (

@@ -5,7 +5,8 @@
 # its dt and integrator are the reference's) and the mu_r_wall = 2e-3 probe
 # are given the reference fills' summaries with K_y + 0.2 and K_z - 0.1:
 # each must come out as its own arm, 0.2 (0.1) from a reference that still
-# holds exactly the three default fills.
+# holds exactly the three default fills.  arms_implicit.sql measures the
+# same arms against the implicit_damping one.
 source "$(dirname "$0")/lib.sh" "$1" "$2" runner_validation_arms
 SQL="$SRC/docs/validation/arms.sql"
 cp "$SRC/docs/validation/paper-windows.db" pw.db
@@ -45,4 +46,10 @@ check_eq "the mu_r_wall probe is its own arm, K_z down by 0.1 on every fill" \
   "$(col Kz 'explicit dt 9.938e-05 mu_r_wall 0.002' 8)" 'every seed by -0.1'
 check_eq "the mu_r_wall = 10 probe, not done, is no arm" \
   "$(grep -c 'mu_r_wall 10' arms.out)" 0
+(cd "$SRC" && sqlite3 -readonly -separator '|' docs/validation/paper-windows.db \
+  <docs/validation/arms_implicit.sql) >impl.out 2>impl.err
+check_eq "arms_implicit.sql runs on the committed database" "$?" 0
+check_eq "and takes the implicit_damping arm as the reference of every quantity" \
+  "$(awk -F'|' '$7 == "(reference)" { print $2 }' impl.out | sort -u)" \
+  "implicit_damping dt 0.0003969"
 finish
