@@ -107,15 +107,21 @@ typedef struct row_stats {
   char levels[512];        /* ROW_TREND: "D 2: 0.70 +- 0.03 (3); ..." */
 } row_stats;
 
-/* The reference model's selection: every hashed number that is not a
- * study variable at its default, the choices at their defaults (health may
- * warn: it changes no force) but the integrator, which is d's (the
- * caller's choice), and the dt that integrator's default resolves to. */
-static void reference_where(const gp_params *ref, char *buf, size_t n) {
+/* The reference model's selection into buf: every hashed number that is
+ * not a study variable at its default, the choices at their defaults
+ * (health may warn: it changes no force) but the integrator, the one named,
+ * and the dt that integrator's default resolves to.
+ * GP_ERR_INVALID (from resolve, as for a job) when the name is none. */
+static gp_rc reference_where(const char *integrator, char *buf, size_t n, gp_error *err) {
   static const char *const study[] = {"D", "W", "X", "phi0", "I", "seed", "dt", "t_settle",
                                       "L_stop", "s_max", "sample_ds", "nu_ref", "overlap_max"};
-  gp_params d = *ref;
-  gp_error e;
+  gp_params d, r;
+  gp_params_defaults(&d);
+  const gp_param_info *ii = gp_params_find("integrator");
+  gp_rc rc = gp_params_set(&d, "integrator", integrator, err);
+  r = d; /* resolved: the default dt of that integrator (the contact law and d_min default) */
+  if (rc == GP_OK) rc = gp_params_resolve(&r, err);
+  if (rc != GP_OK) return rc;
   size_t len = 0, nt;
   const gp_param_info *t = gp_params_table(&nt);
   len += (size_t)snprintf(buf + len, n - len, "1");
@@ -124,7 +130,7 @@ static void reference_where(const gp_params *ref, char *buf, size_t n) {
     int skip = 0;
     for (size_t k = 0; k < sizeof study / sizeof study[0]; k++) skip |= !strcmp(t[i].name, study[k]);
     if (skip || !strcmp(t[i].name, "health")) continue;
-    if (!strcmp(t[i].name, "integrator"))
+    if (&t[i] == ii)
       len += (size_t)snprintf(buf + len, n - len, " AND j.integrator = '%s'", d.integrator);
     else if (t[i].type == GP_PT_STRING) /* a choice at its default text, the row's unset_is */
       len += (size_t)snprintf(buf + len, n - len, " AND j.%s = '%s'", t[i].name, t[i].unset_is);
@@ -134,9 +140,8 @@ static void reference_where(const gp_params *ref, char *buf, size_t n) {
       len += (size_t)snprintf(buf + len, n - len, " AND j.%s = %.17g", t[i].name,
                               gp_params_get(&d, &t[i]));
   }
-  /* the default dt: a function of the contact law and d_min, all default here */
-  if (gp_params_resolve(&d, &e) == GP_OK && len < n)
-    snprintf(buf + len, n - len, " AND abs(j.dt - %.17g) <= 1e-9 * %.17g", d.dt, d.dt);
+  if (len < n) snprintf(buf + len, n - len, " AND abs(j.dt - %.17g) <= 1e-9 * %.17g", r.dt, r.dt);
+  return GP_OK;
 }
 
 static void levels_add(row_stats *r, double level, size_t k, double sum, double sum2) {
@@ -258,10 +263,8 @@ static void row_put(FILE *f, const paper_row *row, const row_stats *st) {
 
 /* The whole table as markdown into a memory buffer (*buf, *len, freed by
  * the caller). */
-static gp_rc paper_table(sqlite3 *db, double min_plug, const gp_params *numerics, char **buf,
-                         size_t *len, gp_error *err) {
-  char ref[2048];
-  reference_where(numerics, ref, sizeof ref);
+static gp_rc paper_table(sqlite3 *db, double min_plug, const char *ref, const char *integrator,
+                         char **buf, size_t *len, gp_error *err) {
   FILE *f = open_memstream(buf, len);
   if (!f) return gp_error_set(err, GP_ERR_IO, "paper table: %s", strerror(errno));
   fprintf(f, "| quantity | paper | this database: mean +- std across jobs (n) | within-run "
@@ -282,7 +285,7 @@ static gp_rc paper_table(sqlite3 *db, double min_plug, const gp_params *numerics
              "the window. * marks rows where the two differ by more than a factor 2. Agree: "
              "|mean - paper| <= 2 sqrt(paper's +-^2 + std err^2); a trend by its fitted slope "
              "against 2 standard errors.\n",
-          numerics->integrator, min_plug);
+          integrator, min_plug);
   if (fclose(f) != 0 && rc == GP_OK) rc = gp_error_set(err, GP_ERR_IO, "paper table: write");
   return rc;
 }
@@ -352,19 +355,17 @@ gp_rc gp_report_paper(const char *db, const char *out, double min_plug, const ch
   char *md = NULL, *html = NULL;
   *table = NULL;
   size_t len = 0, hlen = 0;
-  gp_params numerics, check;
-  gp_params_defaults(&numerics);
-  const gp_param_info *ii = gp_params_find("integrator"); /* unset: its unset_is */
-  gp_rc rc = gp_params_set(&numerics, "integrator", integrator ? integrator : ii->unset_is, &e);
-  check = numerics; /* the name is checked where every job's is, in resolve */
-  if (rc == GP_OK) rc = gp_params_resolve(&check, &e);
+  char ref[2048];
+  if (!integrator) integrator = gp_params_find("integrator")->unset_is; /* its default */
+  gp_rc rc = reference_where(integrator, ref, sizeof ref, &e);
   if (rc != GP_OK) {
     gp_error_prefix(&e, "report --paper --integrator: ");
     *err = e;
     return rc;
   }
   rc = gp_queue_open(db, 1, &q, &e);
-  if (rc == GP_OK) rc = paper_table(gp_queue_db(q), min_plug, &numerics, &md, &len, &e);
+  if (rc == GP_OK)
+    rc = paper_table(gp_queue_db(q), min_plug, ref, integrator, &md, &len, &e);
   gp_queue_close(q);
   if (rc == GP_OK && out) {
     gp_error me;
