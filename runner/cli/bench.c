@@ -25,7 +25,9 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
+#include <sys/wait.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "grainpress/alloc.h"
 #include "grainpress/checkpoint.h"
@@ -64,6 +66,10 @@ typedef struct bench_opts {
   int64_t samples;     /* sampled steps timed after the plain ones (0: none) */
   const char *integrator; /* NULL: the engine's default (explicit) */
   int64_t block;          /* time the steps in blocks of this many (0: in one) */
+  double W, X;            /* the bed's width and length (0: the standard's) */
+  double I;               /* the piston's inertial number (0: the standard's) */
+  double travel;          /* piston travel before the timed steps */
+  int workers;            /* > 1: that many single-thread processes at once */
 } bench_opts;
 
 static const char BENCH_HELP[] =
@@ -72,13 +78,16 @@ static const char BENCH_HELP[] =
     "                        [--seed S] [--write-lammps FILE]\n"
     "                        [--integrator explicit|implicit_damping]\n"
     "                        [--samples K] [--blocks B]\n"
+    "                        [--W W] [--X X] [--I I] [--travel S] [--workers N]\n"
     "\n"
     "Times N steps (default 2000) of the standard problem: D = 5, W = 10,\n"
-    "cell length 60, the densest hexagonal fill (about 3,550 grains),\n"
+    "cell length 60, the densest hexagonal fill (3,390 grains at seed 1),\n"
     "piston at I = 0.01, dt = 5e-5.  The bed is settled first (gravity ramp\n"
     "over --settle-time, default the engine's t_settle = 10) and the settled\n"
     "state is cached in DIR (default $XDG_CACHE_HOME/grainpress or\n"
-    "~/.cache/grainpress) as bench-settled-<params hash>.h5; settling and\n"
+    "~/.cache/grainpress) as bench-settled-<params hash>.h5; with --travel S\n"
+    "the piston then pushes S before the timed steps, and that state is\n"
+    "cached too (bench-travel-<params hash>.h5).  Settling, travel and\n"
     "loading are not timed.\n"
     "\n"
     "  --threads T        OpenMP threads of the force loop (default 1)\n"
@@ -100,8 +109,22 @@ static const char BENCH_HELP[] =
     "                     fastest, as block_rate_p25 .. block_rate_max (a\n"
     "                     machine whose speed wanders shows it there; the\n"
     "                     trajectory is the same bits)\n"
+    "  --W W, --X X       the bed's width and cell length (default 10 and 60;\n"
+    "                     W = 20, X = 178 is the paper's base case bed)\n"
+    "  --I I              the piston's inertial number (default 0.01), for the\n"
+    "                     travel and the timed steps alike\n"
+    "  --travel S         push the piston S (>= 0, default 0) before the timed\n"
+    "                     steps, so they time a compacted, sheared bed\n"
+    "  --workers N        time N single-thread processes stepping copies of\n"
+    "                     the bed at once (a study's throughput on N cores),\n"
+    "                     after one alone in the same run; reports both, their\n"
+    "                     ratio as workers_speedup and whether every copy ended\n"
+    "                     in the same state (1..256; not with --threads > 1,\n"
+    "                     --samples or --blocks)\n"
     "\n"
-    "Output: one 'key: value' line each; the last is particle_steps_per_s.\n"
+    "Output: one 'key: value' line each; the last is particle_steps_per_s\n"
+    "(with --workers, the N processes' combined rate).  Long settling and\n"
+    "travel print their progress on stderr.\n"
     "Exit status: 0 done, 1 the simulation or a file failed, 2 bad usage.\n";
 
 /* Parse argv into o (the one option parser, args.c).  Returns 0 to go on,
@@ -111,7 +134,8 @@ static int bench_parse(int argc, char **argv, bench_opts *o, int *code) {
   memset(o, 0, sizeof *o);
   o->use_cache = 1;
   const char *cache = NULL;
-  long long threads = 1, steps = BENCH_STEPS, seed = 1, samples = 0, block = 0;
+  long long threads = 1, steps = BENCH_STEPS, seed = 1, samples = 0, block = 0,
+            workers = 1;
   double settle = -1.0;
   const gp_opt opts[] = {
       {.name = "--threads", .kind = GP_OPT_INT, .out = &threads,
@@ -137,6 +161,16 @@ static int bench_parse(int argc, char **argv, bench_opts *o, int *code) {
       {.name = "--blocks", .kind = GP_OPT_INT, .out = &block,
        .rule = "must be an integer >= 100 that divides --steps", .ilo = 100,
        .ihi = INT64_MAX / 2},
+      {.name = "--W", .kind = GP_OPT_REAL, .out = &o->W, .rule = "must be a number > 0",
+       .lo = 0, .hi = INFINITY, .lo_open = 1},
+      {.name = "--X", .kind = GP_OPT_REAL, .out = &o->X, .rule = "must be a number > 0",
+       .lo = 0, .hi = INFINITY, .lo_open = 1},
+      {.name = "--I", .kind = GP_OPT_REAL, .out = &o->I, .rule = "must be a number > 0",
+       .lo = 0, .hi = INFINITY, .lo_open = 1},
+      {.name = "--travel", .kind = GP_OPT_REAL, .out = &o->travel,
+       .rule = "must be a number >= 0", .lo = 0, .hi = INFINITY},
+      {.name = "--workers", .kind = GP_OPT_INT, .out = &workers,
+       .rule = "must be an integer in 1..256", .ilo = 1, .ihi = 256},
   };
   gp_cmdline cl = {.cmd = "bench", .help = BENCH_HELP, .opts = opts,
                    .nopts = sizeof opts / sizeof opts[0]};
@@ -147,6 +181,15 @@ static int bench_parse(int argc, char **argv, bench_opts *o, int *code) {
   o->samples = samples;
   o->block = block;
   o->settle_time = settle;
+  o->workers = (int)workers;
+  if (o->workers > 1 && (threads > 1 || samples > 0 || block > 0)) {
+    fprintf(stderr,
+            "grainpress bench: --workers %d runs single-thread processes: it takes no "
+            "--threads above 1, --samples or --blocks\n(see grainpress bench --help)\n",
+            o->workers);
+    *code = 2;
+    return 1;
+  }
   if (block > 0 && steps % block != 0) {
     fprintf(stderr,
             "grainpress bench: --blocks %lld: must divide --steps (%lld)\n"
@@ -166,14 +209,14 @@ static gp_rc bench_params(const bench_opts *o, gp_params *out, gp_error *err) {
   gp_params p;
   gp_params_defaults(&p);
   p.D = BENCH_D;
-  p.W = BENCH_W;
-  p.X = BENCH_X;
-  p.I = BENCH_I;
+  p.W = o->W > 0.0 ? o->W : BENCH_W;
+  p.X = o->X > 0.0 ? o->X : BENCH_X;
+  p.I = o->I > 0.0 ? o->I : BENCH_I;
   p.seed = o->seed;
   p.dt = o->dt > 0.0 ? o->dt : BENCH_DT;
   if (o->integrator) snprintf(p.integrator, sizeof p.integrator, "%s", o->integrator);
   if (o->settle_time > 0.0) p.t_settle = o->settle_time;
-  p.s_max = BENCH_S_MAX;
+  p.s_max = BENCH_S_MAX + o->travel;
   snprintf(p.sweep, sizeof p.sweep, "bench");
   double phi_max = gp_params_phi0_lattice_max(&p);
   gp_rc rc = GP_ERR_INVALID;
@@ -289,75 +332,139 @@ static gp_rc bench_write_lammps(const gp_sim *s, const char *path, gp_error *err
   return GP_OK;
 }
 
-/* A settled run: loaded from the cache when a valid one is there, else made
- * (fill + settle to t = 0) and saved to the cache.  *how says which. */
-static gp_rc bench_settled(const bench_opts *o, const gp_params *p, gp_run **out,
-                           char *how, size_t hown, gp_error *err) {
+/* The cache file of the state at the start of the timed steps:
+ * DIR/bench-<kind>-<params hash>.h5, or "" without a cache. */
+static void bench_cache_path(const bench_opts *o, const gp_params *p, const char *kind,
+                             char *dir, size_t dn, char *path, size_t pn) {
+  dir[0] = path[0] = '\0';
+  if (!o->use_cache) return;
+  if (o->cache_dir[0])
+    snprintf(dir, dn, "%s", o->cache_dir);
+  else
+    bench_default_cache(dir, dn);
+  if (!dir[0]) return;
+  char hex[17];
+  gp_params_hash(p, hex);
+  snprintf(path, pn, "%s/bench-%s-%s.h5", dir, kind, hex);
+}
+
+/* The cached run at path when it is there and holds these parameters at
+ * `after` steps past t = 0; NULL (and a line on stderr when a file was
+ * refused) else. */
+static gp_run *bench_cache_load(const char *path, const gp_params *p, int threads,
+                                int64_t after, char *how, size_t hown) {
+  struct stat st;
+  if (!path[0] || stat(path, &st) != 0) return NULL;
+  gp_error lerr = {0};
+  int used_prev = 0;
+  gp_run *r = NULL;
+  if (gp_checkpoint_load(path, threads, &r, &used_prev, &lerr) != GP_OK) {
+    fprintf(stderr, "grainpress bench: cached %s refused (%s); making it again\n", path,
+            lerr.msg);
+    return NULL;
+  }
+  const gp_sim *s = gp_run_sim(r);
+  char hex[17], hex2[17];
+  gp_params_hash(p, hex);
+  gp_params_hash(gp_sim_params(s), hex2);
+  const int64_t want = gp_sim_settle_steps(s) + after;
+  if (strcmp(hex, hex2) == 0 && gp_sim_step_count(s) == want) {
+    snprintf(how, hown, "loaded %s%s", path, used_prev ? ".prev" : "");
+    return r;
+  }
+  fprintf(stderr, "grainpress bench: cached %s is not the state wanted (hash %s, step %" PRId64
+                  ", want %s at step %" PRId64 "); making it again\n",
+          path, hex2, gp_sim_step_count(s), hex, want);
+  gp_run_destroy(r);
+  return NULL;
+}
+
+/* Save run to the cache at path (a line on stderr if it cannot); 1 when saved. */
+static int bench_cache_save(gp_run *run, const char *dir, const char *path, const char *what) {
+  if (!path[0]) return 0;
+  gp_error serr = {0};
+  gp_provenance prov = {what};
+  if (gp_mkdir_p(dir, &serr) != GP_OK) {
+    fprintf(stderr, "grainpress bench: cache directory %s: %s; not caching\n", dir, serr.msg);
+    return 0;
+  }
+  if (gp_checkpoint_save(run, path, &prov, &serr) != GP_OK) {
+    fprintf(stderr, "grainpress bench: caching the %s in %s failed: %s\n", what, path,
+            serr.msg);
+    return 0;
+  }
+  return 1;
+}
+
+/* Step s by n steps; work of more than a second or so prints its progress
+ * on stderr, ten lines, as "<what>: 40% (step k of n)". */
+static gp_rc bench_advance(gp_sim *s, int64_t n, const char *what, gp_error *err) {
+  gp_particles P;
+  gp_sim_particles(s, &P);
+  const int chunks = (double)n * (double)P.n > 2e8 ? 10 : 1; /* some 20 s or more */
+  int64_t done = 0;
+  for (int c = 1; c <= chunks; c++) {
+    const int64_t to = n * c / chunks;
+    gp_rc rc = gp_sim_step(s, to - done, err);
+    if (rc != GP_OK) return rc;
+    done = to;
+    if (chunks > 1)
+      fprintf(stderr, "grainpress bench: %s: %d%% (step %" PRId64 " of %" PRId64 ")\n", what,
+              100 * c / chunks, done, n);
+  }
+  return GP_OK;
+}
+
+/* The run at the start of the timed steps: the settled bed (fill and the
+ * gravity ramp to t = 0), then with --travel the piston pushed that far.
+ * Each state is loaded from the cache when a valid one is there, else made
+ * and saved to it.  *how says which. */
+static gp_rc bench_start(const bench_opts *o, const gp_params *p, gp_run **out, char *how,
+                         size_t hown, gp_error *err) {
   gp_rc rc = GP_OK;
   gp_run *run = NULL;
-  char dir[BENCH_PATH_MAX] = "", path[BENCH_PATH_MAX + 64] = ""; /* room for the file name */
+  char dir[BENCH_PATH_MAX], path[BENCH_PATH_MAX + 64], tpath[BENCH_PATH_MAX + 64];
+  const int64_t ntravel = (int64_t)llround(o->travel / (gp_params_piston_speed(p) * p->dt));
   *out = NULL;
-  if (o->use_cache) {
-    if (o->cache_dir[0])
-      snprintf(dir, sizeof dir, "%s", o->cache_dir);
-    else
-      bench_default_cache(dir, sizeof dir);
-  }
-  if (dir[0]) {
-    char hex[17];
-    gp_params_hash(p, hex);
-    snprintf(path, sizeof path, "%s/bench-settled-%s.h5", dir, hex);
-    struct stat st;
-    if (stat(path, &st) == 0) {
-      gp_error lerr = {0};
-      int used_prev = 0;
-      gp_run *r = NULL;
-      if (gp_checkpoint_load(path, o->threads, &r, &used_prev, &lerr) == GP_OK) {
-        const gp_sim *s = gp_run_sim(r);
-        char hex2[17];
-        gp_params_hash(gp_sim_params(s), hex2);
-        if (strcmp(hex, hex2) == 0 && gp_sim_step_count(s) == gp_sim_settle_steps(s)) {
-          snprintf(how, hown, "loaded %s%s", path, used_prev ? ".prev" : "");
-          *out = r;
-          return GP_OK;
-        }
-        fprintf(stderr, "grainpress bench: cached %s is not the settled state of these "
-                        "parameters (hash %s, step %" PRId64 "); settling again\n",
-                path, hex2, gp_sim_step_count(s));
-        gp_run_destroy(r);
-      } else {
-        fprintf(stderr, "grainpress bench: cached %s refused (%s); settling again\n", path,
-                lerr.msg);
-      }
-    }
+  bench_cache_path(o, p, "settled", dir, sizeof dir, path, sizeof path);
+  bench_cache_path(o, p, "travel", dir, sizeof dir, tpath, sizeof tpath);
+  if (ntravel > 0) {
+    run = bench_cache_load(tpath, p, o->threads, ntravel, how, hown);
+    if (run) goto done;
   }
 
-  rc = gp_run_create(p, o->threads, &run, err);
-  if (rc != GP_OK) goto end;
-  gp_sim *s = gp_run_sim(run);
-  int64_t nsettle = gp_sim_settle_steps(s) - gp_sim_step_count(s);
+  char shown[BENCH_PATH_MAX + 128];
+  run = bench_cache_load(path, p, o->threads, 0, shown, sizeof shown);
+  if (!run) {
+    rc = gp_run_create(p, o->threads, &run, err);
+    if (rc != GP_OK) goto end;
+    gp_sim *s = gp_run_sim(run);
+    const int64_t nsettle = gp_sim_settle_steps(s) - gp_sim_step_count(s);
+    double t0 = bench_now();
+    rc = bench_advance(s, nsettle, "settling", err);
+    if (rc != GP_OK) {
+      gp_error_prefix(err, "settling the benchmark bed: ");
+      goto end;
+    }
+    double tsettle = bench_now() - t0;
+    int saved = bench_cache_save(run, dir, path, "grainpress bench settled state");
+    snprintf(shown, sizeof shown, "settled %" PRId64 " steps in %.3f s%s%s", nsettle, tsettle,
+             saved ? ", saved " : ", not cached", saved ? path : "");
+  }
+  if (ntravel == 0) {
+    snprintf(how, hown, "%s", shown);
+    goto done;
+  }
   double t0 = bench_now();
-  rc = gp_sim_step(s, nsettle, err);
+  rc = bench_advance(gp_run_sim(run), ntravel, "travel", err);
   if (rc != GP_OK) {
-    gp_error_prefix(err, "settling the benchmark bed: ");
+    gp_error_prefix(err, "pushing the piston %g before the timed steps: ", o->travel);
     goto end;
   }
-  double tsettle = bench_now() - t0;
-  int saved = 0;
-  if (path[0]) {
-    gp_error serr = {0};
-    gp_provenance prov = {"grainpress bench settled state"};
-    if (gp_mkdir_p(dir, &serr) != GP_OK)
-      fprintf(stderr, "grainpress bench: cache directory %s: %s; not caching\n", dir,
-              serr.msg);
-    else if (gp_checkpoint_save(run, path, &prov, &serr) != GP_OK)
-      fprintf(stderr, "grainpress bench: caching the settled state in %s failed: %s\n", path,
-              serr.msg);
-    else
-      saved = 1;
-  }
-  snprintf(how, hown, "settled %" PRId64 " steps in %.3f s%s%s", nsettle, tsettle,
-           saved ? ", saved " : ", not cached", saved ? path : "");
+  int saved = bench_cache_save(run, dir, tpath, "grainpress bench state after travel");
+  snprintf(how, hown, "%s; travel %g in %" PRId64 " steps, %.3f s%s%s", shown, o->travel,
+           ntravel, bench_now() - t0, saved ? ", saved " : ", not cached", saved ? tpath : "");
+done:
   *out = run;
   run = NULL;
 end:
@@ -395,7 +502,7 @@ static gp_rc bench_sampling(gp_run *run, const gp_params *p, int64_t samples, do
 /* The problem and the state after the timed steps, one "key: value" a
  * line: what the bench ran, and the state hash two builds must agree on. */
 static void bench_print_state(gp_sim *s, const gp_params *p, const char *how, int64_t rebuilds,
-                              int64_t prunes, size_t n, int64_t steps) {
+                              int64_t prunes, size_t n, int64_t steps, uint64_t hash) {
   printf("problem: D=%g W=%g X=%g I=%g phi0=%.6g seed=%" PRIu64 " t_settle=%g\n", p->D, p->W,
          p->X, p->I, p->phi0, p->seed, p->t_settle);
   printf("settle: %s\n", how);
@@ -407,12 +514,133 @@ static void bench_print_state(gp_sim *s, const gp_params *p, const char *how, in
   size_t listed, active;
   gp_sim_pair_counts(s, &listed, &active);
   printf("pairs_listed: %zu\npairs_active: %zu\n", listed, active);
-  printf("state_hash: %016" PRIx64 "\n", bench_state_hash(s));
+  size_t med, p90, p99;
+  gp_sim_pair_spread(s, &med, &p90, &p99);
+  printf("pair_index_gap_median: %zu\npair_index_gap_p90: %zu\npair_index_gap_p99: %zu\n", med,
+         p90, p99);
+  printf("state_hash: %016" PRIx64 "\n", hash);
   printf("particles: %zu\n", n);
   printf("steps: %" PRId64 "\n", steps);
   printf("threads: %d\n", gp_sim_threads(s));
   printf("dt: %.6g\n", gp_sim_dt(s));
   printf("integrator: %s\n", gp_sim_params(s)->integrator);
+}
+
+
+/* One process's timed steps, as the parent reads them from its pipe. */
+typedef struct bench_child {
+  double t0, t1;     /* CLOCK_MONOTONIC, the same clock in every process */
+  uint64_t hash;     /* bench_state_hash after the steps */
+  int64_t rebuilds, prunes;
+  int ok;
+} bench_child;
+
+/* Fork nw processes that each step their copy of run's bed by `steps`
+ * once the parent lets them all go at once, and collect what each timed
+ * in res[0..nw-1].  Returns 0 when every one came back. */
+static int bench_fork(gp_run *run, int nw, int64_t steps, bench_child *res) {
+  int go[2], back[2];
+  if (pipe(go) != 0) return -1;
+  if (pipe(back) != 0) {
+    close(go[0]);
+    close(go[1]);
+    return -1;
+  }
+  fflush(NULL);
+  int started = 0;
+  pid_t *pid = gp_calloc((size_t)nw, sizeof *pid, "bench workers");
+  for (; started < nw; started++) {
+    pid[started] = fork();
+    if (pid[started] < 0) break;
+    if (pid[started] == 0) {
+      close(go[1]);
+      close(back[0]);
+      bench_child c = {0};
+      char b;
+      gp_sim *s = gp_run_sim(run);
+      gp_error err = {0};
+      const int64_t r0 = gp_sim_rebuilds(s), q0 = gp_sim_prunes(s);
+      if (read(go[0], &b, 1) == 1) {
+        c.t0 = bench_now();
+        c.ok = gp_sim_step(s, steps, &err) == GP_OK;
+        c.t1 = bench_now();
+        c.hash = bench_state_hash(s);
+        c.rebuilds = gp_sim_rebuilds(s) - r0;
+        c.prunes = gp_sim_prunes(s) - q0;
+      }
+      if (!c.ok && err.msg[0]) fprintf(stderr, "grainpress bench: worker: %s\n", err.msg);
+      /* one write of a few dozen bytes: atomic on a pipe, so the results
+       * of the processes do not interleave */
+      ssize_t w = write(back[1], &c, sizeof c);
+      _exit(w == (ssize_t)sizeof c && c.ok ? 0 : 1);
+    }
+  }
+  close(go[0]);
+  close(back[1]);
+  /* every process is waiting on go: release them together */
+  for (int k = 0; k < started; k++) {
+    const char b = 'g';
+    if (write(go[1], &b, 1) != 1) break;
+  }
+  close(go[1]);
+  int got = 0;
+  while (got < started && read(back[0], &res[got], sizeof res[got]) == (ssize_t)sizeof res[got])
+    got++;
+  close(back[0]);
+  int bad = started < nw || got < nw;
+  for (int k = 0; k < started; k++) {
+    int st = 0;
+    if (waitpid(pid[k], &st, 0) != pid[k] || !WIFEXITED(st) || WEXITSTATUS(st) != 0) bad = 1;
+  }
+  gp_free(pid);
+  return bad ? -1 : 0;
+}
+
+/* --workers N: one process alone, then N at once, each stepping its own
+ * copy of the bed (the same start, the same steps: every copy must end in
+ * the same state); the combined rate is all their particle-steps over the
+ * time from the first start to the last end. */
+static int bench_workers(gp_run *run, const gp_params *p, const bench_opts *o,
+                         const char *how) {
+  gp_sim *s = gp_run_sim(run);
+  gp_particles P;
+  gp_sim_particles(s, &P);
+  const double work = (double)P.n * (double)o->steps;
+  bench_child solo;
+  bench_child *res = gp_calloc((size_t)o->workers, sizeof *res, "bench worker results");
+  int status = 1;
+  if (bench_fork(run, 1, o->steps, &solo) != 0 || bench_fork(run, o->workers, o->steps, res) != 0) {
+    fprintf(stderr, "grainpress bench: a worker process failed or could not start\n");
+    goto end;
+  }
+  double first = res[0].t0, last = res[0].t1, slow = INFINITY, fast = 0.0;
+  int same = 1;
+  for (int k = 0; k < o->workers; k++) {
+    if (res[k].t0 < first) first = res[k].t0;
+    if (res[k].t1 > last) last = res[k].t1;
+    const double r = work / (res[k].t1 - res[k].t0);
+    if (r < slow) slow = r;
+    if (r > fast) fast = r;
+    same = same && res[k].hash == solo.hash;
+  }
+  const double solo_rate = work / (solo.t1 - solo.t0);
+  const double combined = (double)o->workers * work / (last - first);
+  bench_print_state(s, p, how, solo.rebuilds, solo.prunes, P.n, o->steps, solo.hash);
+  printf("workers: %d\n", o->workers);
+  printf("workers_same_state: %s\n", same ? "yes" : "no");
+  printf("solo_seconds: %.6f\n", solo.t1 - solo.t0);
+  printf("seconds: %.6f\n", last - first);
+  printf("solo_particle_steps_per_s: %.6g\n", solo_rate);
+  printf("worker_particle_steps_per_s_min: %.6g\n", slow);
+  printf("worker_particle_steps_per_s_max: %.6g\n", fast);
+  printf("workers_speedup: %.4g\n", combined / solo_rate);
+  printf("particle_steps_per_s: %.6g\n", combined);
+  fflush(stdout);
+  status = same ? 0 : 1;
+  if (!same) fprintf(stderr, "grainpress bench: the workers' copies ended in different states\n");
+end:
+  gp_free(res);
+  return status;
 }
 
 int gp_cmd_bench(int argc, char **argv) {
@@ -421,7 +649,7 @@ int gp_cmd_bench(int argc, char **argv) {
   gp_run *run = NULL;
   gp_error err = {0};
   gp_params p;
-  char how[2 * BENCH_PATH_MAX];
+  char how[3 * BENCH_PATH_MAX]; /* what bench_start did: two cache paths and some words */
   double *bsecs = NULL; /* each block's seconds, then its rate */
 
   int code;
@@ -431,16 +659,19 @@ int gp_cmd_bench(int argc, char **argv) {
   if (bench_params(&o, &p, &err) != GP_OK) {
     fprintf(stderr, "grainpress bench: %s\n", err.msg);
     /* a value the user gave (--dt, --settle-time) that the engine refuses */
-    return (o.dt > 0.0 || o.settle_time > 0.0 || o.integrator) ? 2 : 1;
+    return (o.dt > 0.0 || o.settle_time > 0.0 || o.integrator || o.W > 0.0 || o.X > 0.0 ||
+            o.I > 0.0 || o.travel > 0.0)
+               ? 2
+               : 1;
   }
   double travel = gp_params_piston_speed(&p) * p.dt * (double)o.steps;
-  if (travel > p.s_max) {
+  if (travel > BENCH_S_MAX) {
     fprintf(stderr, "grainpress bench: --steps %" PRId64 " moves the piston %.3g, more than "
-                    "the benchmark's %.3g; use fewer steps\n", o.steps, travel, p.s_max);
+                    "the benchmark's %.3g; use fewer steps\n", o.steps, travel, BENCH_S_MAX);
     return 2;
   }
 
-  if (bench_settled(&o, &p, &run, how, sizeof how, &err) != GP_OK) {
+  if (bench_start(&o, &p, &run, how, sizeof how, &err) != GP_OK) {
     fprintf(stderr, "grainpress bench: %s\n", err.msg);
     goto end;
   }
@@ -454,6 +685,10 @@ int gp_cmd_bench(int argc, char **argv) {
 
   gp_particles P;
   gp_sim_particles(s, &P);
+  if (o.workers > 1) {
+    status = bench_workers(run, &p, &o, how);
+    goto end;
+  }
   int64_t rebuilds0 = gp_sim_rebuilds(s);
   int64_t prunes0 = gp_sim_prunes(s);
   gp_sim_solver_stats_reset(s);
@@ -483,7 +718,7 @@ int gp_cmd_bench(int argc, char **argv) {
     goto end;
   }
   bench_print_state(s, &p, how, gp_sim_rebuilds(s) - rebuilds0, gp_sim_prunes(s) - prunes0, P.n,
-                    o.steps);
+                    o.steps, bench_state_hash(s));
   if (solves > 0) {
     printf("cg_iterations_per_step: %.4g\n", (double)iters / (double)solves);
     printf("cg_unconverged_steps: %" PRId64 "\n", unconverged);

@@ -2,7 +2,9 @@
  * settle: usage errors exit 2 with a message, the report has every key and
  * a rate that is particles * steps / seconds, the settled-state cache is
  * written, reused and bitwise the state a fresh settle gives, and the
- * LIGGGHTS data file holds the same grains inside the cell. */
+ * LIGGGHTS data file holds the same grains inside the cell; the bed's size
+ * and the piston travel before the timed steps (cached the same way), and
+ * --workers: copies stepped at once end where one alone does. */
 #define _POSIX_C_SOURCE 200809L
 
 #include <dirent.h>
@@ -125,8 +127,20 @@ static void test_usage(void) {
   /* blocks of fewer than 100 steps, or that do not divide --steps */
   CHECK(bench("--blocks", "50", "--steps", "100", NULL) == 2);
   CHECK(bench("--blocks", "300", "--steps", "1000", "--no-cache", NULL) == 2);
+  CHECK(bench("--W", "0", NULL) == 2);
+  CHECK(bench("--X", "-5", NULL) == 2);
+  CHECK(bench("--I", "0", NULL) == 2);
+  CHECK(bench("--travel", "-1", NULL) == 2);
+  CHECK(bench("--workers", "0", NULL) == 2);
+  CHECK(bench("--workers", "257", NULL) == 2);
+  CHECK(bench("--workers", "2", "--threads", "2", NULL) == 2);
+  CHECK(bench("--workers", "2", "--samples", "3", NULL) == 2);
+  CHECK(bench("--workers", "2", "--blocks", "100", "--steps", "200", NULL) == 2);
+  /* a cell too short for the travel: the engine's X rule, named */
+  CHECK(bench("--X", "30", "--travel", "20", "--no-cache", NULL) == 2);
   CHECK(bench("--help", NULL) == 0);
   CHECK(strstr(g_out, "usage: grainpress bench") != NULL);
+  CHECK(strstr(g_out, "--travel S") != NULL && strstr(g_out, "--workers N") != NULL);
   CHECK(strstr(g_out, "--blocks B") != NULL);
 }
 
@@ -255,8 +269,92 @@ static void test_runs(void) {
   remove_dir(dir);
 }
 
+/* The bed after a piston travel: the state there is cached apart from the
+ * settled one, and a cached travel, a fresh one and an uncached one end the
+ * timed steps in the same bits; the bed's size is the one asked for; the
+ * listed pairs' index gaps are ordered and stay within a few cell columns. */
+static void test_travel(void) {
+  char dir[] = "bench-travel-XXXXXX";
+  if (!mkdtemp(dir)) {
+    perror("mkdtemp");
+    gp_test_failures++;
+    return;
+  }
+  char h1[64] = "", h2[64] = "";
+  /* I = 1: a travel of 1 is some 1,800 steps */
+  CHECK(bench("--settle-time", "0.1", "--I", "1", "--travel", "1", "--steps", "50", "--cache",
+              dir, NULL) == 0);
+  check_report(50, 1);
+  const char *how = value_of("settle");
+  CHECK(how && strstr(how, "settled 2000 steps") && strstr(how, "travel 1 in 1789 steps") &&
+        strstr(how, "bench-travel-"));
+  if (value_of("state_hash")) snprintf(h1, sizeof h1, "%s", value_of("state_hash"));
+  const double n = num_of("particles");
+  const double med = num_of("pair_index_gap_median"), p90 = num_of("pair_index_gap_p90"),
+               p99 = num_of("pair_index_gap_p99");
+  CHECK(med >= 1 && med <= p90 && p90 <= p99);
+  /* cell order: a pair's grains lie within about two cell columns (W / cell
+   * x D / cell cells of about 1.5 grains) of each other, far below n */
+  CHECK(p99 < 0.1 * n);
+
+  CHECK(bench("--settle-time", "0.1", "--I", "1", "--travel", "1", "--steps", "50", "--cache",
+              dir, NULL) == 0);
+  how = value_of("settle");
+  CHECK(how && strncmp(how, "loaded ", 7) == 0 && strstr(how, "bench-travel-"));
+  CHECK(value_of("state_hash") && strcmp(h1, value_of("state_hash")) == 0);
+  CHECK(bench("--settle-time", "0.1", "--I", "1", "--travel", "1", "--steps", "50",
+              "--no-cache", NULL) == 0);
+  CHECK(value_of("state_hash") && strcmp(h1, value_of("state_hash")) == 0);
+  /* no travel: another state */
+  CHECK(bench("--settle-time", "0.1", "--I", "1", "--steps", "50", "--cache", dir, NULL) == 0);
+  if (value_of("state_hash")) snprintf(h2, sizeof h2, "%s", value_of("state_hash"));
+  CHECK(h2[0] && strcmp(h1, h2) != 0);
+
+  /* a narrower, shorter bed holds fewer grains, in proportion */
+  CHECK(bench("--settle-time", "0.1", "--W", "5", "--X", "56", "--steps", "20", "--no-cache",
+              NULL) == 0);
+  CHECK(value_of("problem") && strstr(value_of("problem"), "W=5 X=56"));
+  const double n_small = num_of("particles");
+  CHECK(n_small > 0.8 * n * (5.0 * 56.0) / (10.0 * 60.0) &&
+        n_small < 1.2 * n * (5.0 * 56.0) / (10.0 * 60.0));
+  remove_dir(dir);
+}
+
+/* --workers 2: two processes step copies of the bed at once and one alone
+ * first; every copy ends in the state the plain bench reaches, and the
+ * combined rate is two copies' work over the shared wall time. */
+static void test_workers(void) {
+  char dir[] = "bench-workers-XXXXXX";
+  if (!mkdtemp(dir)) {
+    perror("mkdtemp");
+    gp_test_failures++;
+    return;
+  }
+  char plain[64] = "";
+  CHECK(bench("--settle-time", "0.1", "--steps", "200", "--cache", dir, NULL) == 0);
+  if (value_of("state_hash")) snprintf(plain, sizeof plain, "%s", value_of("state_hash"));
+  CHECK(bench("--settle-time", "0.1", "--steps", "200", "--workers", "2", "--cache", dir,
+              NULL) == 0);
+  CHECK(value_of("workers_same_state") && strcmp(value_of("workers_same_state"), "yes") == 0);
+  CHECK(plain[0] && value_of("state_hash") && strcmp(plain, value_of("state_hash")) == 0);
+  CHECK_NEAR(num_of("workers"), 2, 0);
+  CHECK(strncmp(last_line(), "particle_steps_per_s: ", 22) == 0);
+  const double n = num_of("particles"), secs = num_of("seconds"),
+               solo = num_of("solo_particle_steps_per_s"),
+               comb = num_of("particle_steps_per_s"), lo = num_of("worker_particle_steps_per_s_min"),
+               hi = num_of("worker_particle_steps_per_s_max");
+  CHECK(secs > 0 && solo > 0 && lo > 0 && lo <= hi);
+  CHECK_REL(comb, 2.0 * n * 200.0 / secs, 1e-4);
+  CHECK_REL(num_of("workers_speedup"), comb / solo, 1e-3);
+  /* the shared wall time is at least the slowest worker's own */
+  CHECK(comb <= 2.0 * lo * (1 + 1e-4));
+  remove_dir(dir);
+}
+
 int main(void) {
   test_usage();
   test_runs();
+  test_travel();
+  test_workers();
   TEST_END();
 }

@@ -108,6 +108,13 @@ int64_t gp_sim_rebuilds(const gp_sim *s);
  * (the pairs the force loop tests) hold now (for tests and the benchmark). */
 int64_t gp_sim_prunes(const gp_sim *s);
 void gp_sim_pair_counts(const gp_sim *s, size_t *listed, size_t *active);
+/* How far apart in memory the listed pairs' grains lie: the median and the
+ * 90th and 99th percentiles of |i - j| over the list's pairs (i, j their
+ * array indices), 0 for an empty list.  The engine keeps the grains in
+ * cell order (re-sorted at every rebuild), so these stay near the grains
+ * of a few cell columns whatever the bed has been through; the benchmark
+ * prints them beside the rate (docs/performance.md "Memory order"). */
+void gp_sim_pair_spread(const gp_sim *s, size_t *median, size_t *p90, size_t *p99);
 /* implicit_damping: the solves since the last reset, their conjugate-
  * gradient iterations and how many stopped at the iteration cap before
  * reaching the tolerance (all 0 for the explicit integrator). */

@@ -11,6 +11,7 @@
 #include <math.h>
 #include <omp.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "grainpress/alloc.h"
@@ -190,6 +191,28 @@ void gp_sim_pair_counts(const gp_sim *s, size_t *listed, size_t *active) {
   if (s->nl.act_version != s->nl.version) return;
   *active = 0;
   for (int r = 0; r < s->nl.act_nr; r++) *active += s->nl.act_n[r];
+}
+
+static int cmp_size(const void *a, const void *b) {
+  const size_t x = *(const size_t *)a, y = *(const size_t *)b;
+  return (x > y) - (x < y);
+}
+
+void gp_sim_pair_spread(const gp_sim *s, size_t *median, size_t *p90, size_t *p99) {
+  const size_t n = s->nl.npairs;
+  *median = *p90 = *p99 = 0;
+  if (n == 0) return;
+  size_t *gap = gp_malloc(n * sizeof *gap, "pair spread");
+  for (size_t k = 0; k < n; k++) {
+    const uint32_t i = s->nl.pair[k][0], j = s->nl.pair[k][1];
+    gap[k] = i > j ? (size_t)(i - j) : (size_t)(j - i);
+  }
+  qsort(gap, n, sizeof *gap, cmp_size);
+  /* nearest-rank quantiles */
+  *median = gap[(n - 1) / 2];
+  *p90 = gap[(n - 1) * 9 / 10];
+  *p99 = gap[(n - 1) * 99 / 100];
+  gp_free(gap);
 }
 
 void gp_sim_solver_stats(const gp_sim *s, int64_t *solves, int64_t *iters,
