@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "queue/queue.h"
 
@@ -17,6 +18,13 @@ void gp_notice(void *ctx, const char *msg) {
 int gp_report(const gp_error *e) {
   gp_notice(NULL, e->msg);
   return gp_exit_code(e->rc);
+}
+
+int gp_db_missing(const char *db) {
+  struct stat sb;
+  if (stat(db, &sb) == 0) return 0;
+  fprintf(stderr, "grainpress: database %s: %s (enqueue jobs first)\n", db, strerror(errno));
+  return GP_EXIT_DB;
 }
 
 int gp_usage_error(const char *cmd, const char *fmt, const char *arg) {

@@ -20,6 +20,9 @@
 
 /* Print "grainpress: MSG" to stderr; returns gp_exit_code(e->rc). */
 int gp_report(const gp_error *e);
+/* The commands that read a database do not create one: GP_EXIT_DB, with a
+ * message, when db does not exist; else 0. */
+int gp_db_missing(const char *db);
 /* Print "grainpress: MSG" to stderr: the writer of the library's notices
  * (queue/db.h gp_queue_set_notice, set by main.c); ctx is not used. */
 void gp_notice(void *ctx, const char *msg);

@@ -20,6 +20,7 @@
 #include "grainpress/sim.h"
 #include "jobs/jobfile.h"
 #include "queue/queue.h"
+#include "queue/timing.h"
 #include "report/report.h"
 #include "jobs/worker.h"
 
@@ -262,12 +263,78 @@ end:
 
 static const char COST_HELP[] =
     "usage: grainpress cost [--rate R] FILE... | --set NAME=VALUE [--set ...]\n"
+    "       grainpress cost --db PATH [--rate R]\n"
     "The cost of each job of job files or --set parameters, before running them:\n"
     "grains N (the job's own fill), steps to s_max at its dt, particle-steps, and\n"
     "with --rate R (particle-steps per second of one job, from `grainpress bench`\n"
     "on this machine) the hours it takes.  A job with L_stop may stop earlier:\n"
     "the figures are for the full travel.  Writes nothing; no database.\n"
+    "With --db (and no jobs), the done jobs of that database set against the\n"
+    "same model: steps to s_max and the steps each took, its worker hours (the\n"
+    "claims' time, from the queue's events) and the particle-steps per second\n"
+    "of worker time it ran at; with --rate, the hours the model predicts and\n"
+    "measured / predicted.  Opens the database read-only.\n"
+    "  --db PATH  a results database (read, never written)\n"
     "  --rate R   particle-steps per second per job, > 0\n";
+
+/* cost --db: the done jobs of db against the model (COST_HELP).  An exit code. */
+static int cost_db(const char *db, double rate) {
+  gp_queue *q = NULL;
+  gp_job_time *t = NULL;
+  size_t n = 0;
+  gp_error e = {0};
+  int code = gp_db_missing(db);
+  if (code != GP_EXIT_OK) return code;
+  if (gp_queue_open(db, 1, &q, &e) != GP_OK || gp_queue_job_times(q, &t, &n, &e) != GP_OK) {
+    code = gp_report(&e);
+    goto end;
+  }
+  printf("%5s %-14s %-16s %8s %10s %10s %6s %8s %10s", "job", "sweep", "integrator", "N",
+         "steps", "taken", "taken%", "hours", "p-steps/s");
+  if (isfinite(rate)) printf(" %8s %9s", "model_h", "meas/mod");
+  printf("\n");
+  double tot_full = 0, tot_taken = 0, tot_sec = 0;
+  for (size_t i = 0; i < n; i++) {
+    gp_job job;
+    int found = 0;
+    gp_run *r = NULL;
+    if (gp_queue_get(q, t[i].id, &job, &found, &e) != GP_OK || !found ||
+        gp_run_create(&job.p, 1, &r, &e) != GP_OK) {
+      fprintf(stderr, "grainpress cost: job %lld: %s\n", (long long)t[i].id,
+              found ? e.msg : "not in the database");
+      code = found ? gp_exit_code(e.rc) : GP_EXIT_FAIL;
+      goto end;
+    }
+    gp_particles pa;
+    gp_sim_particles(gp_run_sim(r), &pa);
+    const int64_t full = gp_run_last_step(r);
+    gp_run_destroy(r);
+    const double ps_full = (double)full * (double)pa.n, ps_taken = (double)t[i].steps * (double)pa.n;
+    tot_full += ps_full;
+    tot_taken += ps_taken;
+    tot_sec += t[i].seconds;
+    printf("%5lld %-14.14s %-16s %8zu %10lld %10lld %6.1f %8.3g %10.3g", (long long)t[i].id,
+           job.p.sweep[0] ? job.p.sweep : "-", job.p.integrator, pa.n, (long long)full, (long long)t[i].steps,
+           full > 0 ? 100.0 * (double)t[i].steps / (double)full : 0.0, t[i].seconds / 3600.0,
+           t[i].seconds > 0 ? ps_taken / t[i].seconds : 0.0);
+    if (isfinite(rate)) {
+      const double model_h = ps_full / rate / 3600.0;
+      printf(" %8.3g %9.3g", model_h, model_h > 0 ? t[i].seconds / 3600.0 / model_h : 0.0);
+    }
+    printf("\n");
+  }
+  printf("total %zu done job(s): %.3g particle-steps to s_max, %.3g taken, %.3g worker hours, "
+         "%.3g particle-steps/s",
+         n, tot_full, tot_taken, tot_sec / 3600.0, tot_sec > 0 ? tot_taken / tot_sec : 0.0);
+  if (isfinite(rate))
+    printf("; the model: %.3g hours at %.3g particle-steps/s, measured / model %.3g",
+           tot_full / rate / 3600.0, rate, tot_full > 0 ? tot_sec * rate / tot_full : 0.0);
+  printf("\n");
+end:
+  gp_free(t);
+  gp_queue_close(q);
+  return code;
+}
 
 int gp_cmd_cost(int argc, char **argv) {
   cmd_args a;
@@ -275,12 +342,19 @@ int gp_cmd_cost(int argc, char **argv) {
   gp_error e;
   memset(&b, 0, sizeof b);
   int code = GP_EXIT_OK;
-  if (cmd_args_get("cost", COST_HELP, ARG_JOBS_IN | ARG_RATE, argc, argv, DEFAULT_DB, 1, &a,
-                   &code))
+  if (cmd_args_get("cost", COST_HELP, ARG_JOBS_IN | ARG_RATE, argc, argv, NULL, 1, &a, &code))
     goto end;
   const double rate = a.rate;
+  if (a.db && (a.nfiles || a.nsets)) {
+    code = gp_usage_error("cost", "%s", "give job files or --set, or --db, not both");
+    goto end;
+  }
+  if (a.db) {
+    code = cost_db(a.db, rate);
+    goto end;
+  }
   if (!a.nfiles && !a.nsets) {
-    code = gp_usage_error("cost", "%s", "give job files or --set NAME=VALUE");
+    code = gp_usage_error("cost", "%s", "give job files or --set NAME=VALUE, or --db PATH");
     goto end;
   }
   if (batch_parse(&b, &a, &e) != GP_OK) {

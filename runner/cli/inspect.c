@@ -123,15 +123,6 @@ static const char QUERY_HELP[] =
     "Views: summary, samples, profiles, fig5_gap, fig6_phi0, fig7_inertial;\n"
     "tables: jobs, sample_data, profile_data, summaries, events (docs/cli.md).\n";
 
-/* The commands that read a database do not create one: GP_EXIT_DB, with a
- * message, when db does not exist; else 0. */
-static int db_missing(const char *db) {
-  struct stat sb;
-  if (stat(db, &sb) == 0) return 0;
-  fprintf(stderr, "grainpress: database %s: %s (enqueue jobs first)\n", db, strerror(errno));
-  return GP_EXIT_DB;
-}
-
 gp_rc gp_run_query(const char *db, const char *sql, int csv, gp_error *err) {
   gp_queue *q = NULL;
   sqlite3_stmt *st = NULL;
@@ -157,7 +148,7 @@ int gp_cmd_query(int argc, char **argv) {
   if (gp_args_done(gp_args_parse(&cl, argc, argv), &code)) return code;
   if (!sql) return gp_usage_error("query", "%s", "give an SQL statement");
   gp_error e;
-  int r = db_missing(db);
+  int r = gp_db_missing(db);
   if (r) return r;
   if (gp_run_query(db, sql, csv, &e) != GP_OK) return gp_report(&e);
   return GP_EXIT_OK;
@@ -188,7 +179,7 @@ static int simple_args(const char *cmd, const char *help, int argc, char **argv,
 
 static int open_or_report(const char *db, int readonly, gp_queue **q) {
   gp_error e;
-  int r = db_missing(db);
+  int r = gp_db_missing(db);
   if (r) return r;
   if (gp_queue_open(db, readonly, q, &e) != GP_OK) return gp_report(&e);
   return 0;

@@ -3,6 +3,9 @@
 #      = N x steps; hours = particle-steps / rate / 3600.
 #   2. Bad input (a rate <= 0, a bad parameter, no jobs) exits 2 with the
 #      value named, and no database or file is created.
+#   3. cost --db: a done job's row has the steps it took (the full travel
+#      here), its worker hours from the events, and the model's hours at
+#      --rate; the database is only read.
 source "$(dirname "$0")/lib.sh" "$1" "$2" runner_cost
 JOB=("${SMALL[@]}" --set s_max=2)
 "$G" cost --rate 1e6 "${JOB[@]}" >cost.txt 2>cost.err
@@ -20,6 +23,29 @@ check "cost: no database created" [ ! -e grainpress.db ]
 check_eq "the job ran" "$?" 0
 check_eq "cost: steps = the step the run ended at" \
   "$(q a.db "SELECT max(step) FROM sample_data WHERE job_id = 1")" "$steps"
+
+"$G" cost --db a.db --rate 1e6 >db.txt 2>db.err
+check_eq "cost --db: exit status" "$?" 0
+read -r job sweep integ dN dfull dtaken dpct dhours drate mh ratio < <(sed -n 2p db.txt)
+check_eq "cost --db: the done job" "$job" 1
+check_eq "cost --db: its grains" "$dN" "$N"
+check_eq "cost --db: steps to s_max, as cost predicts" "$dfull" "$steps"
+check_eq "cost --db: the steps it took" "$dtaken" "$steps"
+check_eq "cost --db: all of the travel" "$dpct" "100.0"
+secs=$(q a.db "WITH c AS (SELECT at FROM events WHERE job_id = 1 AND event = 'claimed'),
+  f AS (SELECT at FROM events WHERE job_id = 1 AND event = 'finished')
+  SELECT (SELECT at FROM f) - (SELECT at FROM c)")
+check_eq "cost --db: worker hours = claim to finish" \
+  "$(awk -v s="$secs" -v h="$dhours" 'BEGIN { print (h > 0 && (s / 3600 / h > 0.99 && s / 3600 / h < 1.01)) }')" 1
+check_eq "cost --db: model hours as cost --rate" \
+  "$(awk -v a="$mh" -v b="$hours" 'BEGIN { print (a / b > 0.99 && a / b < 1.01) }')" 1
+check_match "cost --db: a total line" db.txt "^total 1 done job\(s\): "
+"$G" cost --db a.db "${JOB[@]}" >e5.txt 2>&1
+check_eq "cost --db with jobs: exit 2" "$?" 2
+check_match "cost --db with jobs: says so" e5.txt "not both"
+"$G" cost --db nothere.db >e6.txt 2>&1
+check_eq "cost --db, no database: exit 3" "$?" 3
+check "cost --db, no database: none created" [ ! -e nothere.db ]
 
 "$G" cost --rate 0 "${JOB[@]}" >e1.txt 2>&1
 check_eq "rate 0: exit 2" "$?" 2
