@@ -23,6 +23,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -519,6 +520,11 @@ static void bench_print_state(gp_sim *s, const gp_params *p, const char *how, in
   printf("pair_index_gap_median: %zu\npair_index_gap_p90: %zu\npair_index_gap_p99: %zu\n", med,
          p90, p99);
   printf("state_hash: %016" PRIx64 "\n", hash);
+  /* the process's high-water mark: the libraries, the bed, its lists, and
+   * whatever settling, travel or a cache load needed on the way (with
+   * --workers, the parent's: each copy's own is about the same) */
+  struct rusage ru;
+  if (getrusage(RUSAGE_SELF, &ru) == 0) printf("peak_rss_bytes: %lld\n", (long long)ru.ru_maxrss * 1024LL);
   printf("particles: %zu\n", n);
   printf("steps: %" PRId64 "\n", steps);
   printf("threads: %d\n", gp_sim_threads(s));

@@ -146,7 +146,7 @@ static void test_usage(void) {
 
 static void check_report(int steps, int threads) {
   const char *keys[] = {"particles", "steps", "threads", "dt", "seconds",
-                        "particle_steps_per_s", "settle", "state_hash"};
+                        "particle_steps_per_s", "settle", "state_hash", "peak_rss_bytes"};
   for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
     if (!value_of(keys[k])) {
       fprintf(stderr, "missing key %s\n", keys[k]);
@@ -158,6 +158,8 @@ static void check_report(int steps, int threads) {
   /* densest hexagonal fill of 60 x 10 x 5: 5 layers of 10 rows of about
    * 60 sites (3,000; an estimate was "about 3,550") */
   CHECK(n >= 2800 && n <= 4200);
+  /* more than the bed's own arrays (15 doubles a grain), less than 1 GiB */
+  CHECK(num_of("peak_rss_bytes") > 120.0 * n && num_of("peak_rss_bytes") < 1073741824.0);
   CHECK_NEAR(num_of("steps"), steps, 0);
   CHECK_NEAR(num_of("threads"), threads, 0);
   CHECK_REL(num_of("dt"), 5e-5, 1e-12);
