@@ -108,6 +108,14 @@ static void remove_dir(const char *dir) {
   rmdir(dir);
 }
 
+/* mkdtemp(tmpl), counted as a failure when it cannot: 1 when made. */
+static int temp_dir(char *tmpl) {
+  if (mkdtemp(tmpl)) return 1;
+  perror("mkdtemp");
+  gp_test_failures++;
+  return 0;
+}
+
 static void test_usage(void) {
   CHECK(bench("--threads", "0", NULL) == 2);
   CHECK(bench("--threads", "-3", NULL) == 2);
@@ -172,11 +180,7 @@ static void check_report(int steps, int threads) {
 
 static void test_runs(void) {
   char dir[] = "bench-cache-XXXXXX";
-  if (!mkdtemp(dir)) {
-    perror("mkdtemp");
-    gp_test_failures++;
-    return;
-  }
+  if (!temp_dir(dir)) return;
   char hash_fresh[64] = "", hash_cached[64] = "", hash_nocache[64] = "";
 
   /* 1: settles (2000 steps), writes the cache */
@@ -277,11 +281,7 @@ static void test_runs(void) {
  * listed pairs' index gaps are ordered and stay within a few cell columns. */
 static void test_travel(void) {
   char dir[] = "bench-travel-XXXXXX";
-  if (!mkdtemp(dir)) {
-    perror("mkdtemp");
-    gp_test_failures++;
-    return;
-  }
+  if (!temp_dir(dir)) return;
   char h1[64] = "", h2[64] = "";
   /* I = 1: a travel of 1 is some 1,800 steps */
   CHECK(bench("--settle-time", "0.1", "--I", "1", "--travel", "1", "--steps", "50", "--cache",
@@ -327,11 +327,7 @@ static void test_travel(void) {
  * combined rate is two copies' work over the shared wall time. */
 static void test_workers(void) {
   char dir[] = "bench-workers-XXXXXX";
-  if (!mkdtemp(dir)) {
-    perror("mkdtemp");
-    gp_test_failures++;
-    return;
-  }
+  if (!temp_dir(dir)) return;
   char plain[64] = "";
   CHECK(bench("--settle-time", "0.1", "--steps", "200", "--cache", dir, NULL) == 0);
   if (value_of("state_hash")) snprintf(plain, sizeof plain, "%s", value_of("state_hash"));
