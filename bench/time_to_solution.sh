@@ -38,10 +38,11 @@ done
 gp="$build/grainpress"
 [ -x "$gp" ] || { echo "time_to_solution.sh: $gp not found" >&2; exit 2; }
 "$gp" cost "$@" | awk -v r1="$r1" -v rp="$rpair" -v r2="$r2" -v ri="$rimp" -v dtr="$dtr" '
-  $1 == "D" || $1 == "total" || NF < 9 { next }
+  $1 == "D" || $1 == "total" || NF < 11 { next }
   {
+    # D W phi0 I N steps X p-steps stop p-stop job...: the full travel
     n = $5; steps = $6; ps = $8
-    job = $9; for (k = 10; k <= NF; k++) job = job " " $k
+    job = $11; for (k = 12; k <= NF; k++) job = job " " $k
     sub(/^jobs\//, "", job)
     f = job; sub(/ .*/, "", f)
     tot[f] += ps; all += ps; pi = ps / dtr; toti[f] += pi; alli += pi

@@ -265,17 +265,51 @@ static const char COST_HELP[] =
     "usage: grainpress cost [--rate R] FILE... | --set NAME=VALUE [--set ...]\n"
     "       grainpress cost --db PATH [--rate R]\n"
     "The cost of each job of job files or --set parameters, before running them:\n"
-    "grains N (the job's own fill), steps to s_max at its dt, particle-steps, and\n"
-    "with --rate R (particle-steps per second of one job, from `grainpress bench`\n"
-    "on this machine) the hours it takes.  A job with L_stop may stop earlier:\n"
-    "the figures are for the full travel.  Writes nothing; no database.\n"
+    "grains N (the job's own fill), steps to s_max at its dt and particle-steps\n"
+    "(the most the job can take), the steps to its expected stop (a job with\n"
+    "L_stop stops when its plug is that long: gp_params_stop_travel's estimate)\n"
+    "and their particle-steps, and with --rate R (explicit particle-steps per\n"
+    "second of one job, from `grainpress bench` on this machine) the hours to\n"
+    "the expected stop, an implicit_damping step counted as 3.9 explicit ones.\n"
+    "Writes nothing; no database.\n"
     "With --db (and no jobs), the done jobs of that database set against the\n"
-    "same model: steps to s_max and the steps each took, its worker hours (the\n"
-    "claims' time, from the queue's events) and the particle-steps per second\n"
-    "of worker time it ran at; with --rate, the hours the model predicts and\n"
-    "measured / predicted.  Opens the database read-only.\n"
+    "same model: the expected steps and the steps each took, its worker hours\n"
+    "(the claims' time, from the queue's events) and the particle-steps per\n"
+    "second of worker time it ran at; with --rate, the hours the model predicts\n"
+    "and measured / predicted.  Opens the database read-only.\n"
     "  --db PATH  a results database (read, never written)\n"
     "  --rate R   particle-steps per second per job, > 0\n";
+
+/* What an implicit_damping step costs in explicit steps: its CG solve
+ * (about 10 iterations) at the default tolerance, from the side-by-side
+ * time to solution of docs/performance.md "Fewer steps" (equal simulated
+ * time per second at 3.99x the dt). */
+#define COST_IMPLICIT_STEP 3.9
+
+/* The model of one resolved job: its grains, the steps to s_max, and the
+ * steps to its expected stop with their weight in explicit steps. */
+typedef struct cost_model {
+  size_t n;
+  int64_t full, stop;
+  double weight;
+} cost_model;
+
+static gp_rc cost_of(const gp_params *p, cost_model *c, gp_error *e) {
+  gp_run *r = NULL;
+  gp_rc rc = gp_run_create(p, 1, &r, e);
+  if (rc != GP_OK) return rc;
+  gp_particles pa;
+  gp_sim_particles(gp_run_sim(r), &pa);
+  c->n = pa.n;
+  c->full = gp_run_last_step(r);
+  const int64_t settle = gp_sim_settle_steps(gp_run_sim(r));
+  c->stop = settle + (int64_t)llround(gp_params_stop_travel(p) /
+                                      (gp_params_piston_speed(p) * p->dt));
+  if (c->stop > c->full) c->stop = c->full;
+  c->weight = gp_params_implicit(p) ? COST_IMPLICIT_STEP : 1.0;
+  gp_run_destroy(r);
+  return GP_OK;
+}
 
 /* cost --db: the done jobs of db against the model (COST_HELP).  An exit code. */
 static int cost_db(const char *db, double rate) {
@@ -289,46 +323,44 @@ static int cost_db(const char *db, double rate) {
     code = gp_report(&e);
     goto end;
   }
-  printf("%5s %-14s %-16s %8s %10s %10s %6s %8s %10s", "job", "sweep", "integrator", "N",
-         "steps", "taken", "taken%", "hours", "p-steps/s");
+  printf("%5s %-14s %-16s %8s %10s %10s %10s %6s %8s %10s", "job", "sweep", "integrator", "N",
+         "steps", "stop", "taken", "taken%", "hours", "p-steps/s");
   if (isfinite(rate)) printf(" %8s %9s", "model_h", "meas/mod");
   printf("\n");
-  double tot_full = 0, tot_taken = 0, tot_sec = 0;
+  double tot_model = 0, tot_taken = 0, tot_sec = 0;
   for (size_t i = 0; i < n; i++) {
     gp_job job;
     int found = 0;
-    gp_run *r = NULL;
+    cost_model c;
     if (gp_queue_get(q, t[i].id, &job, &found, &e) != GP_OK || !found ||
-        gp_run_create(&job.p, 1, &r, &e) != GP_OK) {
+        cost_of(&job.p, &c, &e) != GP_OK) {
       fprintf(stderr, "grainpress cost: job %lld: %s\n", (long long)t[i].id,
               found ? e.msg : "not in the database");
       code = found ? gp_exit_code(e.rc) : GP_EXIT_FAIL;
       goto end;
     }
-    gp_particles pa;
-    gp_sim_particles(gp_run_sim(r), &pa);
-    const int64_t full = gp_run_last_step(r);
-    gp_run_destroy(r);
-    const double ps_full = (double)full * (double)pa.n, ps_taken = (double)t[i].steps * (double)pa.n;
-    tot_full += ps_full;
+    const double ps_model = (double)c.stop * (double)c.n * c.weight,
+                 ps_taken = (double)t[i].steps * (double)c.n;
+    tot_model += ps_model;
     tot_taken += ps_taken;
     tot_sec += t[i].seconds;
-    printf("%5lld %-14.14s %-16s %8zu %10lld %10lld %6.1f %8.3g %10.3g", (long long)t[i].id,
-           job.p.sweep[0] ? job.p.sweep : "-", job.p.integrator, pa.n, (long long)full, (long long)t[i].steps,
-           full > 0 ? 100.0 * (double)t[i].steps / (double)full : 0.0, t[i].seconds / 3600.0,
+    printf("%5lld %-14.14s %-16s %8zu %10lld %10lld %10lld %6.1f %8.3g %10.3g",
+           (long long)t[i].id, job.p.sweep[0] ? job.p.sweep : "-", job.p.integrator, c.n,
+           (long long)c.full, (long long)c.stop, (long long)t[i].steps,
+           c.stop > 0 ? 100.0 * (double)t[i].steps / (double)c.stop : 0.0, t[i].seconds / 3600.0,
            t[i].seconds > 0 ? ps_taken / t[i].seconds : 0.0);
     if (isfinite(rate)) {
-      const double model_h = ps_full / rate / 3600.0;
+      const double model_h = ps_model / rate / 3600.0;
       printf(" %8.3g %9.3g", model_h, model_h > 0 ? t[i].seconds / 3600.0 / model_h : 0.0);
     }
     printf("\n");
   }
-  printf("total %zu done job(s): %.3g particle-steps to s_max, %.3g taken, %.3g worker hours, "
+  printf("total %zu done job(s): %.3g particle-steps taken, %.3g worker hours, "
          "%.3g particle-steps/s",
-         n, tot_full, tot_taken, tot_sec / 3600.0, tot_sec > 0 ? tot_taken / tot_sec : 0.0);
+         n, tot_taken, tot_sec / 3600.0, tot_sec > 0 ? tot_taken / tot_sec : 0.0);
   if (isfinite(rate))
     printf("; the model: %.3g hours at %.3g particle-steps/s, measured / model %.3g",
-           tot_full / rate / 3600.0, rate, tot_full > 0 ? tot_sec * rate / tot_full : 0.0);
+           tot_model / rate / 3600.0, rate, tot_model > 0 ? tot_sec * rate / tot_model : 0.0);
   printf("\n");
 end:
   gp_free(t);
@@ -362,32 +394,32 @@ int gp_cmd_cost(int argc, char **argv) {
     code = e.rc == GP_ERR_IO ? GP_EXIT_USAGE : gp_exit_code(e.rc);
     goto end;
   }
-  printf("%6s %6s %5s %6s %8s %10s %8s %10s", "D", "W", "phi0", "I", "N", "steps", "X",
-         "p-steps");
+  printf("%6s %6s %5s %6s %8s %10s %8s %10s %10s %10s", "D", "W", "phi0", "I", "N", "steps",
+         "X", "p-steps", "stop", "p-stop");
   if (isfinite(rate)) printf(" %8s", "hours");
   printf("  job\n");
-  double total = 0.0;
+  double total = 0.0, total_stop = 0.0, total_work = 0.0;
   for (size_t i = 0; i < b.l.n; i++) {
     const gp_params *p = &b.l.v[i].p;
-    gp_run *r = NULL;
-    if (gp_run_create(p, 1, &r, &e) != GP_OK) {
+    cost_model c;
+    if (cost_of(p, &c, &e) != GP_OK) {
       fprintf(stderr, "grainpress cost: %s: %s\n", b.l.v[i].origin, e.msg);
       code = gp_exit_code(e.rc);
       goto end;
     }
-    gp_particles pa;
-    gp_sim_particles(gp_run_sim(r), &pa);
-    int64_t steps = gp_run_last_step(r);
-    double ps = (double)steps * (double)pa.n;
-    gp_run_destroy(r);
+    const double ps = (double)c.full * (double)c.n, pstop = (double)c.stop * (double)c.n;
     total += ps;
-    printf("%6g %6.4g %5g %6g %8zu %10lld %8g %10.3g", p->D, p->W, p->phi0, p->I, pa.n,
-           (long long)steps, p->X, ps);
-    if (isfinite(rate)) printf(" %8.3g", ps / rate / 3600.0);
+    total_stop += pstop;
+    total_work += pstop * c.weight;
+    printf("%6g %6.4g %5g %6g %8zu %10lld %8g %10.3g %10lld %10.3g", p->D, p->W, p->phi0, p->I,
+           c.n, (long long)c.full, p->X, ps, (long long)c.stop, pstop);
+    if (isfinite(rate)) printf(" %8.3g", pstop * c.weight / rate / 3600.0);
     printf("  %s\n", b.l.v[i].origin);
   }
-  printf("total %zu job(s): %.3g particle-steps", b.l.n, total);
-  if (isfinite(rate)) printf(", %.3g hours at %.3g particle-steps/s", total / rate / 3600.0, rate);
+  printf("total %zu job(s): %.3g particle-steps to s_max, %.3g to the expected stop", b.l.n,
+         total, total_stop);
+  if (isfinite(rate))
+    printf(", %.3g hours at %.3g particle-steps/s", total_work / rate / 3600.0, rate);
   printf("\n");
 end:
   batch_free(&b);

@@ -10,13 +10,27 @@ source "$(dirname "$0")/lib.sh" "$1" "$2" runner_cost
 JOB=("${SMALL[@]}" --set s_max=2)
 "$G" cost --rate 1e6 "${JOB[@]}" >cost.txt 2>cost.err
 check_eq "cost: exit status" "$?" 0
-read -r D W phi0 I N steps X ps hours rest < <(sed -n 2p cost.txt)
+read -r D W phi0 I N steps X ps stop pstop hours rest < <(sed -n 2p cost.txt)
 check_eq "cost: D of the job" "$D" 2
 check "cost: N > 0" [ "${N:-0}" -gt 0 ]
 check_eq "cost: particle-steps = N x steps" \
   "$(awk -v n="$N" -v s="$steps" -v p="$ps" 'BEGIN { print (n * s / p > 0.999 && n * s / p < 1.001) }')" 1
+check_eq "cost: no L_stop: the expected stop is s_max" "$stop" "$steps"
 check_eq "cost: hours = particle-steps / rate / 3600" \
   "$(awk -v p="$ps" -v h="$hours" 'BEGIN { r = p / 1e6 / 3600 / h; print (r > 0.99 && r < 1.01) }')" 1
+# with L_stop the stop comes first, at the travel (L_stop + 0.3 D + 4) (1 - phi0) / phi0,
+# and an implicit_damping step weighs 3.9 explicit ones
+"$G" cost --rate 1e6 --set D=5 --set W=5 --set phi0=0.5 --set I=0.01 --set L_stop=30 \
+  --set dt=1e-4 --set t_settle=10 >stop.txt 2>&1
+read -r _ _ _ _ sN ssteps _ _ sstop spstop shours _ < <(sed -n 2p stop.txt)
+check_eq "cost: L_stop: the expected stop" "$sstop" \
+  "$(awk 'BEGIN { printf "%d", 1e5 + (30 + 1.5 + 4) / (0.01 * 5 ^ 1.5 * 1e-4) + 0.5 }')"
+check "cost: L_stop: before s_max" [ "$sstop" -lt "$ssteps" ]
+"$G" cost --rate 1e6 --set D=5 --set W=5 --set phi0=0.5 --set I=0.01 --set L_stop=30 \
+  --set t_settle=10 --set integrator=implicit_damping >imp.txt 2>&1
+read -r _ _ _ _ iN _ _ _ istop ipstop ihours _ < <(sed -n 2p imp.txt)
+check_eq "cost: implicit_damping: hours = 3.9 x its particle-steps / rate" \
+  "$(awk -v p="$ipstop" -v h="$ihours" 'BEGIN { r = 3.9 * p / 1e6 / 3600 / h; print (r > 0.99 && r < 1.01) }')" 1
 check_match "cost: a total line" cost.txt "^total 1 job\(s\): "
 check "cost: no database created" [ ! -e grainpress.db ]
 "$G" run --db a.db "${JOB[@]}" >run.log 2>&1
@@ -26,10 +40,11 @@ check_eq "cost: steps = the step the run ended at" \
 
 "$G" cost --db a.db --rate 1e6 >db.txt 2>db.err
 check_eq "cost --db: exit status" "$?" 0
-read -r job sweep integ dN dfull dtaken dpct dhours drate mh ratio < <(sed -n 2p db.txt)
+read -r job sweep integ dN dfull dstop dtaken dpct dhours drate mh ratio < <(sed -n 2p db.txt)
 check_eq "cost --db: the done job" "$job" 1
 check_eq "cost --db: its grains" "$dN" "$N"
 check_eq "cost --db: steps to s_max, as cost predicts" "$dfull" "$steps"
+check_eq "cost --db: its expected stop: s_max" "$dstop" "$steps"
 check_eq "cost --db: the steps it took" "$dtaken" "$steps"
 check_eq "cost --db: all of the travel" "$dpct" "100.0"
 secs=$(q a.db "WITH c AS (SELECT at FROM events WHERE job_id = 1 AND event = 'claimed'),

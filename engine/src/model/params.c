@@ -470,6 +470,12 @@ static gp_rc resolve_travel(const gp_params *p, gp_params *q, gp_error *err) {
   return GP_OK;
 }
 
+double gp_params_stop_travel(const gp_params *p) {
+  if (!(p->L_stop > 0) || !(p->phi0 > 0 && p->phi0 < 1)) return p->s_max;
+  const double s = (p->L_stop + 0.3 * p->D + 4.0) * (1.0 - p->phi0) / p->phi0;
+  return s < p->s_max ? s : p->s_max;
+}
+
 /* What the run needs of the resolved parameters: a whole number of steps,
  * a fill that reaches phi0 and grows within t_settle, samples and a
  * coarse-graining step that fit. */
