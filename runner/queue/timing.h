@@ -22,9 +22,9 @@ typedef struct gp_job_time {
   int64_t steps;
 } gp_job_time;
 
-/* The done jobs of q in id order (*out, gp_free; NULL when none).  A done
- * job with no ended claim (one ingested from Slurm task files, whose
- * claims are in the task files' events) is not among them. */
+/* The done jobs of q in id order (*out, gp_free; NULL when none); each
+ * has at least the claim that finished it (ingest copies a task file's
+ * events with its job). */
 gp_rc gp_queue_job_times(gp_queue *q, gp_job_time **out, size_t *n, gp_error *err);
 
 #endif
