@@ -8,12 +8,17 @@
 #include "grainpress/alloc.h"
 #include "run_impl.h"
 
+int64_t gp_run_step_at(const gp_run *r, double s) {
+  const double per_step = gp_params_piston_speed(gp_sim_params(r->sim)) * gp_sim_dt(r->sim);
+  return gp_sim_settle_steps(r->sim) + (int64_t)llround(s / per_step);
+}
+
 static void run_derive(gp_run *r) {
   const gp_params *p = gp_sim_params(r->sim);
   double per_step = gp_params_piston_speed(p) * gp_sim_dt(r->sim);
   r->sample_every = (int64_t)llround(p->sample_ds / per_step);
   if (r->sample_every < 1) r->sample_every = 1;
-  r->last_step = gp_sim_settle_steps(r->sim) + (int64_t)llround(p->s_max / per_step);
+  r->last_step = gp_run_step_at(r, p->s_max);
 }
 
 gp_run *gp_run_wrap(gp_sim *s, gp_observer *o, int done) {

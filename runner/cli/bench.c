@@ -118,7 +118,7 @@ static const char BENCH_HELP[] =
     "                     steps, so they time a compacted, sheared bed\n"
     "  --workers N        time N single-thread processes stepping copies of\n"
     "                     the bed at once (a study's throughput on N cores),\n"
-    "                     after one alone in the same run; reports both, their\n"
+    "                     then one alone in the same run; reports both, their\n"
     "                     ratio as workers_speedup and whether every copy ended\n"
     "                     in the same state (1..256; not with --threads > 1,\n"
     "                     --samples or --blocks)\n"
@@ -350,10 +350,10 @@ static void bench_cache_path(const bench_opts *o, const gp_params *p, const char
 }
 
 /* The cached run at path when it is there and holds these parameters at
- * `after` steps past t = 0; NULL (and a line on stderr when a file was
- * refused) else. */
-static gp_run *bench_cache_load(const char *path, const gp_params *p, int threads,
-                                int64_t after, char *how, size_t hown) {
+ * the step of a piston travel s (0: t = 0); NULL (and a line on stderr
+ * when a file was refused) else. */
+static gp_run *bench_cache_load(const char *path, const gp_params *p, int threads, double s,
+                                char *how, size_t hown) {
   struct stat st;
   if (!path[0] || stat(path, &st) != 0) return NULL;
   gp_error lerr = {0};
@@ -364,18 +364,18 @@ static gp_run *bench_cache_load(const char *path, const gp_params *p, int thread
             lerr.msg);
     return NULL;
   }
-  const gp_sim *s = gp_run_sim(r);
+  const gp_sim *sim = gp_run_sim(r);
   char hex[17], hex2[17];
   gp_params_hash(p, hex);
-  gp_params_hash(gp_sim_params(s), hex2);
-  const int64_t want = gp_sim_settle_steps(s) + after;
-  if (strcmp(hex, hex2) == 0 && gp_sim_step_count(s) == want) {
+  gp_params_hash(gp_sim_params(sim), hex2);
+  const int64_t want = gp_run_step_at(r, s);
+  if (strcmp(hex, hex2) == 0 && gp_sim_step_count(sim) == want) {
     snprintf(how, hown, "loaded %s%s", path, used_prev ? ".prev" : "");
     return r;
   }
   fprintf(stderr, "grainpress bench: cached %s is not the state wanted (hash %s, step %" PRId64
                   ", want %s at step %" PRId64 "); making it again\n",
-          path, hex2, gp_sim_step_count(s), hex, want);
+          path, hex2, gp_sim_step_count(sim), hex, want);
   gp_run_destroy(r);
   return NULL;
 }
@@ -425,12 +425,11 @@ static gp_rc bench_start(const bench_opts *o, const gp_params *p, gp_run **out, 
   gp_rc rc = GP_OK;
   gp_run *run = NULL;
   char dir[BENCH_PATH_MAX], path[BENCH_PATH_MAX + 64], tpath[BENCH_PATH_MAX + 64];
-  const int64_t ntravel = (int64_t)llround(o->travel / (gp_params_piston_speed(p) * p->dt));
   *out = NULL;
   bench_cache_path(o, p, "settled", dir, sizeof dir, path, sizeof path);
   bench_cache_path(o, p, "travel", dir, sizeof dir, tpath, sizeof tpath);
-  if (ntravel > 0) {
-    run = bench_cache_load(tpath, p, o->threads, ntravel, how, hown);
+  if (o->travel > 0) {
+    run = bench_cache_load(tpath, p, o->threads, o->travel, how, hown);
     if (run) goto done;
   }
 
@@ -452,10 +451,11 @@ static gp_rc bench_start(const bench_opts *o, const gp_params *p, gp_run **out, 
     snprintf(shown, sizeof shown, "settled %" PRId64 " steps in %.3f s%s%s", nsettle, tsettle,
              saved ? ", saved " : ", not cached", saved ? path : "");
   }
-  if (ntravel == 0) {
+  if (!(o->travel > 0)) {
     snprintf(how, hown, "%s", shown);
     goto done;
   }
+  const int64_t ntravel = gp_run_step_at(run, o->travel) - gp_sim_step_count(gp_run_sim(run));
   double t0 = bench_now();
   rc = bench_advance(gp_run_sim(run), ntravel, "travel", err);
   if (rc != GP_OK) {
@@ -532,12 +532,10 @@ static void bench_print_state(gp_sim *s, const gp_params *p, const char *how, in
   printf("integrator: %s\n", gp_sim_params(s)->integrator);
 }
 
-
 /* One process's timed steps, as the parent reads them from its pipe. */
 typedef struct bench_child {
   double t0, t1;     /* CLOCK_MONOTONIC, the same clock in every process */
   uint64_t hash;     /* bench_state_hash after the steps */
-  int64_t rebuilds, prunes;
   int ok;
 } bench_child;
 
@@ -565,14 +563,11 @@ static int bench_fork(gp_run *run, int nw, int64_t steps, bench_child *res) {
       char b;
       gp_sim *s = gp_run_sim(run);
       gp_error err = {0};
-      const int64_t r0 = gp_sim_rebuilds(s), q0 = gp_sim_prunes(s);
       if (read(go[0], &b, 1) == 1) {
         c.t0 = bench_now();
         c.ok = gp_sim_step(s, steps, &err) == GP_OK;
         c.t1 = bench_now();
         c.hash = bench_state_hash(s);
-        c.rebuilds = gp_sim_rebuilds(s) - r0;
-        c.prunes = gp_sim_prunes(s) - q0;
       }
       if (!c.ok && err.msg[0]) fprintf(stderr, "grainpress bench: worker: %s\n", err.msg);
       /* one write of a few dozen bytes: atomic on a pipe, so the results
@@ -602,23 +597,33 @@ static int bench_fork(gp_run *run, int nw, int64_t steps, bench_child *res) {
   return bad ? -1 : 0;
 }
 
-/* --workers N: one process alone, then N at once, each stepping its own
- * copy of the bed (the same start, the same steps: every copy must end in
- * the same state); the combined rate is all their particle-steps over the
- * time from the first start to the last end. */
+/* --workers N: N processes at once, each stepping its own copy of the bed,
+ * then this process alone on its own (the same start, the same steps:
+ * every copy must end in its state, which the report's state lines are);
+ * the combined rate is all their particle-steps over the time from the
+ * first start to the last end. */
 static int bench_workers(gp_run *run, const gp_params *p, const bench_opts *o,
                          const char *how) {
   gp_sim *s = gp_run_sim(run);
   gp_particles P;
   gp_sim_particles(s, &P);
   const double work = (double)P.n * (double)o->steps;
-  bench_child solo;
+  bench_child solo = {0};
   bench_child *res = gp_calloc((size_t)o->workers, sizeof *res, "bench worker results");
   int status = 1;
-  if (bench_fork(run, 1, o->steps, &solo) != 0 || bench_fork(run, o->workers, o->steps, res) != 0) {
+  gp_error err = {0};
+  const int64_t rebuilds0 = gp_sim_rebuilds(s), prunes0 = gp_sim_prunes(s);
+  if (bench_fork(run, o->workers, o->steps, res) != 0) {
     fprintf(stderr, "grainpress bench: a worker process failed or could not start\n");
     goto end;
   }
+  solo.t0 = bench_now();
+  if (gp_sim_step(s, o->steps, &err) != GP_OK) {
+    fprintf(stderr, "grainpress bench: timed steps failed: %s\n", err.msg);
+    goto end;
+  }
+  solo.t1 = bench_now();
+  solo.hash = bench_state_hash(s);
   double first = res[0].t0, last = res[0].t1, slow = INFINITY, fast = 0.0;
   int same = 1;
   for (int k = 0; k < o->workers; k++) {
@@ -631,7 +636,8 @@ static int bench_workers(gp_run *run, const gp_params *p, const bench_opts *o,
   }
   const double solo_rate = work / (solo.t1 - solo.t0);
   const double combined = (double)o->workers * work / (last - first);
-  bench_print_state(s, p, how, solo.rebuilds, solo.prunes, P.n, o->steps, solo.hash);
+  bench_print_state(s, p, how, gp_sim_rebuilds(s) - rebuilds0, gp_sim_prunes(s) - prunes0, P.n,
+                    o->steps, solo.hash);
   printf("workers: %d\n", o->workers);
   printf("workers_same_state: %s\n", same ? "yes" : "no");
   printf("solo_seconds: %.6f\n", solo.t1 - solo.t0);

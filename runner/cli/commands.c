@@ -302,9 +302,7 @@ static gp_rc cost_of(const gp_params *p, cost_model *c, gp_error *e) {
   gp_sim_particles(gp_run_sim(r), &pa);
   c->n = pa.n;
   c->full = gp_run_last_step(r);
-  const int64_t settle = gp_sim_settle_steps(gp_run_sim(r));
-  c->stop = settle + (int64_t)llround(gp_params_stop_travel(p) /
-                                      (gp_params_piston_speed(p) * p->dt));
+  c->stop = gp_run_step_at(r, gp_params_stop_travel(p));
   if (c->stop > c->full) c->stop = c->full;
   c->weight = gp_params_implicit(p) ? COST_IMPLICIT_STEP : 1.0;
   gp_run_destroy(r);

@@ -32,6 +32,10 @@ gp_observer *gp_run_observer(const gp_run *r);
 int64_t gp_run_next_sample_step(const gp_run *r);
 /* The last step this run will take (from s_max) */
 int64_t gp_run_last_step(const gp_run *r);
+/* The step at which the piston has travelled s: the settling steps, then
+ * s over the piston's travel a step, rounded (the clock of the samples and
+ * of s_max; gp_run_last_step is gp_run_step_at(r, s_max)). */
+int64_t gp_run_step_at(const gp_run *r, double s);
 /* 1 once the stop criterion is met. */
 int gp_run_done(const gp_run *r);
 
