@@ -24,8 +24,8 @@ shift 3
 [ $# -gt 0 ] || set -- "--W 20 --X 178 --I 0.1 --travel 20"
 # the benchmark bed's start: the first bed's --I and --travel
 small=$(echo "$1" | awk '{ for (k = 1; k < NF; k++) if ($k == "--I" || $k == "--travel") printf "%s %s ", $k, $(k + 1) }')
-rate() { "$gp" bench --steps "$steps" $1 | sed -n 's/^particle_steps_per_s: //p'; }
-grains() { "$gp" bench --steps 1 $1 | sed -n 's/^particles: //p'; }
+# "RATE GRAINS" of one bench run
+rate() { "$gp" bench --steps "$steps" $1 | awk '/^particles: / { n = $2 } /^particle_steps_per_s: / { r = $2 } END { print r, n }'; }
 echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "revision: $("$gp" --version 2>/dev/null | head -1)"
 out=$(mktemp)
@@ -42,12 +42,13 @@ while [ "$r" -le "$rounds" ]; do
 done
 echo "load average at end: $(cut -d' ' -f1-3 /proc/loadavg)"
 med() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+grains() { awk -v b="$1" '$1 == b { n = $3 } END { print n }' "$out"; }
 m0=$(awk '$1 == 0 { print $2 }' "$out" | med)
-echo "benchmark bed ($small): $(grains "$small") grains, rates $(awk '$1 == 0 { printf "%s ", $2 }' "$out"), median $m0"
+echo "benchmark bed ($small): $(grains 0) grains, rates $(awk '$1 == 0 { printf "%s ", $2 }' "$out"), median $m0"
 b=1
 for bed in "$@"; do
   # per-round ratios, each against the same round's benchmark bed
   ratio=$(awk -v b="$b" '$1 == 0 { s = $2 } $1 == b { print $2 / s }' "$out" | med)
-  echo "bed $bed: $(grains "$bed") grains, rates $(awk -v b="$b" '$1 == b { printf "%s ", $2 }' "$out"), median $(awk -v b="$b" '$1 == b { print $2 }' "$out" | med), median ratio $ratio"
+  echo "bed $bed: $(grains "$b") grains, rates $(awk -v b="$b" '$1 == b { printf "%s ", $2 }' "$out"), median $(awk -v b="$b" '$1 == b { print $2 }' "$out" | med), median ratio $ratio"
   b=$((b + 1))
 done
