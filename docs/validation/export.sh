@@ -1,35 +1,136 @@
 #!/bin/sh
-# export.sh CAMPAIGN_DB OUT_DB [MAX_MB]: the results of a campaign database
-# as a file to commit: jobs, events, samples, summaries and the profiles,
-# no checkpoints (those live in the run directories, never in the database).
-# A database over MAX_MB (default 19) keeps the profiles of every k-th
+# export.sh [--split] CAMPAIGN_DB OUT_DB [MAX_MB]: the results of a campaign
+# database as files to commit: jobs, events, samples, summaries and the
+# profiles, no checkpoints (those live in the run directories, never in the
+# database).  The campaign is copied once with SQLite's online backup (the
+# workers may go on writing meanwhile) and every file is made from that one
+# copy.  A file over MAX_MB (default 19) keeps the profiles of every k-th
 # sample of each job and of its last one, k = 2, 3, 4, ... until it fits;
 # the samples and the summaries (computed from every profile while the job
-# ran) stay whole.  The copy is made with SQLite's online backup, so the
-# workers may go on writing meanwhile.  Prints k (1: nothing dropped).
+# ran) stay whole.
+#
+# Without --split OUT_DB is the whole database; prints k (1: nothing dropped).
+#
+# With --split OUT_DB holds every job, event, sample and summary, and of the
+# profiles only each job's first and last (the queue and every result; what
+# the tables and `grainpress report --paper` read), and each sweep with
+# profiles gets the file DIR/SWEEP.db, DIR being OUT_DB without ".db": the
+# jobs of that sweep alone, with their events, samples, summaries and
+# profiles (the jobs without a sweep go to DIR/_.db).  Prints one line
+# "FILE k" for each file.  import.sh puts them together again.
 set -eu
+split=0
+if [ "${1:-}" = --split ]; then
+  split=1
+  shift
+fi
+if [ $# -lt 2 ]; then
+  echo "usage: export.sh [--split] CAMPAIGN_DB OUT_DB [MAX_MB]" >&2
+  exit 2
+fi
 src=$1
 out=$2
 max_mb=${3:-19}
+case $max_mb in
+'' | *[!0-9]*) echo "export.sh: MAX_MB must be a whole number of megabytes, not '$max_mb'" >&2; exit 2 ;;
+esac
 [ -f "$src" ] || { echo "export.sh: $src: no such database" >&2; exit 2; }
-tmp="$out.tmp.$$"
-trap 'rm -f "$tmp"' EXIT
-rm -f "$tmp"
-sqlite3 "$src" ".timeout 30000" ".backup '$tmp'"
-sqlite3 "$tmp" "PRAGMA journal_mode = DELETE; VACUUM;" >/dev/null
-k=1
-while [ "$(stat -c %s "$tmp")" -gt $((max_mb * 1024 * 1024)) ]; do
-  k=$((k + 1))
-  rm -f "$tmp"
-  sqlite3 "$src" ".timeout 30000" ".backup '$tmp'"
-  sqlite3 "$tmp" "PRAGMA journal_mode = DELETE;
-    DELETE FROM profile_data WHERE (job_id, step) IN (
+case $out in
+*.db) ;;
+*) echo "export.sh: OUT_DB must end in .db, not '$out'" >&2; exit 2 ;;
+esac
+dir=${out%.db}
+work=$(mktemp -d "${TMPDIR:-/tmp}/export.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+sqlite3 "$src" ".timeout 30000" ".backup '$work/snap.db'"
+sqlite3 "$work/snap.db" "PRAGMA journal_mode = DELETE;" >/dev/null
+
+# The profiles of the samples of the jobs that are neither the first (idx 0),
+# nor the last, nor, when K > 0, a multiple of K.
+drop_profiles() { # FILE K
+  sqlite3 "$1" "DELETE FROM profile_data WHERE (job_id, step) IN (
       SELECT d.job_id, d.step FROM sample_data d
-      WHERE d.idx % $k != 0
+      WHERE d.idx != 0 AND ($2 = 0 OR d.idx % $2 != 0)
         AND d.idx < (SELECT max(e.idx) FROM sample_data e WHERE e.job_id = d.job_id));
     VACUUM;" >/dev/null
-  [ "$k" -lt 50 ] || { echo "export.sh: does not fit $max_mb MB even at k = 50" >&2; exit 1; }
+}
+
+# fit FILE OUT: FILE thinned in place at the first k that fits; prints k.
+# An error (naming OUT) when even each job's first and last profile alone
+# are too many.
+fit() {
+  cp "$1" "$work/whole.db"
+  sqlite3 "$1" "VACUUM;" >/dev/null
+  fits "$1" && { echo 1; return 0; }
+  drop_profiles "$1" 0
+  fits "$1" || {
+    echo "export.sh: $2 does not fit $max_mb MB even with each job's first and last profile alone" >&2
+    return 1
+  }
+  k=1
+  while :; do
+    k=$((k + 1))
+    cp "$work/whole.db" "$1"
+    drop_profiles "$1" "$k"
+    ! fits "$1" || break
+  done
+  echo "$k"
+}
+fits() { [ "$(stat -c %s "$1")" -le $((max_mb * 1024 * 1024)) ]; } # FILE
+
+# put FILE OUT: FILE becomes OUT, by a rename beside OUT
+put() {
+  cp "$1" "$2.tmp.$$"
+  mv "$2.tmp.$$" "$2"
+}
+
+if [ "$split" = 0 ]; then
+  k=$(fit "$work/snap.db" "$out")
+  put "$work/snap.db" "$out"
+  echo "$k"
+  exit 0
+fi
+
+# part SWEEP NAME: the jobs of SWEEP alone, thinned to fit, as $work/parts/NAME.db; prints k
+part() {
+  cp "$work/snap.db" "$work/parts/$2.db"
+  sqlite3 "$work/parts/$2.db" "
+    CREATE TEMP TABLE other AS SELECT id FROM jobs WHERE sweep != '$1';
+    DELETE FROM profile_data WHERE job_id IN other;
+    DELETE FROM sample_data WHERE job_id IN other;
+    DELETE FROM summaries WHERE job_id IN other;
+    DELETE FROM events WHERE job_id IS NULL OR job_id IN other;
+    DELETE FROM jobs WHERE id IN other;" >/dev/null
+  fit "$work/parts/$2.db" "$dir/$2.db"
+}
+
+# Every sweep is checked to be a file name before anything is made.
+bad=$(sqlite3 "$work/snap.db" "SELECT DISTINCT sweep FROM jobs
+  WHERE sweep GLOB '*[^A-Za-z0-9._-]*' OR sweep GLOB '.*' OR sweep = '_' LIMIT 1")
+[ -z "$bad" ] || { echo "export.sh --split: sweep '$bad' is not a file name ([A-Za-z0-9._-], no leading dot, not '_')" >&2; exit 2; }
+with_profiles="FROM jobs j WHERE EXISTS (SELECT 1 FROM profile_data p WHERE p.job_id = j.id)"
+sweeps=$(sqlite3 "$work/snap.db" "SELECT DISTINCT j.sweep $with_profiles AND j.sweep != '' ORDER BY 1")
+unnamed=$(sqlite3 "$work/snap.db" "SELECT count(*) $with_profiles AND j.sweep = ''")
+
+mkdir "$work/parts"
+lines=""
+for s in $sweeps; do
+  k=$(part "$s" "$s")
+  lines="$lines$dir/$s.db $k
+"
 done
-mv "$tmp" "$out"
-trap - EXIT
-echo "$k"
+if [ "$unnamed" != 0 ]; then
+  k=$(part "" _)
+  lines="$lines$dir/_.db $k
+"
+fi
+drop_profiles "$work/snap.db" 0
+k=$(fit "$work/snap.db" "$out")
+
+# Everything fits: the files replace the old ones, the parts first.
+mkdir -p "$dir"
+for s in $sweeps; do put "$work/parts/$s.db" "$dir/$s.db"; done
+[ "$unnamed" = 0 ] || put "$work/parts/_.db" "$dir/_.db"
+put "$work/snap.db" "$out"
+printf '%s' "$lines"
+echo "$out $k"
