@@ -71,6 +71,7 @@ typedef struct bench_opts {
   double I;               /* the piston's inertial number (0: the standard's) */
   double travel;          /* piston travel before the timed steps */
   int workers;            /* > 1: that many single-thread processes at once */
+  int64_t save_every;     /* steps between the saves of a state being made (0: the default) */
 } bench_opts;
 
 static const char BENCH_HELP[] =
@@ -80,6 +81,7 @@ static const char BENCH_HELP[] =
     "                        [--integrator explicit|implicit_damping]\n"
     "                        [--samples K] [--blocks B]\n"
     "                        [--W W] [--X X] [--I I] [--travel S] [--workers N]\n"
+    "                        [--save-every K]\n"
     "\n"
     "Times N steps (default 2000) of the standard problem: D = 5, W = 10,\n"
     "cell length 60, the densest hexagonal fill (3,390 grains at seed 1),\n"
@@ -89,7 +91,10 @@ static const char BENCH_HELP[] =
     "~/.cache/grainpress) as bench-settled-<params hash>.h5; with --travel S\n"
     "the piston then pushes S before the timed steps, and that state is\n"
     "cached too (bench-travel-<params hash>.h5).  Settling, travel and\n"
-    "loading are not timed.\n"
+    "loading are not timed.  A state being made is saved on the way\n"
+    "(bench-<kind>-<params hash>.partial.h5, ten times over work of more\n"
+    "than 2e8 particle-steps, or every --save-every steps): a bench that is\n"
+    "stopped or killed goes on from there the next time, to the same bits.\n"
     "\n"
     "  --threads T        OpenMP threads of the force loop (default 1)\n"
     "  --steps N          timed steps, N >= 1 (default 2000)\n"
@@ -122,6 +127,8 @@ static const char BENCH_HELP[] =
     "                     ratio as workers_speedup and whether every copy ended\n"
     "                     in the same state (1..256; not with --threads > 1,\n"
     "                     --samples or --blocks)\n"
+    "  --save-every K     save the state being settled or pushed every K\n"
+    "                     steps (K >= 1; with the cache only)\n"
     "\n"
     "Output: one 'key: value' line each; the last is particle_steps_per_s\n"
     "(with --workers, the N processes' combined rate).  Long settling and\n"
@@ -136,7 +143,7 @@ static int bench_parse(int argc, char **argv, bench_opts *o, int *code) {
   o->use_cache = 1;
   const char *cache = NULL;
   long long threads = 1, steps = BENCH_STEPS, seed = 1, samples = 0, block = 0,
-            workers = 1;
+            workers = 1, save_every = 0;
   double settle = -1.0;
   const gp_opt opts[] = {
       {.name = "--threads", .kind = GP_OPT_INT, .out = &threads,
@@ -172,6 +179,8 @@ static int bench_parse(int argc, char **argv, bench_opts *o, int *code) {
        .rule = "must be a number >= 0", .lo = 0, .hi = INFINITY},
       {.name = "--workers", .kind = GP_OPT_INT, .out = &workers,
        .rule = "must be an integer in 1..256", .ilo = 1, .ihi = 256},
+      {.name = "--save-every", .kind = GP_OPT_INT, .out = &save_every,
+       .rule = "must be an integer >= 1", .ilo = 1, .ihi = INT64_MAX / 2},
   };
   gp_cmdline cl = {.cmd = "bench", .help = BENCH_HELP, .opts = opts,
                    .nopts = sizeof opts / sizeof opts[0]};
@@ -183,6 +192,14 @@ static int bench_parse(int argc, char **argv, bench_opts *o, int *code) {
   o->block = block;
   o->settle_time = settle;
   o->workers = (int)workers;
+  o->save_every = save_every;
+  if (save_every > 0 && !o->use_cache) {
+    fprintf(stderr, "grainpress bench: --save-every %lld saves into the cache: it takes no "
+                    "--no-cache\n(see grainpress bench --help)\n",
+            save_every);
+    *code = 2;
+    return 1;
+  }
   if (o->workers > 1 && (threads > 1 || samples > 0 || block > 0)) {
     fprintf(stderr,
             "grainpress bench: --workers %d runs single-thread processes: it takes no "
@@ -349,35 +366,85 @@ static void bench_cache_path(const bench_opts *o, const gp_params *p, const char
   snprintf(path, pn, "%s/bench-%s-%s.h5", dir, kind, hex);
 }
 
+/* The run saved at path when it is there and holds these parameters;
+ * NULL (and a line on stderr when a file was refused) else.  *prev says
+ * whether path.prev was taken. */
+static gp_run *bench_cache_open(const char *path, const gp_params *p, int threads, int *prev) {
+  struct stat st;
+  *prev = 0;
+  if (!path[0] || stat(path, &st) != 0) return NULL;
+  gp_error lerr = {0};
+  gp_run *r = NULL;
+  if (gp_checkpoint_load(path, threads, &r, prev, &lerr) != GP_OK) {
+    fprintf(stderr, "grainpress bench: cached %s refused (%s); making it again\n", path,
+            lerr.msg);
+    return NULL;
+  }
+  char hex[17], hex2[17];
+  gp_params_hash(p, hex);
+  gp_params_hash(gp_sim_params(gp_run_sim(r)), hex2);
+  if (strcmp(hex, hex2) == 0) return r;
+  fprintf(stderr, "grainpress bench: cached %s holds parameters %s, not %s; making it again\n",
+          path, hex2, hex);
+  gp_run_destroy(r);
+  return NULL;
+}
+
 /* The cached run at path when it is there and holds these parameters at
  * the step of a piston travel s (0: t = 0); NULL (and a line on stderr
  * when a file was refused) else. */
 static gp_run *bench_cache_load(const char *path, const gp_params *p, int threads, double s,
                                 char *how, size_t hown) {
-  struct stat st;
-  if (!path[0] || stat(path, &st) != 0) return NULL;
-  gp_error lerr = {0};
-  int used_prev = 0;
-  gp_run *r = NULL;
-  if (gp_checkpoint_load(path, threads, &r, &used_prev, &lerr) != GP_OK) {
-    fprintf(stderr, "grainpress bench: cached %s refused (%s); making it again\n", path,
-            lerr.msg);
-    return NULL;
-  }
-  const gp_sim *sim = gp_run_sim(r);
-  char hex[17], hex2[17];
-  gp_params_hash(p, hex);
-  gp_params_hash(gp_sim_params(sim), hex2);
-  const int64_t want = gp_run_step_at(r, s);
-  if (strcmp(hex, hex2) == 0 && gp_sim_step_count(sim) == want) {
-    snprintf(how, hown, "loaded %s%s", path, used_prev ? ".prev" : "");
+  int prev = 0;
+  gp_run *r = bench_cache_open(path, p, threads, &prev);
+  if (!r) return NULL;
+  const int64_t want = gp_run_step_at(r, s), at = gp_sim_step_count(gp_run_sim(r));
+  if (at == want) {
+    snprintf(how, hown, "loaded %s%s", path, prev ? ".prev" : "");
     return r;
   }
-  fprintf(stderr, "grainpress bench: cached %s is not the state wanted (hash %s, step %" PRId64
-                  ", want %s at step %" PRId64 "); making it again\n",
-          path, hex2, gp_sim_step_count(sim), hex, want);
+  fprintf(stderr, "grainpress bench: cached %s is at step %" PRId64 ", not %" PRId64
+                  "; making it again\n", path, at, want);
   gp_run_destroy(r);
   return NULL;
+}
+
+/* The partial file of the state cached at path (DIR/bench-KIND-HASH.h5):
+ * DIR/bench-KIND-HASH.partial.h5; "" without a cache. */
+static void bench_partial_path(const char *path, char *out, size_t n) {
+  const size_t l = strlen(path);
+  out[0] = '\0';
+  if (l > 3) snprintf(out, n, "%.*s.partial.h5", (int)(l - 3), path);
+}
+
+/* The partial state at path of a stage that runs from the step of travel
+ * s_from (s_from < 0: from the fill, step 0) to that of s_to, when it holds
+ * these parameters strictly inside the stage; NULL else. */
+static gp_run *bench_partial_load(const char *path, const gp_params *p, int threads,
+                                  double s_from, double s_to) {
+  int prev = 0;
+  gp_run *r = bench_cache_open(path, p, threads, &prev);
+  if (!r) return NULL;
+  const int64_t lo = s_from < 0 ? 0 : gp_run_step_at(r, s_from), hi = gp_run_step_at(r, s_to),
+                at = gp_sim_step_count(gp_run_sim(r));
+  if (at > lo && at < hi) return r;
+  gp_run_destroy(r);
+  return NULL;
+}
+
+/* Remove the partial file at path (it ends in .h5), its .prev, its .tmp
+ * and its XDMF companion (.xmf). */
+static void bench_partial_remove(const char *path) {
+  char q[BENCH_PATH_MAX + 96];
+  const size_t l = strlen(path);
+  if (l <= 3) return;
+  unlink(path);
+  snprintf(q, sizeof q, "%s.prev", path);
+  unlink(q);
+  snprintf(q, sizeof q, "%s.tmp", path);
+  unlink(q);
+  snprintf(q, sizeof q, "%.*s.xmf", (int)(l - 3), path);
+  unlink(q);
 }
 
 /* Save run to the cache at path (a line on stderr if it cannot); 1 when saved. */
@@ -397,21 +464,37 @@ static int bench_cache_save(gp_run *run, const char *dir, const char *path, cons
   return 1;
 }
 
-/* Step s by n steps; work of more than a second or so prints its progress
- * on stderr, ten lines, as "<what>: 40% (step k of n)". */
-static gp_rc bench_advance(gp_sim *s, int64_t n, const char *what, gp_error *err) {
+/* Step run from its step to step `to`, a stage that began at step `from`.
+ * The stage goes in chunks of `every` steps (every = 0: ten chunks when it
+ * is more than 2e8 particle-steps, else one), counted from `from`; after
+ * each chunk but the last the state is saved to partial (when not "");
+ * when the stage is in chunks, a line "<what>: 40% (step k of n)" goes to
+ * stderr at each tenth of it. */
+static gp_rc bench_advance(gp_run *run, int64_t from, int64_t to, int64_t every,
+                           const char *what, const char *dir, const char *partial,
+                           gp_error *err) {
+  gp_sim *s = gp_run_sim(run);
   gp_particles P;
   gp_sim_particles(s, &P);
-  const int chunks = (double)n * (double)P.n > 2e8 ? 10 : 1; /* some 20 s or more */
-  int64_t done = 0;
-  for (int c = 1; c <= chunks; c++) {
-    const int64_t to = n * c / chunks;
-    gp_rc rc = gp_sim_step(s, to - done, err);
+  const int64_t n = to - from;
+  int64_t chunk = every;
+  if (chunk <= 0) chunk = (double)n * (double)P.n > 2e8 ? (n + 9) / 10 : n; /* some 20 s or more */
+  if (chunk <= 0) chunk = 1;
+  int tenth = -1; /* the last tenth of the stage shown */
+  for (int64_t at = gp_sim_step_count(s); at < to;) {
+    int64_t next = from + ((at - from) / chunk + 1) * chunk;
+    if (next > to) next = to;
+    gp_rc rc = gp_sim_step(s, next - at, err);
     if (rc != GP_OK) return rc;
-    done = to;
-    if (chunks > 1)
+    at = next;
+    const int t = (int)(10 * (at - from) / n);
+    if (chunk < n && t != tenth) {
       fprintf(stderr, "grainpress bench: %s: %d%% (step %" PRId64 " of %" PRId64 ")\n", what,
-              100 * c / chunks, done, n);
+              (int)(100 * (at - from) / n), at - from, n);
+      tenth = t;
+    }
+    if (at < to && partial[0])
+      bench_cache_save(run, dir, partial, "grainpress bench partial state");
   }
   return GP_OK;
 }
@@ -419,52 +502,72 @@ static gp_rc bench_advance(gp_sim *s, int64_t n, const char *what, gp_error *err
 /* The run at the start of the timed steps: the settled bed (fill and the
  * gravity ramp to t = 0), then with --travel the piston pushed that far.
  * Each state is loaded from the cache when a valid one is there, else made
- * and saved to it.  *how says which. */
+ * and saved to it, going on from its partial state when one is there (and
+ * saving that on the way).  *how says which. */
 static gp_rc bench_start(const bench_opts *o, const gp_params *p, gp_run **out, char *how,
                          size_t hown, gp_error *err) {
   gp_rc rc = GP_OK;
   gp_run *run = NULL;
   char dir[BENCH_PATH_MAX], path[BENCH_PATH_MAX + 64], tpath[BENCH_PATH_MAX + 64];
+  char ppath[BENCH_PATH_MAX + 80], tppath[BENCH_PATH_MAX + 80];
+  char shown[BENCH_PATH_MAX + 192], from[96] = "";
   *out = NULL;
   bench_cache_path(o, p, "settled", dir, sizeof dir, path, sizeof path);
   bench_cache_path(o, p, "travel", dir, sizeof dir, tpath, sizeof tpath);
+  bench_partial_path(path, ppath, sizeof ppath);
+  bench_partial_path(tpath, tppath, sizeof tppath);
   if (o->travel > 0) {
     run = bench_cache_load(tpath, p, o->threads, o->travel, how, hown);
     if (run) goto done;
+    run = bench_partial_load(tppath, p, o->threads, 0, o->travel);
+    if (run) {
+      snprintf(shown, sizeof shown, "settled earlier");
+      goto travel;
+    }
   }
 
-  char shown[BENCH_PATH_MAX + 128];
   run = bench_cache_load(path, p, o->threads, 0, shown, sizeof shown);
   if (!run) {
-    rc = gp_run_create(p, o->threads, &run, err);
-    if (rc != GP_OK) goto end;
-    gp_sim *s = gp_run_sim(run);
-    const int64_t nsettle = gp_sim_settle_steps(s) - gp_sim_step_count(s);
+    run = bench_partial_load(ppath, p, o->threads, -1, 0);
+    if (run)
+      snprintf(from, sizeof from, " (from the partial state at step %" PRId64 ")",
+               gp_sim_step_count(gp_run_sim(run)));
+    else if ((rc = gp_run_create(p, o->threads, &run, err)) != GP_OK)
+      goto end;
+    const int64_t nsettle = gp_sim_settle_steps(gp_run_sim(run));
     double t0 = bench_now();
-    rc = bench_advance(s, nsettle, "settling", err);
+    rc = bench_advance(run, 0, nsettle, o->save_every, "settling", dir, ppath, err);
     if (rc != GP_OK) {
       gp_error_prefix(err, "settling the benchmark bed: ");
       goto end;
     }
     double tsettle = bench_now() - t0;
     int saved = bench_cache_save(run, dir, path, "grainpress bench settled state");
-    snprintf(shown, sizeof shown, "settled %" PRId64 " steps in %.3f s%s%s", nsettle, tsettle,
-             saved ? ", saved " : ", not cached", saved ? path : "");
+    if (saved) bench_partial_remove(ppath);
+    snprintf(shown, sizeof shown, "settled %" PRId64 " steps%s in %.3f s%s%s", nsettle, from,
+             tsettle, saved ? ", saved " : ", not cached", saved ? path : "");
   }
   if (!(o->travel > 0)) {
     snprintf(how, hown, "%s", shown);
     goto done;
   }
-  const int64_t ntravel = gp_run_step_at(run, o->travel) - gp_sim_step_count(gp_run_sim(run));
+travel:;
+  const int64_t t_from = gp_run_step_at(run, 0), t_to = gp_run_step_at(run, o->travel),
+                at = gp_sim_step_count(gp_run_sim(run));
+  from[0] = '\0';
+  if (at > t_from)
+    snprintf(from, sizeof from, " (from the partial state at step %" PRId64 ")", at);
   double t0 = bench_now();
-  rc = bench_advance(gp_run_sim(run), ntravel, "travel", err);
+  rc = bench_advance(run, t_from, t_to, o->save_every, "travel", dir, tppath, err);
   if (rc != GP_OK) {
     gp_error_prefix(err, "pushing the piston %g before the timed steps: ", o->travel);
     goto end;
   }
   int saved = bench_cache_save(run, dir, tpath, "grainpress bench state after travel");
-  snprintf(how, hown, "%s; travel %g in %" PRId64 " steps, %.3f s%s%s", shown, o->travel,
-           ntravel, bench_now() - t0, saved ? ", saved " : ", not cached", saved ? tpath : "");
+  if (saved) bench_partial_remove(tppath);
+  snprintf(how, hown, "%s; travel %g in %" PRId64 " steps%s, %.3f s%s%s", shown, o->travel,
+           t_to - t_from, from, bench_now() - t0, saved ? ", saved " : ", not cached",
+           saved ? tpath : "");
 done:
   *out = run;
   run = NULL;
