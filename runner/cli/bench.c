@@ -510,7 +510,7 @@ static gp_rc bench_start(const bench_opts *o, const gp_params *p, gp_run **out, 
   gp_run *run = NULL;
   char dir[BENCH_PATH_MAX], path[BENCH_PATH_MAX + 64], tpath[BENCH_PATH_MAX + 64];
   char ppath[BENCH_PATH_MAX + 80], tppath[BENCH_PATH_MAX + 80];
-  char shown[BENCH_PATH_MAX + 192], from[96] = "";
+  char shown[BENCH_PATH_MAX + 256], from[96] = "";
   *out = NULL;
   bench_cache_path(o, p, "settled", dir, sizeof dir, path, sizeof path);
   bench_cache_path(o, p, "travel", dir, sizeof dir, tpath, sizeof tpath);
