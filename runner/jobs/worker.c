@@ -656,7 +656,7 @@ static job_outcome job_run(gp_queue *q, const gp_job *job, const char *worker,
   if (rc == GP_OK) rc = job_finish(c, &out, err);
   if (rc != GP_OK && rc != GP_ERR_DB) {
     log_line(o, worker, "job %lld failed: %s", (long long)job->id, c->msg);
-    rc = gp_queue_fail(q, job->id, worker, c->msg, err);
+    rc = gp_store_fail(q, job->id, worker, c->run, c->cb.pend, c->cb.npend, c->msg, err);
     out = JOB_FAILED;
   }
 end:

@@ -372,13 +372,23 @@ gp_rc gp_queue_release(gp_queue *q, int64_t id, const char *worker, const char *
                       why, "released", err);
 }
 
+gp_rc gp_queue_mark_failed(gp_queue *q, int64_t id, const char *worker, const char *msg,
+                           int *mine, gp_error *err) {
+  gp_rc rc = owned_stmt(q, id, worker,
+                        "UPDATE jobs SET state = 'failed', worker = NULL, lease_expires = NULL, "
+                        "finished_at = ?3, last_error = ?4 "
+                        "WHERE id = ?1 AND worker = ?2 AND state = 'running'",
+                        msg, "failed", mine, err);
+  if (rc == GP_OK && *mine) rc = gp_queue_event(q, id, worker, "failed", msg, err);
+  return rc;
+}
+
 gp_rc gp_queue_fail(gp_queue *q, int64_t id, const char *worker, const char *msg,
                     gp_error *err) {
-  return owned_update(q, id, worker,
-                      "UPDATE jobs SET state = 'failed', worker = NULL, lease_expires = NULL, "
-                      "finished_at = ?3, last_error = ?4 "
-                      "WHERE id = ?1 AND worker = ?2 AND state = 'running'",
-                      msg, "failed", err);
+  int mine = 0;
+  gp_rc rc = gp_queue_begin(q, err);
+  if (rc != GP_OK) return rc;
+  return gp_queue_end(q, gp_queue_mark_failed(q, id, worker, msg, &mine, err), err);
 }
 
 /* Run `sql` (UPDATE ... SET col = ?1 WHERE id = ?2) with a text and an id. */

@@ -71,6 +71,10 @@ gp_rc gp_queue_finish(gp_queue *q, int64_t id, const char *worker, int *mine, gp
 /* Mark job id failed with message msg (when it is still worker's). */
 gp_rc gp_queue_fail(gp_queue *q, int64_t id, const char *worker, const char *msg,
                     gp_error *err);
+/* The same (and its event) inside the caller's transaction, as
+ * gp_queue_finish: *mine 0 when the job was no longer worker's. */
+gp_rc gp_queue_mark_failed(gp_queue *q, int64_t id, const char *worker, const char *msg,
+                           int *mine, gp_error *err);
 
 /* Record the checkpoint path of job id. */
 gp_rc gp_queue_set_checkpoint(gp_queue *q, int64_t id, const char *path, gp_error *err);

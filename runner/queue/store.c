@@ -124,6 +124,26 @@ end:
   return rc;
 }
 
+gp_rc gp_store_fail(gp_queue *q, int64_t id, const char *worker, const gp_run *run,
+                    const gp_pending *pend, size_t n, const char *msg, gp_error *err) {
+  sqlite3_stmt *st = NULL;
+  int mine = 0;
+  gp_rc rc = gp_queue_begin(q, err);
+  if (rc != GP_OK) return rc;
+  if ((rc = gp_queue_mark_failed(q, id, worker, msg, &mine, err)) != GP_OK || !mine || !run)
+    goto end;
+  if ((rc = gp_queue_prepare(q, SAMPLE_SQL, &st, "write sample", err)) != GP_OK) goto end;
+  const gp_observer *o = gp_run_observer(run);
+  for (size_t i = 0; i < n; i++)
+    if ((rc = sample_put(q, st, id, pend[i].idx, gp_observer_get(o, pend[i].idx),
+                         &pend[i].front, 0, err)) != GP_OK)
+      goto end;
+  rc = profiles_put(q, id, o, err);
+end:
+  sqlite3_finalize(st);
+  return gp_queue_end(q, rc, err);
+}
+
 static gp_rc summary_put(gp_queue *q, int64_t id, const gp_summary *m, gp_error *err) {
   sqlite3_stmt *st = NULL;
   gp_rc rc = GP_OK;

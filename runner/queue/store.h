@@ -26,6 +26,15 @@ gp_rc gp_store_progress(gp_queue *q, int64_t id, const char *worker, double leas
                         const gp_run *run, const gp_pending *pend, size_t n,
                         const gp_progress *pr, int *mine, gp_error *err);
 
+/* In one transaction: mark job id failed with msg (gp_queue_fail, if
+ * still worker's) and, when run is not NULL, keep what it had computed:
+ * the n pending sample rows (as gp_store_progress writes them) and the
+ * profiles of every sample of run, so that a run the engine stopped (an
+ * overlap past overlap_max, a grain out of the cell) can be studied up to
+ * the step it failed at.  No summary: that is for done jobs. */
+gp_rc gp_store_fail(gp_queue *q, int64_t id, const char *worker, const gp_run *run,
+                    const gp_pending *pend, size_t n, const char *msg, gp_error *err);
+
 /* In one transaction: mark job id done (gp_queue_finish, if still
  * worker's), upsert every sample row of run with its final front, replace
  * the job's profile rows and write its summary.  *mine as above. */
