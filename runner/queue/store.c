@@ -65,24 +65,30 @@ static gp_rc sample_put(gp_queue *q, sqlite3_stmt *st, int64_t id, size_t idx,
   return gp_queue_step_done(q, st, "write sample", err);
 }
 
+/* The n pending sample rows of run, with their provisional fronts. */
+static gp_rc pending_put(gp_queue *q, int64_t id, const gp_run *run, const gp_pending *pend,
+                         size_t n, gp_error *err) {
+  sqlite3_stmt *st = NULL;
+  gp_rc rc = GP_OK;
+  if (!n) return GP_OK;
+  if ((rc = gp_queue_prepare(q, SAMPLE_SQL, &st, "write sample", err)) != GP_OK) goto end;
+  const gp_observer *o = gp_run_observer(run);
+  for (size_t i = 0; i < n && rc == GP_OK; i++)
+    rc = sample_put(q, st, id, pend[i].idx, gp_observer_get(o, pend[i].idx), &pend[i].front, 0,
+                    err);
+end:
+  sqlite3_finalize(st);
+  return rc;
+}
+
 gp_rc gp_store_progress(gp_queue *q, int64_t id, const char *worker, double lease_s,
                         const gp_run *run, const gp_pending *pend, size_t n,
                         const gp_progress *pr, int *mine, gp_error *err) {
-  sqlite3_stmt *st = NULL;
   *mine = 0;
   gp_rc rc = gp_queue_begin(q, err);
   if (rc != GP_OK) return rc;
-  if ((rc = gp_queue_heartbeat(q, id, worker, lease_s, pr, mine, err)) != GP_OK || !*mine ||
-      !n)
-    goto end;
-  if ((rc = gp_queue_prepare(q, SAMPLE_SQL, &st, "write sample", err)) != GP_OK) goto end;
-  const gp_observer *o = gp_run_observer(run);
-  for (size_t i = 0; i < n; i++)
-    if ((rc = sample_put(q, st, id, pend[i].idx, gp_observer_get(o, pend[i].idx),
-                         &pend[i].front, 0, err)) != GP_OK)
-      goto end;
-end:
-  sqlite3_finalize(st);
+  if ((rc = gp_queue_heartbeat(q, id, worker, lease_s, pr, mine, err)) == GP_OK && *mine)
+    rc = pending_put(q, id, run, pend, n, err);
   return gp_queue_end(q, rc, err);
 }
 
@@ -126,21 +132,12 @@ end:
 
 gp_rc gp_store_fail(gp_queue *q, int64_t id, const char *worker, const gp_run *run,
                     const gp_pending *pend, size_t n, const char *msg, gp_error *err) {
-  sqlite3_stmt *st = NULL;
   int mine = 0;
   gp_rc rc = gp_queue_begin(q, err);
   if (rc != GP_OK) return rc;
-  if ((rc = gp_queue_mark_failed(q, id, worker, msg, &mine, err)) != GP_OK || !mine || !run)
-    goto end;
-  if ((rc = gp_queue_prepare(q, SAMPLE_SQL, &st, "write sample", err)) != GP_OK) goto end;
-  const gp_observer *o = gp_run_observer(run);
-  for (size_t i = 0; i < n; i++)
-    if ((rc = sample_put(q, st, id, pend[i].idx, gp_observer_get(o, pend[i].idx),
-                         &pend[i].front, 0, err)) != GP_OK)
-      goto end;
-  rc = profiles_put(q, id, o, err);
-end:
-  sqlite3_finalize(st);
+  if ((rc = gp_queue_mark_failed(q, id, worker, msg, &mine, err)) == GP_OK && mine && run &&
+      (rc = pending_put(q, id, run, pend, n, err)) == GP_OK)
+    rc = profiles_put(q, id, gp_run_observer(run), err);
   return gp_queue_end(q, rc, err);
 }
 
