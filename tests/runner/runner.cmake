@@ -20,7 +20,7 @@ if(GP_BASH AND GP_SQLITE3)
   # test build with the worker's fault hooks (runner/CMakeLists.txt).
   foreach(name enqueue_cli workers kill resume_signal smoke priority_cancel failures summarize cost
                slurm_script ingest slurm query_readonly db_damaged stress_workers stress_disk
-               walls validation_tables validation_arms validation_export validation_inertial_dt bench_resume failed_results)
+               walls validation_tables validation_arms validation_export validation_inertial_dt bench_resume failed_results validation_overlap_nu)
     if(NOT EXISTS ${CMAKE_CURRENT_LIST_DIR}/${name}.sh)
       continue()
     endif()
