@@ -138,7 +138,11 @@ gp_rc gp_store_fail(gp_queue *q, int64_t id, const char *worker, const gp_run *r
   if ((rc = gp_queue_mark_failed(q, id, worker, msg, &mine, err)) == GP_OK && mine && run &&
       (rc = pending_put(q, id, run, pend, n, err)) == GP_OK)
     rc = profiles_put(q, id, gp_run_observer(run), err);
-  return gp_queue_end(q, rc, err);
+  rc = gp_queue_end(q, rc, err);
+  /* the rows did not go in (a full disk): the failed state alone, which
+   * needs far less room */
+  if (rc != GP_OK && mine && run) rc = gp_queue_fail(q, id, worker, msg, err);
+  return rc;
 }
 
 static gp_rc summary_put(gp_queue *q, int64_t id, const gp_summary *m, gp_error *err) {

@@ -31,7 +31,8 @@ gp_rc gp_store_progress(gp_queue *q, int64_t id, const char *worker, double leas
  * the n pending sample rows (as gp_store_progress writes them) and the
  * profiles of every sample of run, so that a run the engine stopped (an
  * overlap past overlap_max, a grain out of the cell) can be studied up to
- * the step it failed at.  No summary: that is for done jobs. */
+ * the step it failed at.  No summary: that is for done jobs.  When the
+ * rows cannot be written, the job is still marked failed (gp_queue_fail). */
 gp_rc gp_store_fail(gp_queue *q, int64_t id, const char *worker, const gp_run *run,
                     const gp_pending *pend, size_t n, const char *msg, gp_error *err);
 
