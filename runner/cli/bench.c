@@ -432,19 +432,13 @@ static gp_run *bench_partial_load(const char *path, const gp_params *p, int thre
   return NULL;
 }
 
-/* Remove the partial file at path (it ends in .h5), its .prev, its .tmp
- * and its XDMF companion (.xmf). */
-static void bench_partial_remove(const char *path) {
-  char q[BENCH_PATH_MAX + 96];
-  const size_t l = strlen(path);
-  if (l <= 3) return;
-  unlink(path);
-  snprintf(q, sizeof q, "%s.prev", path);
-  unlink(q);
-  snprintf(q, sizeof q, "%s.tmp", path);
-  unlink(q);
-  snprintf(q, sizeof q, "%.*s.xmf", (int)(l - 3), path);
-  unlink(q);
+/* The partial file at path is spent once the state is cached: removed (a
+ * line on stderr if it cannot be; a stale one is never loaded before the
+ * cache). */
+static void bench_partial_drop(const char *path) {
+  gp_error e = {0};
+  if (path[0] && gp_checkpoint_remove(path, &e) != GP_OK)
+    fprintf(stderr, "grainpress bench: %s\n", e.msg);
 }
 
 /* Save run to the cache at path (a line on stderr if it cannot); 1 when saved. */
@@ -543,7 +537,7 @@ static gp_rc bench_start(const bench_opts *o, const gp_params *p, gp_run **out, 
     }
     double tsettle = bench_now() - t0;
     int saved = bench_cache_save(run, dir, path, "grainpress bench settled state");
-    if (saved) bench_partial_remove(ppath);
+    if (saved) bench_partial_drop(ppath);
     snprintf(shown, sizeof shown, "settled %" PRId64 " steps%s in %.3f s%s%s", nsettle, from,
              tsettle, saved ? ", saved " : ", not cached", saved ? path : "");
   }
@@ -564,7 +558,7 @@ travel:;
     goto end;
   }
   int saved = bench_cache_save(run, dir, tpath, "grainpress bench state after travel");
-  if (saved) bench_partial_remove(tppath);
+  if (saved) bench_partial_drop(tppath);
   snprintf(how, hown, "%s; travel %g in %" PRId64 " steps%s, %.3f s%s%s", shown, o->travel,
            t_to - t_from, from, bench_now() - t0, saved ? ", saved " : ", not cached",
            saved ? tpath : "");

@@ -10,6 +10,7 @@
  *     damaged B); the next save D then rotates normally (PATH D, prev C).
  *  4. The new file itself does not verify (the hook damages PATH.tmp after
  *     its fsync): the save fails saying so, PATH and PATH.prev untouched.
+ *  5. gp_checkpoint_remove takes the whole set of files, and again is no error.
  * Before this rule, 1 and 2 left PATH.prev = the damaged B after the
  * rotation, and 3 replaced A by the damaged B. */
 #define _POSIX_C_SOURCE 200809L
@@ -209,6 +210,23 @@ int main(void) {
     CHECK(holds(PREV, ra));
     CHECK(ck_file_size(TMP) < 0);
     fprintf(stderr, "4. new file damaged before the rename: %s\n", e.msg);
+  }
+
+  /* 5. gp_checkpoint_remove takes PATH and every file its saves make beside
+   * it (PATH.prev, PATH.tmp, the XDMF companion), and is no error when
+   * they are gone already */
+  {
+    gp_error e = {0};
+    CHECK_OK(gp_checkpoint_save(r, PATH, NULL, &e), &e);
+    CHECK_OK(gp_checkpoint_save(r, PATH, NULL, &e), &e);
+    FILE *t = fopen(TMP, "wb");
+    if (t) fclose(t);
+    CHECK(ck_file_size(PATH) > 0 && ck_file_size(PREV) > 0 && ck_file_size(TMP) >= 0 &&
+          ck_file_size("prev.xmf") > 0);
+    CHECK_OK(gp_checkpoint_remove(PATH, &e), &e);
+    CHECK(ck_file_size(PATH) < 0 && ck_file_size(PREV) < 0 && ck_file_size(TMP) < 0 &&
+          ck_file_size("prev.xmf") < 0);
+    CHECK_OK(gp_checkpoint_remove(PATH, &e), &e);
   }
 
   gp_run_destroy(ra);

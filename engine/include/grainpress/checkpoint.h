@@ -33,6 +33,11 @@ gp_rc gp_checkpoint_save(const gp_run *r, const char *path, const gp_provenance 
 gp_rc gp_checkpoint_load(const char *path, int threads, gp_run **out, int *used_prev,
                          gp_error *err);
 
+/* Remove the checkpoint at path and the files its saves make beside it
+ * (path.prev, path.tmp, its XDMF companion); a missing one is no error.
+ * GP_ERR_IO (naming the file) when one is there and cannot be removed. */
+gp_rc gp_checkpoint_remove(const char *path, gp_error *err);
+
 /* Check a file without building a run: format, version, checksums, completeness. */
 gp_rc gp_checkpoint_verify(const char *path, gp_error *err);
 

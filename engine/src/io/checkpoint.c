@@ -361,6 +361,18 @@ static const char *base_name(const char *path) {
   return b ? b + 1 : path;
 }
 
+gp_rc gp_checkpoint_remove(const char *path, gp_error *err) {
+  char *files[4] = {gp_path_cat(path, ".prev"), gp_path_cat(path, ".tmp"), gp_xdmf_path(path),
+                    gp_path_cat(path, "")};
+  gp_rc rc = GP_OK;
+  for (int k = 0; k < 4; k++) {
+    if (rc == GP_OK && unlink(files[k]) != 0 && errno != ENOENT)
+      rc = gp_error_set(err, GP_ERR_IO, "removing %s: %s", files[k], strerror(errno));
+    gp_free(files[k]);
+  }
+  return rc;
+}
+
 gp_rc gp_checkpoint_save(const gp_run *r, const char *path, const gp_provenance *prov,
                          gp_error *err) {
   gp_rc rc;
