@@ -91,46 +91,44 @@ if [ "$split" = 0 ]; then
   exit 0
 fi
 
-# part SWEEP NAME: the jobs of SWEEP alone, thinned to fit, as $work/parts/NAME.db; prints k
+# part NAME: the jobs of sweep NAME alone ("_": the jobs without a sweep),
+# thinned to fit, as $work/parts/NAME.db; prints k
 part() {
-  cp "$work/snap.db" "$work/parts/$2.db"
-  sqlite3 "$work/parts/$2.db" "
-    CREATE TEMP TABLE other AS SELECT id FROM jobs WHERE sweep != '$1';
+  sw=$1
+  [ "$sw" != _ ] || sw=
+  cp "$work/snap.db" "$work/parts/$1.db"
+  sqlite3 "$work/parts/$1.db" "
+    CREATE TEMP TABLE other AS SELECT id FROM jobs WHERE sweep != '$sw';
     DELETE FROM profile_data WHERE job_id IN other;
     DELETE FROM sample_data WHERE job_id IN other;
     DELETE FROM summaries WHERE job_id IN other;
-    DELETE FROM events WHERE job_id IS NULL OR job_id IN other;
+    DELETE FROM events WHERE job_id IN other;
     DELETE FROM jobs WHERE id IN other;" >/dev/null
-  fit "$work/parts/$2.db" "$dir/$2.db"
+  fit "$work/parts/$1.db" "$dir/$1.db"
 }
 
 # Every sweep is checked to be a file name before anything is made.
 bad=$(sqlite3 "$work/snap.db" "SELECT DISTINCT sweep FROM jobs
   WHERE sweep GLOB '*[^A-Za-z0-9._-]*' OR sweep GLOB '.*' OR sweep = '_' LIMIT 1")
 [ -z "$bad" ] || { echo "export.sh --split: sweep '$bad' is not a file name ([A-Za-z0-9._-], no leading dot, not '_')" >&2; exit 2; }
-with_profiles="FROM jobs j WHERE EXISTS (SELECT 1 FROM profile_data p WHERE p.job_id = j.id)"
-sweeps=$(sqlite3 "$work/snap.db" "SELECT DISTINCT j.sweep $with_profiles AND j.sweep != '' ORDER BY 1")
-unnamed=$(sqlite3 "$work/snap.db" "SELECT count(*) $with_profiles AND j.sweep = ''")
+# the parts: every sweep with a profile, "_" for the jobs without one
+names=$(sqlite3 "$work/snap.db" "SELECT DISTINCT CASE j.sweep WHEN '' THEN '_' ELSE j.sweep END AS name
+  FROM jobs j WHERE EXISTS (SELECT 1 FROM profile_data p WHERE p.job_id = j.id)
+  ORDER BY name = '_', name")
 
 mkdir "$work/parts"
 lines=""
-for s in $sweeps; do
-  k=$(part "$s" "$s")
+for s in $names; do
+  k=$(part "$s")
   lines="$lines$dir/$s.db $k
 "
 done
-if [ "$unnamed" != 0 ]; then
-  k=$(part "" _)
-  lines="$lines$dir/_.db $k
-"
-fi
 drop_profiles "$work/snap.db" 0
 k=$(fit "$work/snap.db" "$out")
 
 # Everything fits: the files replace the old ones, the parts first.
 mkdir -p "$dir"
-for s in $sweeps; do put "$work/parts/$s.db" "$dir/$s.db"; done
-[ "$unnamed" = 0 ] || put "$work/parts/_.db" "$dir/_.db"
+for s in $names; do put "$work/parts/$s.db" "$dir/$s.db"; done
 put "$work/snap.db" "$out"
 printf '%s' "$lines"
 echo "$out $k"
