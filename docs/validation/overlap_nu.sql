@@ -12,14 +12,15 @@
 -- sweeps: nu_m, Z, delta_max, the bound as a fraction of nu_m, and nu_m
 -- less it (the least nu_m the overlap allows).
 --   sqlite3 -markdown DB < docs/validation/overlap_nu.sql
-SELECT j.id AS job, j.sweep, printf('%g', j.D) AS D, printf('%g', j.I) AS I, j.seed,
-       printf('%.4f', m.nu_m) AS nu_m, printf('%.2f', m.Z) AS Z,
-       printf('%.4f', max(m.max_overlap, coalesce(m.overlap_peak, 0))) AS delta_max,
-       printf('%.2e', 0.75 * m.Z * max(m.max_overlap, coalesce(m.overlap_peak, 0))
-                      * max(m.max_overlap, coalesce(m.overlap_peak, 0))) AS bound,
-       printf('%.4f', m.nu_m * (1 - 0.75 * m.Z * max(m.max_overlap, coalesce(m.overlap_peak, 0))
-                                    * max(m.max_overlap, coalesce(m.overlap_peak, 0))))
-         AS nu_m_less_bound
-FROM jobs j JOIN summaries m ON m.job_id = j.id
-WHERE j.state = 'done' AND j.integrator = 'implicit_damping' AND j.sweep LIKE 'pw-%'
-ORDER BY j.sweep, j.D, j.I, j.seed, j.id;
+WITH o AS (
+  SELECT j.id, j.sweep, j.D, j.I, j.seed, m.nu_m, m.Z,
+         max(m.max_overlap, coalesce(m.overlap_peak, 0)) AS dmax
+  FROM jobs j JOIN summaries m ON m.job_id = j.id
+  WHERE j.state = 'done' AND j.integrator = 'implicit_damping' AND j.sweep LIKE 'pw-%'
+)
+SELECT id AS job, sweep, printf('%g', D) AS D, printf('%g', I) AS I, seed,
+       printf('%.4f', nu_m) AS nu_m, printf('%.2f', Z) AS Z, printf('%.4f', dmax) AS delta_max,
+       printf('%.2e', 0.75 * Z * dmax * dmax) AS bound,
+       printf('%.4f', nu_m * (1 - 0.75 * Z * dmax * dmax)) AS nu_m_less_bound
+FROM o
+ORDER BY sweep, D, I, seed, id;
