@@ -1,6 +1,7 @@
 /* Health checks stop a run with a message naming the grain, where and when:
  * a non-finite velocity, an overlap above overlap_max, a grain out of the cell. */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "gp_test.h"
@@ -30,6 +31,21 @@ int main(void) {
   s->x[0][2] = 6; /* above the top plate */
   CHECK(gp_sim_step(s, 1, &e) == GP_ERR_UNSTABLE);
   CHECK(strstr(e.msg, "grain 0") && strstr(e.msg, "top plate"));
+  gp_sim_destroy(s);
+
+  /* a call of several steps names the position of the failing step, not
+   * the next one's (an explicit step drifts the next step in its force
+   * pass): one drift at 100 from z = 6 puts the grain at 6 + 100 dt */
+  s = pair(2);
+  s->x[0][2] = 6;
+  s->v[0][2] = 100;
+  const double dz = 100 * s->dt;
+  CHECK(gp_sim_step(s, 10, &e) == GP_ERR_UNSTABLE);
+  const char *at = strstr(e.msg, "at (");
+  double px, py, pz;
+  CHECK(at && sscanf(at, "at (%lf, %lf, %lf)", &px, &py, &pz) == 3);
+  CHECK(fabs(pz - (6 + dz)) < 0.01 * dz);
+  CHECK(strstr(e.msg, "(step 1,"));
   gp_sim_destroy(s);
 
   s = pair(2);

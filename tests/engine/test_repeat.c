@@ -3,7 +3,8 @@
  * the same one (forces.c sums each grain's pairs in list order), also when
  * OpenMP gives a 2-thread sim fewer threads than it asked for (a call from
  * inside a parallel region: the seams are then for another split and every
- * pair goes through its ends).
+ * pair goes through its ends), and a run of one call the same as one of
+ * a step a call.
  * The threads' buffers start on cache lines and fill whole ones. */
 #include <math.h>
 #include <omp.h>
@@ -21,6 +22,15 @@ static gp_sim *run(int threads, int64_t steps) {
 }
 
 #define same ts_same_state
+
+/* run(threads, steps) one step a call: every step ends its call, so no
+ * force evaluation does the next step's drift (gp_drift_next). */
+static gp_sim *run_stepwise(int threads, int64_t steps) {
+  gp_sim *s = ts_compaction_sim(threads);
+  gp_error e;
+  for (int64_t k = 0; k < steps; k++) CHECK_OK(gp_sim_step(s, 1, &e), &e);
+  return s;
+}
 
 /* run(2, steps) from one thread of a parallel region, nesting off: the
  * force loop's region gets 1 thread where the sim asks for 2. */
@@ -59,8 +69,15 @@ int main(void) {
   gp_sim *s1 = run(1, steps), *s2 = run(2, steps), *s3 = run_nested(steps);
   CHECK(same(s1, s2));
   CHECK(same(s1, s3));
+  /* the drift fused into the force pass moves the grains as the step
+   * loop's own drift does */
+  gp_sim *u1 = run_stepwise(1, steps), *u2 = run_stepwise(2, steps);
+  CHECK(same(s1, u1));
+  CHECK(same(s2, u2));
   gp_sim_destroy(s1);
   gp_sim_destroy(s2);
   gp_sim_destroy(s3);
+  gp_sim_destroy(u1);
+  gp_sim_destroy(u2);
   TEST_END();
 }

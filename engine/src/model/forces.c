@@ -57,6 +57,18 @@ static void push_piston(gp_tbuf *tb, double fx) {
 
 /* The block kernel runs inside gp_forces_in_region, compiled for the
  * baseline, AVX2 and AVX-512 (GP_CLONES, contact.h). */
+/* A wall contact's overlap ov of grain i (at x) of kind `kind`, kept when
+ * it is the thread's largest so far. */
+static inline void tb_wall_overlap(gp_tbuf *tb, double ov, size_t i, int kind,
+                                   const double x[3]) {
+  if (ov <= tb->max_overlap) return;
+  tb->max_overlap = ov;
+  tb->ov_i = (uint32_t)i;
+  tb->ov_j = (uint32_t)i;
+  tb->ov_kind = kind;
+  memcpy(tb->ov_x, x, sizeof tb->ov_x);
+}
+
 /* One wall contact of grain i, called when the grain reaches the wall
  * (h < r) or was touching it: plane with unit normal nw (into the cell),
  * signed distance h of the centre from the plane, wall velocity vw, r the
@@ -89,13 +101,7 @@ static __attribute__((noinline)) void wall_contact(const gp_sim *s, const gp_law
     f[a] += F[a];
     t[a] += tP[a];
   }
-  double ov = delta / (2.0 * r);
-  if (ov > tb->max_overlap) {
-    tb->max_overlap = ov;
-    tb->ov_i = (uint32_t)i;
-    tb->ov_j = (uint32_t)i;
-    tb->ov_kind = kind;
-  }
+  tb_wall_overlap(tb, delta / (2.0 * r), i, kind, s->x[i]);
   tb->ncontacts++;
   if (kind == GP_CONTACT_PISTON) push_piston(tb, F[0]); /* the push on the grains */
   if (s->record) {
@@ -520,13 +526,8 @@ GP_HOT_INLINE void wall_blocks(gp_sim *s, const gp_law *law, const double wall_m
       t[l][0] += B.tx[e];
       t[l][1] += B.ty[e];
       t[l][2] += B.tz[e];
-      const double delta = B.delta[e], ov = delta / (2.0 * q->r);
-      if (ov > tb->max_overlap) {
-        tb->max_overlap = ov;
-        tb->ov_i = (uint32_t)i;
-        tb->ov_j = (uint32_t)i;
-        tb->ov_kind = q->kind;
-      }
+      const double delta = B.delta[e];
+      tb_wall_overlap(tb, delta / (2.0 * q->r), i, q->kind, s->x[i]);
       tb->ncontacts++;
       if (q->kind == GP_CONTACT_PISTON) push_piston(tb, F[0]); /* the push on the grains */
       if (s->record) {
@@ -590,6 +591,7 @@ GP_HOT_INLINE void chunk_health(const double (*restrict x)[3], double (*fc)[3], 
       const int ini = (x[i][2] > 0) & (x[i][2] < D) & (x[i][0] > xp) & (x[i][0] < X);
       if (!(fin & (ini | warn))) {
         tb->bad = (long)i;
+        memcpy(tb->bad_x, x[i], sizeof tb->bad_x);
         break;
       }
     }
@@ -598,12 +600,15 @@ GP_HOT_INLINE void chunk_health(const double (*restrict x)[3], double (*fc)[3], 
 /* Step 3 (after the barrier), the per-grain pass over this thread's share
  * of the grains (gp_share, the step loop's drift has the same): each
  * grain's touching pairs summed in list order, the plate, piston and far-wall
- * contacts, gravity, the closing half kick when step_end, and the health
- * check.  Ends with a barrier. */
+ * contacts, gravity, the closing half kick when step_end, the health
+ * check, and with `next` the next step's first half kick and drift while
+ * the chunk is in L1.  Ends with a barrier. */
 GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, const double wall_mu[GP_NWALLS],
-                               double rcap, int64_t step, int step_end, gp_tbuf *tb, int tid,
-                               int nth) {
-  const double (*restrict x)[3] = (const double (*)[3])s->x;
+                               double rcap, int64_t step, int step_end, gp_drift_next *next,
+                               gp_tbuf *tb, int tid, int nth) {
+  /* not restrict: the fused drift (next) moves the grains of a chunk once
+   * it is done, through s->x */
+  const double (*x)[3] = (const double (*)[3])s->x;
   const double *restrict r = s->r;
   const double (*restrict ef)[6] = (const double (*)[6])s->nl.ef;
   const uint32_t *restrict gstart = s->nl.gstart;
@@ -682,6 +687,7 @@ GP_HOT_INLINE void grains_pass(gp_sim *s, const gp_law *law, const double wall_m
       gp_kick_chunk(s->v[c0], s->w[c0], fc[0], tc[0], s->inv_m + c0, s->inv_I + c0, ng,
                     0.5 * s->dt);
     chunk_health(x, fc, c0, c1, xp, X, D, warn, tb);
+    if (next) gp_drift_chunk(s, c0, c1, next->both, &next->md, &next->mq);
   }
 #pragma omp barrier
 }
@@ -718,7 +724,9 @@ GP_HOT_INLINE int combine(gp_sim *s, int tid, int step_end) {
         s->ov_i = q->ov_i;
         s->ov_j = q->ov_j;
         s->ov_kind = q->ov_kind;
+        memcpy(s->ov_x, q->ov_x, sizeof s->ov_x);
       }
+      if (q->bad >= 0 && q->bad == bad) memcpy(s->bad_x, q->bad_x, sizeof s->bad_x);
       if (s->record && s->nrec + q->nrec > s->caprec) {
         s->caprec = 2 * (s->nrec + q->nrec);
         s->rec = gp_realloc(s->rec, s->caprec * sizeof *s->rec, "contacts");
@@ -747,7 +755,8 @@ GP_HOT_INLINE int combine(gp_sim *s, int tid, int step_end) {
   return bad >= 0 || (!s->health_warn && max_overlap > s->p.overlap_max);
 }
 
-GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
+GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end,
+                                  gp_drift_next *next) {
   const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
   gp_tbuf *tb = &s->tb[tid];
   gp_law law;
@@ -769,11 +778,12 @@ GP_CLONES int gp_forces_in_region(gp_sim *s, int64_t step, int step_end) {
     tb->ov_i = pr.ov_i;
     tb->ov_j = pr.ov_j;
     tb->ov_kind = GP_CONTACT_PAIR;
+    memcpy(tb->ov_x, s->x[pr.ov_i], sizeof tb->ov_x); /* nothing drifts before the barrier */
   }
   tb->ncontacts = pr.ncontacts;
   tb->nrec_pairs = tb->nrec;
 #pragma omp barrier
-  grains_pass(s, &law, wall_mu, rcap, step, step_end, tb, tid, nth);
+  grains_pass(s, &law, wall_mu, rcap, step, step_end, s->implicit ? NULL : next, tb, tid, nth);
   if (s->implicit) {
     /* the dashpots at the kicked velocity (implicit.c), then the closing half kick */
 #pragma omp single

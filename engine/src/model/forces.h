@@ -11,6 +11,15 @@
 
 #include "model/state.h"
 
+/* The next step's drift done by the per-grain pass (gp_drift_chunk) of an
+ * explicit step: both as the step loop's drift would take it, and each
+ * thread's largest squared displacements, raised into md (from xref) and
+ * mq (from xp), which the caller zeroes. */
+typedef struct gp_drift_next {
+  int both;
+  double md, mq;
+} gp_drift_next;
+
 /* Forces and torques at the current state, updating histories, called by
  * every thread inside an enclosing parallel region of s->threads threads,
  * at step `step` (the piston, gravity and growth phase are taken at it;
@@ -20,7 +29,13 @@
  * s's scalars and contact list, stored by thread 0, are complete for the
  * other threads only after their next barrier (or after the region).
  * step_end: also the closing half kick of the step and the piston-force
- * running sum (gp_sim_step), saving the step loop a pass. */
-int gp_forces_in_region(gp_sim *s, int64_t step, int step_end);
+ * running sum (gp_sim_step), saving the step loop a pass.  next (NULL for
+ * none; ignored under implicit_damping, which kicks after its solve): also
+ * the next step's first half kick and drift, each thread of its own grains
+ * once their forces are done, saving the step loop another pass.  The
+ * grains then stand at the next step's positions, so after an unhealthy
+ * evaluation only the health message's positions, kept at evaluation
+ * (ov_x, bad_x), are the step's own. */
+int gp_forces_in_region(gp_sim *s, int64_t step, int step_end, gp_drift_next *next);
 
 #endif

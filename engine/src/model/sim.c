@@ -88,7 +88,7 @@ void gp_forces_compute(gp_sim *s) {
   gp_sim_prepare_threads(s);
   gp_sums_zero(s); /* as the step loop's drift leaves them */
 #pragma omp parallel num_threads(s->threads)
-  gp_forces_in_region(s, s->step, 0);
+  gp_forces_in_region(s, s->step, 0, NULL);
 }
 
 void gp_sim_free_arrays(gp_sim *s) {
@@ -255,7 +255,7 @@ static gp_rc health(const gp_sim *s, gp_error *err) {
   double t = gp_sim_time(s);
   if (s->bad >= 0) {
     size_t i = (size_t)s->bad;
-    const double *x = s->x[i];
+    const double *x = s->bad_x;
     const char *what = "has a non-finite position or force";
     if (isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2])) {
       if (x[2] <= 0) what = "left the cell through the bottom plate";
@@ -272,13 +272,12 @@ static gp_rc health(const gp_sim *s, gp_error *err) {
       return gp_error_set(err, GP_ERR_UNSTABLE,
                           "grains %u and %u at (%.6g, %.6g, %.6g) overlap by %.4g of the "
                           "smaller diameter (overlap_max = %g) at t = %.6g (step %lld)",
-                          s->id[s->ov_i], s->id[s->ov_j], s->x[s->ov_i][0], s->x[s->ov_i][1],
-                          s->x[s->ov_i][2], s->max_overlap, s->p.overlap_max, t,
-                          (long long)s->step);
+                          s->id[s->ov_i], s->id[s->ov_j], s->ov_x[0], s->ov_x[1], s->ov_x[2],
+                          s->max_overlap, s->p.overlap_max, t, (long long)s->step);
     return gp_error_set(err, GP_ERR_UNSTABLE,
                         "grain %u at (%.6g, %.6g, %.6g) overlaps %s by %.4g of its diameter "
                         "(overlap_max = %g) at t = %.6g (step %lld)",
-                        s->id[s->ov_i], s->x[s->ov_i][0], s->x[s->ov_i][1], s->x[s->ov_i][2],
+                        s->id[s->ov_i], s->ov_x[0], s->ov_x[1], s->ov_x[2],
                         wall_name(s->ov_kind), s->max_overlap, s->p.overlap_max, t,
                         (long long)s->step);
   }
@@ -287,41 +286,13 @@ static gp_rc health(const gp_sim *s, gp_error *err) {
 
 /* The first half kick and the drift of grains lo..hi-1 of one step, and
  * their largest squared displacements from the list's xref (when both) and
- * from the prune's xp, into *m and *mp.  In chunks: the kick and the drift
- * as flat loops (gp_kick_chunk), then each grain's wrap and tests.
+ * from the prune's xp, into *m and *mp, a chunk at a time (gp_drift_chunk).
  * Compiled for the baseline, AVX2 and AVX-512, like the force loop. */
 GP_CLONES static void drift(gp_sim *s, size_t lo, size_t hi, int both, double *m,
                             double *mp) {
-  const double dt = s->dt, hdt = 0.5 * dt, W = s->box[1];
-  double (*restrict X)[3] = s->x, (*restrict V)[3] = s->v, (*restrict Wv)[3] = s->w;
-  double (*restrict F)[3] = s->f, (*restrict TQ)[3] = s->tq;
-  const double *restrict IM = s->inv_m, *restrict II = s->inv_I;
-  const int zero = !s->implicit; /* gp_sums_f: the pairs' sums start here */
-  const double (*restrict XR)[3] = (const double (*)[3])s->nl.xref;
-  const double (*restrict XP)[3] = (const double (*)[3])s->nl.xp;
   double md = 0, mq = 0;
-  for (size_t c0 = lo; c0 < hi; c0 += GP_GRAIN_CHUNK) {
-    const size_t c1 = hi - c0 < GP_GRAIN_CHUNK ? hi : c0 + GP_GRAIN_CHUNK, ng = c1 - c0;
-    gp_kick_chunk(V[c0], Wv[c0], F[c0], TQ[c0], IM + c0, II + c0, ng, hdt);
-    if (zero) {
-      memset(F[c0], 0, ng * sizeof F[0]);
-      memset(TQ[c0], 0, ng * sizeof TQ[0]);
-    }
-    double *restrict xq = X[c0];
-    const double *restrict vq = V[c0];
-    for (size_t q = 0; q < 3 * ng; q++) xq[q] += dt * vq[q];
-    for (size_t i = c0; i < c1; i++) {
-      double *x = X[i];
-      if (x[1] < 0) x[1] += W;
-      else if (x[1] >= W) x[1] -= W;
-      if (both) { /* the test of gp_nlist_max_displacement2 */
-        const double d2 = gp_min_image_d2(x, XR[i], W);
-        if (d2 > md) md = d2;
-      }
-      const double e2 = gp_min_image_d2(x, XP[i], W);
-      if (e2 > mq) mq = e2;
-    }
-  }
+  for (size_t c0 = lo; c0 < hi; c0 += GP_GRAIN_CHUNK)
+    gp_drift_chunk(s, c0, hi - c0 < GP_GRAIN_CHUNK ? hi : c0 + GP_GRAIN_CHUNK, both, &md, &mq);
   *m = md;
   *mp = mq;
 }
@@ -343,17 +314,28 @@ gp_rc gp_sim_step(gp_sim *s, int64_t nsteps, gp_error *err) {
    * of the next step needs only the grains' own forces, computed by the same
    * thread (the same share, gp_share), so it follows without a barrier; the
    * rebuild decision and the health verdict are computed alike by every
-   * thread. */
+   * thread.  An explicit step but the call's last has the per-grain pass do
+   * the next step's drift, chunk by chunk, while each chunk is in L1
+   * (gp_drift_next): one pass over the grains' arrays fewer a step, which
+   * a bed too large for the core's cache streams from memory.  The drift's
+   * barrier stays: thread 0 combines the threads' buffers after the pass. */
 #pragma omp parallel num_threads(s->threads)
   {
     const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
+    gp_drift_next next = {0, 0, 0};
+    int drifted = 0; /* this step's drift done by the last per-grain pass */
     for (int64_t k = 0; k < nsteps; k++) {
       double m = 0, mp = 0;
       /* read after the last prune's barrier, alike in every thread */
       const int both = !s->nl.xp_safe;
-      size_t lo, hi;
-      gp_share(n, tid, nth, &lo, &hi);
-      drift(s, lo, hi, both, &m, &mp);
+      if (drifted) {
+        m = next.md;
+        mp = next.mq;
+      } else {
+        size_t lo, hi;
+        gp_share(n, tid, nth, &lo, &hi);
+        drift(s, lo, hi, both, &m, &mp);
+      }
       tmax[tid][0] = m;
       tmax[tid][1] = mp;
 #pragma omp barrier
@@ -385,7 +367,12 @@ gp_rc gp_sim_step(gp_sim *s, int64_t nsteps, gp_error *err) {
           gp_nlist_prune_end(s, dref2);
         }
       }
-      int unhealthy = gp_forces_in_region(s, step, 1);
+      drifted = !s->implicit && k + 1 < nsteps;
+      if (drifted) { /* xp_safe as the next step's drift reads it: no prune comes between */
+        next.both = !s->nl.xp_safe;
+        next.md = next.mq = 0;
+      }
+      int unhealthy = gp_forces_in_region(s, step, 1, drifted ? &next : NULL);
       if (tid == 0) s->step = step;
       if (unhealthy) break;
     }

@@ -131,10 +131,13 @@ typedef struct gp_tbuf {
   size_t ndp, capdp;
   double max_overlap;
   size_t ncontacts;
-  /* worst overlap (for the health message) and first bad grain */
+  /* worst overlap (for the health message) and first bad grain, with
+   * their positions when found (the per-grain pass may drift the next
+   * step before the verdict, gp_drift_next) */
   uint32_t ov_i, ov_j;
   int ov_kind;
   long bad; /* index of the first unhealthy grain in this thread's range, or -1 */
+  double ov_x[3], bad_x[3];
   size_t nout; /* health = warn: grains of this thread's range outside the cell */
 } gp_tbuf;
 
@@ -169,6 +172,8 @@ struct gp_sim {
   uint32_t ov_i, ov_j; /* grains of the largest overlap */
   int ov_kind;
   long bad;            /* first unhealthy grain of the last evaluation, or -1 */
+  double ov_x[3];      /* the positions of grain ov_i and of grain bad at that */
+  double bad_x[3];     /* evaluation (the health message) */
   double pf_sum;       /* running sum of piston_fx since reset */
   int64_t pf_count;
   /* since gp_sim_health_peaks_reset: the largest max_overlap of a step and
@@ -250,6 +255,47 @@ GP_HOT_INLINE void gp_kick_chunk(double *restrict v, double *restrict w,
     v[q] += hdt * f[q] * im3[q];
     w[q] += hdt * t[q] * iI3[q];
   }
+}
+
+/* The first half kick and the drift of one step for the ng <= GP_GRAIN_CHUNK
+ * grains c0..c1-1, and their largest squared displacements from the
+ * list's xref (when both) and from the prune's xp, raised into *md and *mq:
+ * the kick and the drift as flat loops, then each grain's wrap and tests.
+ * An explicit step zeroes the grains' forces after the kick, for the pairs'
+ * sums of the next evaluation (gp_sums_f).  Called by the step loop's drift
+ * (sim.c) and, for the next step, by the forces' per-grain pass once a
+ * chunk is done (forces.c): the same operations on the same grains, so the
+ * same bits either way. */
+GP_HOT_INLINE void gp_drift_chunk(gp_sim *s, size_t c0, size_t c1, int both, double *md,
+                                  double *mq) {
+  const double dt = s->dt, hdt = 0.5 * dt, W = s->box[1];
+  const size_t ng = c1 - c0;
+  double (*restrict X)[3] = s->x;
+  const double (*restrict XR)[3] = (const double (*)[3])s->nl.xref;
+  const double (*restrict XP)[3] = (const double (*)[3])s->nl.xp;
+  gp_kick_chunk(s->v[c0], s->w[c0], s->f[c0], s->tq[c0], s->inv_m + c0, s->inv_I + c0, ng,
+                hdt);
+  if (!s->implicit) {
+    memset(s->f[c0], 0, ng * sizeof s->f[0]);
+    memset(s->tq[c0], 0, ng * sizeof s->tq[0]);
+  }
+  double *restrict xq = X[c0];
+  const double *restrict vq = s->v[c0];
+  for (size_t q = 0; q < 3 * ng; q++) xq[q] += dt * vq[q];
+  double m = *md, mp = *mq;
+  for (size_t i = c0; i < c1; i++) {
+    double *x = X[i];
+    if (x[1] < 0) x[1] += W;
+    else if (x[1] >= W) x[1] -= W;
+    if (both) { /* the test of gp_nlist_max_displacement2 */
+      const double d2 = gp_min_image_d2(x, XR[i], W);
+      if (d2 > m) m = d2;
+    }
+    const double e2 = gp_min_image_d2(x, XP[i], W);
+    if (e2 > mp) mp = e2;
+  }
+  *md = m;
+  *mq = mp;
 }
 
 /* Where the pairs' force and torque sums of the grains off the seams are
