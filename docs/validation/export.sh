@@ -77,9 +77,18 @@ fit() {
   echo "$k"
 }
 fits() { [ "$(stat -c %s "$1")" -le $((max_mb * 1024 * 1024)) ]; } # FILE
+same_but_counter() { # A B (cmp -l counts bytes from 1)
+  [ "$(stat -c %s "$1")" = "$(stat -c %s "$2")" ] || return 1
+  [ -z "$(cmp -l "$1" "$2" | awk '$1 < 25 || ($1 > 28 && $1 < 93) || $1 > 96 { print; exit }')" ]
+}
 
-# put FILE OUT: FILE becomes OUT, by a rename beside OUT
+# put FILE OUT: FILE becomes OUT, by a rename beside OUT.  An OUT that
+# differs from FILE only in the header's change counter (bytes 24-27 and
+# 92-95: how many writes made the copy, not what it holds; a part thinned
+# once and then exported from an imported copy has another) is left as it
+# is, so that a sweep whose jobs did not move keeps its file byte for byte.
 put() {
+  [ -f "$2" ] && same_but_counter "$1" "$2" && return 0
   cp "$1" "$2.tmp.$$"
   mv "$2.tmp.$$" "$2"
 }

@@ -82,6 +82,17 @@ check_eq "and all of them" \
 check_eq "and every sample" "$(q "thin/pw/$bigsweep.db" "SELECT count(*) FROM sample_data")" \
   "$(q src.db "SELECT count(*) FROM sample_data d JOIN jobs j ON j.id = d.job_id WHERE j.sweep = '$bigsweep'")"
 
+# The thinned files exported again from a campaign database imported from
+# them (a new machine): the same rows, so the same files, byte for byte,
+# though the part now fits without thinning (another header change counter).
+md5sum thin/pw.db thin/pw/*.db >thin.md5
+"$IM" thin-back.db thin/pw.db >/dev/null 2>thin-back.err
+"$EX" --split thin-back.db thin/pw.db "$mb" >thin2.out 2>thin2.err
+check_eq "export.sh of the imported thinned files" "$?" 0
+check_eq "part $bigsweep now fits whole" \
+  "$(awk -v f="thin/pw/$bigsweep.db" '$1 == f { print $2 }' thin2.out)" 1
+check "and every file is left byte for byte" md5sum --quiet -c thin.md5
+
 # Bad input: an error naming it, a non-zero exit, nothing written.
 "$EX" --split src.db bad/pw.db 1x >bad.out 2>bad.err
 check_eq "MAX_MB 1x: exit 2" "$?" 2
