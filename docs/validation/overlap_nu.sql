@@ -10,7 +10,9 @@
 -- overlap_peak, taken at every step under health = warn), every contact
 -- taken at it.  Per done job of the paper-windows campaign's implicit
 -- sweeps: nu_m, Z, delta_max, the bound as a fraction of nu_m, and nu_m
--- less it (the least nu_m the overlap allows).
+-- less it (the least nu_m the overlap allows).  A job without Z (no sample
+-- with a plug of 2 D to 10 D) has no bound: Z, bound and nu_m less it are
+-- empty.
 --   sqlite3 -markdown DB < docs/validation/overlap_nu.sql
 WITH o AS (
   SELECT j.id, j.sweep, j.D, j.I, j.seed, m.nu_m, m.Z,
@@ -19,8 +21,9 @@ WITH o AS (
   WHERE j.state = 'done' AND j.integrator = 'implicit_damping' AND j.sweep LIKE 'pw-%'
 )
 SELECT id AS job, sweep, printf('%g', D) AS D, printf('%g', I) AS I, seed,
-       printf('%.4f', nu_m) AS nu_m, printf('%.2f', Z) AS Z, printf('%.4f', dmax) AS delta_max,
-       printf('%.2e', 0.75 * Z * dmax * dmax) AS bound,
-       printf('%.4f', nu_m * (1 - 0.75 * Z * dmax * dmax)) AS nu_m_less_bound
+       printf('%.4f', nu_m) AS nu_m, iif(Z IS NULL, NULL, printf('%.2f', Z)) AS Z,
+       printf('%.4f', dmax) AS delta_max,
+       iif(Z IS NULL, NULL, printf('%.2e', 0.75 * Z * dmax * dmax)) AS bound,
+       iif(Z IS NULL, NULL, printf('%.4f', nu_m * (1 - 0.75 * Z * dmax * dmax))) AS nu_m_less_bound
 FROM o
 ORDER BY sweep, D, I, seed, id;
