@@ -1,7 +1,7 @@
 # validation_inertial_dt.sh: docs/validation/inertial_dt.sql sets the
 # explicit dt/2 job of the I sweep against the implicit_damping job of the
 # same fill and against the second fill.  On a copy of the committed campaign
-# database, the I = 1 jobs (implicit seeds 1 and 2, explicit seed 1) are
+# database, its I sweep made not run (queued, no results), the I = 1 jobs (implicit seeds 1 and 2, explicit seed 1) are
 # given job 66's summary and samples, shifted: K_y +0.02 explicit and +0.05
 # on the second fill (within the fills), K_z +0.1 explicit and +0.01 on the
 # second fill (beyond), sigma_p x 1.01 explicit and x 1.2 on the second fill.
@@ -9,6 +9,13 @@ source "$(dirname "$0")/lib.sh" "$1" "$2" runner_validation_inertial_dt
 SQL="$SRC/docs/validation/inertial_dt.sql"
 cp "$SRC/docs/validation/paper-windows.db" pw.db
 chmod u+w pw.db
+sqlite3 -separator '|' pw.db <"$SQL" >committed.out 2>committed.err
+check_eq "runs on the committed database" "$?" 0
+q pw.db "CREATE TEMP TABLE isweep AS SELECT id FROM jobs WHERE sweep = 'pw-inertial';
+         DELETE FROM profile_data WHERE job_id IN isweep;
+         DELETE FROM sample_data WHERE job_id IN isweep;
+         DELETE FROM summaries WHERE job_id IN isweep;
+         UPDATE jobs SET state = 'queued' WHERE id IN isweep AND state = 'done'"
 base=$(q pw.db "SELECT id FROM jobs WHERE sweep = 'pw-base' AND seed = 1 AND state = 'done'")
 check "the base case's seed 1 is done in the committed database" [ -n "$base" ]
 at() { # INTEGRATOR SEED: the I = 1 job of the I sweep
@@ -31,7 +38,7 @@ run() { sqlite3 -separator '|' pw.db <"$SQL" >"$1" 2>"$1.err"; }
 col() { awk -F'|' -v q="$2" '$2 == q' "$1" | cut -d'|' -f"$3"; } # FILE QUANTITY FIELD
 
 run none.out
-check_eq "runs on the committed database" "$?" 0
+check_eq "runs on it with the I sweep not run" "$?" 0
 check_eq "and has no row while no explicit job is done" "$(wc -l <none.out)" 0
 
 give "$im1" 0 0 1
