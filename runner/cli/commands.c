@@ -34,7 +34,7 @@ enum {
   ARG_NJOBS = 8,     /* --jobs N */
   ARG_WORK = 16,     /* --max-jobs, --until-empty */
   ARG_PRIORITY = 32, /* --priority N */
-  ARG_RATE = 64      /* --rate R (cost) */
+  ARG_RATE = 64      /* --rate R, --implicit-rate RI (cost) */
 };
 
 typedef struct cmd_args {
@@ -45,7 +45,7 @@ typedef struct cmd_args {
   gp_worker_opts o;
   long long njobs;
   int priority, has_priority;
-  double rate; /* NaN unless --rate */
+  double rate, implicit_rate; /* NaN unless --rate, --implicit-rate */
 } cmd_args;
 
 static void cmd_args_free(cmd_args *a) {
@@ -76,9 +76,9 @@ static int cmd_args_get(const char *cmd, const char *help, unsigned what, int ar
   a->o.say = worker_say;
   a->o.say_ctx = &a->o; /* a outlives every worker run of the command */
   a->njobs = njobs;
-  a->rate = NAN;
+  a->rate = a->implicit_rate = NAN;
   long long threads = a->o.threads, max_jobs = 0, priority = 0;
-  gp_opt opts[11];
+  gp_opt opts[12];
   size_t n = 0;
   opts[n++] = (gp_opt){.name = "--db", .kind = GP_OPT_TEXT, .out = &a->db};
   if (what & ARG_JOBS_IN)
@@ -91,6 +91,11 @@ static int cmd_args_get(const char *cmd, const char *help, unsigned what, int ar
                          .count = &a->has_priority};
   if (what & ARG_RATE)
     opts[n++] = (gp_opt){.name = "--rate", .kind = GP_OPT_REAL, .out = &a->rate,
+                         .rule = "must be particle-steps per second > 0", .lo = 0,
+                         .hi = INFINITY, .lo_open = 1};
+  if (what & ARG_RATE)
+    opts[n++] = (gp_opt){.name = "--implicit-rate", .kind = GP_OPT_REAL,
+                         .out = &a->implicit_rate,
                          .rule = "must be particle-steps per second > 0", .lo = 0,
                          .hi = INFINITY, .lo_open = 1};
   if (what & ARG_WORKER) {
@@ -262,15 +267,18 @@ end:
 /* ---- cost ------------------------------------------------------------- */
 
 static const char COST_HELP[] =
-    "usage: grainpress cost [--rate R] FILE... | --set NAME=VALUE [--set ...]\n"
-    "       grainpress cost --db PATH [--rate R]\n"
+    "usage: grainpress cost [--rate R [--implicit-rate RI]] FILE... | --set NAME=VALUE ...\n"
+    "       grainpress cost --db PATH [--rate R [--implicit-rate RI]]\n"
     "The cost of each job of job files or --set parameters, before running them:\n"
     "grains N (the job's own fill), steps to s_max at its dt and particle-steps\n"
     "(the most the job can take), the steps to its expected stop (a job with\n"
     "L_stop stops when its plug is that long: gp_params_stop_travel's estimate)\n"
     "and their particle-steps, and with --rate R (explicit particle-steps per\n"
     "second of one job, from `grainpress bench` on this machine) the hours to\n"
-    "the expected stop, an implicit_damping step counted as 3.9 explicit ones.\n"
+    "the expected stop; an implicit_damping job's at --implicit-rate RI (its\n"
+    "particle-steps per second, from `grainpress bench --integrator\n"
+    "implicit_damping`), or without it each of its steps counted as 2.4\n"
+    "explicit ones.\n"
     "Writes nothing; no database.\n"
     "With --db (and no jobs), the done jobs of that database set against the\n"
     "same model: the expected steps and the steps each took, its worker hours\n"
@@ -278,21 +286,35 @@ static const char COST_HELP[] =
     "second of worker time it ran at; with --rate, the hours the model predicts\n"
     "and measured / predicted.  Opens the database read-only.\n"
     "  --db PATH  a results database (read, never written)\n"
-    "  --rate R   particle-steps per second per job, > 0\n";
+    "  --rate R            explicit particle-steps per second per job, > 0\n"
+    "  --implicit-rate RI  implicit_damping particle-steps per second per job,\n"
+    "                      > 0 (needs --rate)\n";
 
-/* What an implicit_damping step costs in explicit steps: its CG solve
- * (about 10 iterations) at the default tolerance, from the side-by-side
- * time to solution of docs/performance.md "Fewer steps" (equal simulated
- * time per second at 3.99x the dt). */
-#define COST_IMPLICIT_STEP 3.9
+/* What an implicit_damping step costs in explicit steps when no
+ * --implicit-rate is given: the bench bed's explicit over implicit rate,
+ * two one-thread workers side by side (docs/performance.md "The model
+ * against the jobs that ran"). */
+#define COST_IMPLICIT_STEP 2.4
+
+/* The rates a cost is counted at: explicit particle-steps per second, and
+ * implicit_damping ones (NaN: COST_IMPLICIT_STEP explicit steps each). */
+typedef struct cost_rates {
+  double rate, implicit_rate;
+} cost_rates;
 
 /* The model of one resolved job: its grains, the steps to s_max, and the
- * steps to its expected stop with their weight in explicit steps. */
+ * steps to its expected stop, and whether they are implicit_damping ones. */
 typedef struct cost_model {
   size_t n;
   int64_t full, stop;
-  double weight;
+  int implicit;
 } cost_model;
+
+/* Hours of ps particle-steps of the job c at the rates r (r->rate finite). */
+static double cost_hours(const cost_model *c, const cost_rates *r, double ps) {
+  if (c->implicit && isfinite(r->implicit_rate)) return ps / r->implicit_rate / 3600.0;
+  return ps * (c->implicit ? COST_IMPLICIT_STEP : 1.0) / r->rate / 3600.0;
+}
 
 static gp_rc cost_of(const gp_params *p, cost_model *c, gp_error *e) {
   gp_run *r = NULL;
@@ -304,13 +326,13 @@ static gp_rc cost_of(const gp_params *p, cost_model *c, gp_error *e) {
   c->full = gp_run_last_step(r);
   c->stop = gp_run_step_at(r, gp_params_stop_travel(p));
   if (c->stop > c->full) c->stop = c->full;
-  c->weight = gp_params_implicit(p) ? COST_IMPLICIT_STEP : 1.0;
+  c->implicit = gp_params_implicit(p);
   gp_run_destroy(r);
   return GP_OK;
 }
 
 /* cost --db: the done jobs of db against the model (COST_HELP).  An exit code. */
-static int cost_db(const char *db, double rate) {
+static int cost_db(const char *db, const cost_rates *r) {
   gp_queue *q = NULL;
   gp_job_time *t = NULL;
   size_t n = 0;
@@ -323,7 +345,8 @@ static int cost_db(const char *db, double rate) {
   }
   printf("%5s %-14s %-16s %8s %10s %10s %10s %6s %8s %10s", "job", "sweep", "integrator", "N",
          "steps", "stop", "taken", "taken%", "hours", "p-steps/s");
-  if (isfinite(rate)) printf(" %8s %9s", "model_h", "meas/mod");
+  const int hours = isfinite(r->rate);
+  if (hours) printf(" %8s %9s", "model_h", "meas/mod");
   printf("\n");
   double tot_model = 0, tot_taken = 0, tot_sec = 0;
   for (size_t i = 0; i < n; i++) {
@@ -337,9 +360,9 @@ static int cost_db(const char *db, double rate) {
       code = found ? gp_exit_code(e.rc) : GP_EXIT_FAIL;
       goto end;
     }
-    const double ps_model = (double)c.stop * (double)c.n * c.weight,
-                 ps_taken = (double)t[i].steps * (double)c.n;
-    tot_model += ps_model;
+    const double ps_taken = (double)t[i].steps * (double)c.n;
+    const double model_h = hours ? cost_hours(&c, r, (double)c.stop * (double)c.n) : 0.0;
+    tot_model += model_h;
     tot_taken += ps_taken;
     tot_sec += t[i].seconds;
     printf("%5lld %-14.14s %-16s %8zu %10lld %10lld %10lld %6.1f %8.3g %10.3g",
@@ -347,18 +370,18 @@ static int cost_db(const char *db, double rate) {
            (long long)c.full, (long long)c.stop, (long long)t[i].steps,
            c.stop > 0 ? 100.0 * (double)t[i].steps / (double)c.stop : 0.0, t[i].seconds / 3600.0,
            t[i].seconds > 0 ? ps_taken / t[i].seconds : 0.0);
-    if (isfinite(rate)) {
-      const double model_h = ps_model / rate / 3600.0;
+    if (hours)
       printf(" %8.3g %9.3g", model_h, model_h > 0 ? t[i].seconds / 3600.0 / model_h : 0.0);
-    }
     printf("\n");
   }
   printf("total %zu done job(s): %.3g particle-steps taken, %.3g worker hours, "
          "%.3g particle-steps/s",
          n, tot_taken, tot_sec / 3600.0, tot_sec > 0 ? tot_taken / tot_sec : 0.0);
-  if (isfinite(rate))
-    printf("; the model: %.3g hours at %.3g particle-steps/s, measured / model %.3g",
-           tot_model / rate / 3600.0, rate, tot_model > 0 ? tot_sec * rate / tot_model : 0.0);
+  if (hours) {
+    printf("; the model: %.3g hours at %.3g particle-steps/s", tot_model, r->rate);
+    if (isfinite(r->implicit_rate)) printf(" (implicit_damping %.3g)", r->implicit_rate);
+    printf(", measured / model %.3g", tot_model > 0 ? tot_sec / 3600.0 / tot_model : 0.0);
+  }
   printf("\n");
 end:
   gp_free(t);
@@ -374,13 +397,17 @@ int gp_cmd_cost(int argc, char **argv) {
   int code = GP_EXIT_OK;
   if (cmd_args_get("cost", COST_HELP, ARG_JOBS_IN | ARG_RATE, argc, argv, NULL, 1, &a, &code))
     goto end;
-  const double rate = a.rate;
+  const cost_rates r = {a.rate, a.implicit_rate};
+  if (isfinite(r.implicit_rate) && !isfinite(r.rate)) {
+    code = gp_usage_error("cost", "%s", "--implicit-rate needs --rate (the explicit jobs' rate)");
+    goto end;
+  }
   if (a.db && (a.nfiles || a.nsets)) {
     code = gp_usage_error("cost", "%s", "give job files or --set, or --db, not both");
     goto end;
   }
   if (a.db) {
-    code = cost_db(a.db, rate);
+    code = cost_db(a.db, &r);
     goto end;
   }
   if (!a.nfiles && !a.nsets) {
@@ -394,9 +421,10 @@ int gp_cmd_cost(int argc, char **argv) {
   }
   printf("%6s %6s %5s %6s %8s %10s %8s %10s %10s %10s", "D", "W", "phi0", "I", "N", "steps",
          "X", "p-steps", "stop", "p-stop");
-  if (isfinite(rate)) printf(" %8s", "hours");
+  const int hours = isfinite(r.rate);
+  if (hours) printf(" %8s", "hours");
   printf("  job\n");
-  double total = 0.0, total_stop = 0.0, total_work = 0.0;
+  double total = 0.0, total_stop = 0.0, total_hours = 0.0;
   for (size_t i = 0; i < b.l.n; i++) {
     const gp_params *p = &b.l.v[i].p;
     cost_model c;
@@ -408,16 +436,19 @@ int gp_cmd_cost(int argc, char **argv) {
     const double ps = (double)c.full * (double)c.n, pstop = (double)c.stop * (double)c.n;
     total += ps;
     total_stop += pstop;
-    total_work += pstop * c.weight;
+    const double h = hours ? cost_hours(&c, &r, pstop) : 0.0;
+    total_hours += h;
     printf("%6g %6.4g %5g %6g %8zu %10lld %8g %10.3g %10lld %10.3g", p->D, p->W, p->phi0, p->I,
            c.n, (long long)c.full, p->X, ps, (long long)c.stop, pstop);
-    if (isfinite(rate)) printf(" %8.3g", pstop * c.weight / rate / 3600.0);
+    if (hours) printf(" %8.3g", h);
     printf("  %s\n", b.l.v[i].origin);
   }
   printf("total %zu job(s): %.3g particle-steps to s_max, %.3g to the expected stop", b.l.n,
          total, total_stop);
-  if (isfinite(rate))
-    printf(", %.3g hours at %.3g particle-steps/s", total_work / rate / 3600.0, rate);
+  if (hours) {
+    printf(", %.3g hours at %.3g particle-steps/s", total_hours, r.rate);
+    if (isfinite(r.implicit_rate)) printf(" (implicit_damping %.3g)", r.implicit_rate);
+  }
   printf("\n");
 end:
   batch_free(&b);

@@ -185,13 +185,14 @@ int gp_params_implicit(const gp_params *p);
 int gp_params_health_warn(const gp_params *p);
 int gp_params_wall_spin_locked(const gp_params *p);
 /* The piston travel at which a resolved job is expected to stop: s_max
- * without an L_stop, else the travel at which the plug reaches L_stop,
- * (L_stop + 0.3 D + 4) (1 - phi0) / phi0 (the plug's front moves at
- * phi0 / (1 - phi0) of the piston's speed once it spans the gap, after a
- * travel of about (4 + 1.3 D) (1 - phi0) / phi0: fitted to the committed
- * runs of docs/validation/, docs/performance.md "The model against the
- * jobs that ran"), and never past s_max.  An estimate for the cost model;
- * the run itself stops on its measured plug. */
+ * without an L_stop or at I >= 1 (no plug of 2 D forms there), else the
+ * travel at which the plug reaches L_stop,
+ * (L_stop + 0.25 + 0.225 D^2) (1 - phi0) / phi0 (the plug's front moves
+ * at about phi0 / (1 - phi0) of the piston's speed once it spans the gap;
+ * the offset fitted to the paper-windows jobs at D = 2, 3, 5 and 8,
+ * docs/performance.md "The model against the jobs that ran"), and never
+ * past s_max.  An estimate for the cost model; the run itself stops on
+ * its measured plug. */
 double gp_params_stop_travel(const gp_params *p);
 /* Densest phi0 the fill reaches for this D, W, d_min and nu_ref: the lattice
  * of the smallest spacing, or a settled cross-section solid fraction of 0.55,

@@ -471,8 +471,8 @@ static gp_rc resolve_travel(const gp_params *p, gp_params *q, gp_error *err) {
 }
 
 double gp_params_stop_travel(const gp_params *p) {
-  if (!(p->L_stop > 0) || !(p->phi0 > 0 && p->phi0 < 1)) return p->s_max;
-  const double s = (p->L_stop + 0.3 * p->D + 4.0) * (1.0 - p->phi0) / p->phi0;
+  if (!(p->L_stop > 0) || !(p->phi0 > 0 && p->phi0 < 1) || p->I >= 1.0) return p->s_max;
+  const double s = (p->L_stop + 0.25 + 0.225 * p->D * p->D) * (1.0 - p->phi0) / p->phi0;
   return s < p->s_max ? s : p->s_max;
 }
 
