@@ -89,15 +89,15 @@ static int cmd_args_get(const char *cmd, const char *help, unsigned what, int ar
                          .rule = "must be an integer in " PRIORITY_RANGE,
                          .ilo = GP_PRIORITY_MIN, .ihi = GP_PRIORITY_MAX,
                          .count = &a->has_priority};
-  if (what & ARG_RATE)
+  if (what & ARG_RATE) {
     opts[n++] = (gp_opt){.name = "--rate", .kind = GP_OPT_REAL, .out = &a->rate,
                          .rule = "must be particle-steps per second > 0", .lo = 0,
                          .hi = INFINITY, .lo_open = 1};
-  if (what & ARG_RATE)
     opts[n++] = (gp_opt){.name = "--implicit-rate", .kind = GP_OPT_REAL,
                          .out = &a->implicit_rate,
                          .rule = "must be particle-steps per second > 0", .lo = 0,
                          .hi = INFINITY, .lo_open = 1};
+  }
   if (what & ARG_WORKER) {
     opts[n++] = (gp_opt){.name = "--threads", .kind = GP_OPT_INT, .out = &threads,
                          .rule = "must be an integer in 1..1024", .ilo = 1, .ihi = 1024};
