@@ -310,6 +310,12 @@ typedef struct cost_model {
   int implicit;
 } cost_model;
 
+/* " at R particle-steps/s (implicit_damping RI)" of the totals. */
+static void cost_rates_print(const cost_rates *r) {
+  printf(" at %.3g particle-steps/s", r->rate);
+  if (isfinite(r->implicit_rate)) printf(" (implicit_damping %.3g)", r->implicit_rate);
+}
+
 /* Hours of ps particle-steps of the job c at the rates r (r->rate finite). */
 static double cost_hours(const cost_model *c, const cost_rates *r, double ps) {
   if (c->implicit && isfinite(r->implicit_rate)) return ps / r->implicit_rate / 3600.0;
@@ -378,8 +384,8 @@ static int cost_db(const char *db, const cost_rates *r) {
          "%.3g particle-steps/s",
          n, tot_taken, tot_sec / 3600.0, tot_sec > 0 ? tot_taken / tot_sec : 0.0);
   if (hours) {
-    printf("; the model: %.3g hours at %.3g particle-steps/s", tot_model, r->rate);
-    if (isfinite(r->implicit_rate)) printf(" (implicit_damping %.3g)", r->implicit_rate);
+    printf("; the model: %.3g hours", tot_model);
+    cost_rates_print(r);
     printf(", measured / model %.3g", tot_model > 0 ? tot_sec / 3600.0 / tot_model : 0.0);
   }
   printf("\n");
@@ -446,8 +452,8 @@ int gp_cmd_cost(int argc, char **argv) {
   printf("total %zu job(s): %.3g particle-steps to s_max, %.3g to the expected stop", b.l.n,
          total, total_stop);
   if (hours) {
-    printf(", %.3g hours at %.3g particle-steps/s", total_hours, r.rate);
-    if (isfinite(r.implicit_rate)) printf(" (implicit_damping %.3g)", r.implicit_rate);
+    printf(", %.3g hours", total_hours);
+    cost_rates_print(&r);
   }
   printf("\n");
 end:
